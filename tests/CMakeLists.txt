@@ -1,0 +1,21 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# loadcomp_add_test(<name> <source> [LIBS ...]): one executable per test file, mirroring src/.
+function(loadcomp_add_test name source)
+  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE loadcomp::loadcomp loadcomp_test_support GTest::gtest_main
+                        ${ARG_LIBS} loadcomp_warnings)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+add_library(loadcomp_test_support STATIC support/allocation_counter.cpp)
+target_include_directories(loadcomp_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(loadcomp_test_support PUBLIC loadcomp::loadcomp GTest::gtest)
+target_compile_definitions(loadcomp_test_support PUBLIC EIGEN_RUNTIME_NO_MALLOC)
+
+loadcomp_add_test(quaternion_test math/quaternion_test.cpp)
+loadcomp_add_test(linear_kalman_filter_test estimation/linear_kalman_filter_test.cpp LIBS loadcomp::sim)
+loadcomp_add_test(quaternion_ekf_test estimation/quaternion_ekf_test.cpp LIBS loadcomp::sim)
+loadcomp_add_test(pose_differentiator_test estimation/pose_differentiator_test.cpp LIBS loadcomp::sim)

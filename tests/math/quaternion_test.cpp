@@ -1,0 +1,138 @@
+#include "loadcomp/math/quaternion.hpp"
+
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+namespace loadcomp::math {
+namespace {
+
+Eigen::Vector3d random_unit(std::mt19937_64& rng) {
+  std::normal_distribution<double> n;
+  return Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized();
+}
+
+double distance(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
+  return (a.coeffs() - b.coeffs()).cwiseAbs().maxCoeff();
+}
+
+// Eq. 5: Σ qᵏ/k! with quaternion products, summed until the terms vanish.
+Eigen::Quaterniond exp_series(const Eigen::Vector3d& v) {
+  const Eigen::Quaterniond q(0.0, v.x(), v.y(), v.z());
+  Eigen::Quaterniond term = Eigen::Quaterniond::Identity();
+  Eigen::Vector4d sum = term.coeffs();
+  for (int k = 1; k < 40; ++k) {
+    term = term * q;
+    term.coeffs() /= k;
+    sum += term.coeffs();
+  }
+  return Eigen::Quaterniond(sum(3), sum(0), sum(1), sum(2));
+}
+
+TEST(ExpPure, MatchesEigenAngleAxis) {
+  std::mt19937_64 rng(1);
+  std::uniform_real_distribution<double> angle(-2.0 * M_PI, 2.0 * M_PI);
+  for (int i = 0; i < 1000; ++i) {
+    const Eigen::Vector3d u = random_unit(rng);
+    const double theta = angle(rng);
+    const Eigen::Quaterniond expected(Eigen::AngleAxisd(theta, u));
+    EXPECT_LT(distance(exp_pure(0.5 * theta * u), expected), 1e-15) << theta;  // Eq. 6
+  }
+}
+
+TEST(ExpPure, MatchesSeriesNearZeroOnBothSidesOfTheBranch) {
+  std::mt19937_64 rng(2);
+  for (double norm : {0.0, 1e-12, 1e-8, 1e-6, 1e-5, 0.5 * kSmallAngle, 0.999 * kSmallAngle,
+                      1.001 * kSmallAngle, 1e-3, 1e-2, 0.3}) {
+    const Eigen::Vector3d v = norm * random_unit(rng);
+    const Eigen::Quaterniond q = exp_pure(v);
+    EXPECT_LT(distance(q, exp_series(v)), 2e-16) << norm;
+    EXPECT_NEAR(q.norm(), 1.0, 2e-16) << norm;
+  }
+}
+
+TEST(ExpPureJacobian, MatchesCentralDifferences) {
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> magnitude(0.0, 3.0);
+  const double h = 1e-6;
+  for (int i = 0; i < 300; ++i) {
+    // Mix large vectors with ones inside the small-angle branch.
+    const double norm = i % 3 == 0 ? 1e-3 * magnitude(rng) * kSmallAngle : magnitude(rng);
+    const Eigen::Vector3d v = norm * random_unit(rng);
+    const Eigen::Matrix<double, 4, 3> J = exp_pure_jacobian(v);
+    for (int j = 0; j < 3; ++j) {
+      const Eigen::Vector3d dv = h * Eigen::Vector3d::Unit(j);
+      const Eigen::Vector4d fd = (wxyz(exp_pure(v + dv)) - wxyz(exp_pure(v - dv))) / (2.0 * h);
+      EXPECT_LT((J.col(j) - fd).cwiseAbs().maxCoeff(), 1e-9) << "norm " << norm << " col " << j;
+    }
+  }
+}
+
+TEST(LogUnit, InvertsExp) {
+  std::mt19937_64 rng(4);
+  std::uniform_real_distribution<double> magnitude(0.0, M_PI - 1e-6);
+  for (int i = 0; i < 1000; ++i) {
+    const double norm = i % 4 == 0 ? 1e-7 * magnitude(rng) : magnitude(rng);
+    const Eigen::Vector3d v = norm * random_unit(rng);
+    EXPECT_LT((log_unit(exp_pure(v)) - v).cwiseAbs().maxCoeff(), 1e-12) << norm;
+  }
+}
+
+TEST(RotationVector, MatchesEigenAngleAxisForEitherSign) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> angle(0.0, M_PI - 1e-6);
+  for (int i = 0; i < 500; ++i) {
+    const Eigen::Vector3d u = random_unit(rng);
+    const double theta = angle(rng);
+    const Eigen::Quaterniond q(Eigen::AngleAxisd(theta, u));
+    EXPECT_LT((rotation_vector(q) - theta * u).norm(), 1e-12);
+    EXPECT_LT((rotation_vector(Eigen::Quaterniond(-q.coeffs())) - theta * u).norm(), 1e-12);
+  }
+}
+
+TEST(Integrate, IsExactForConstantAccelerationAboutAFixedAxis) {
+  // With a fixed axis, θ(t) = ω₀t + ½ω̇t² and Eq. 13 is exact at every step.
+  const Eigen::Vector3d u = Eigen::Vector3d(1.0, -2.0, 0.5).normalized();
+  const double omega0 = 0.7, domega = -0.3, dt = 0.002;
+  const Eigen::Quaterniond q0(Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitY()));
+  Eigen::Quaterniond q = q0;
+  for (int k = 0; k < 5000; ++k) {
+    const double t = k * dt;
+    q = integrate(q, (omega0 + domega * t) * u, domega * u, dt);
+  }
+  const double T = 5000 * dt;
+  const Eigen::Quaterniond expected = q0 * Eigen::Quaterniond(
+      Eigen::AngleAxisd(omega0 * T + 0.5 * domega * T * T, u));
+  EXPECT_LT(distance(q, expected), 1e-12);
+  EXPECT_NEAR(q.norm(), 1.0, 1e-13);
+}
+
+TEST(Integrate, KeepsUnitNormOverAMillionSteps) {
+  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+  for (int k = 0; k < 1000000; ++k)
+    q = integrate(q, Eigen::Vector3d(std::sin(1e-4 * k), 2.0, -1.0), Eigen::Vector3d(3, 0, 1), 1e-3);
+  EXPECT_NEAR(q.norm(), 1.0, 1e-12);
+}
+
+TEST(SameHemisphere, PicksTheSignNearestTheReference) {
+  const Eigen::Quaterniond ref(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()));
+  const Eigen::Quaterniond q(Eigen::AngleAxisd(0.35, Eigen::Vector3d::UnitZ()));
+  const Eigen::Quaterniond minus_q(-q.coeffs());
+  EXPECT_EQ(same_hemisphere(q, ref).coeffs(), q.coeffs());
+  EXPECT_EQ(same_hemisphere(minus_q, ref).coeffs(), q.coeffs());
+}
+
+TEST(ProductMatrices, MatchEigenProduct) {
+  std::mt19937_64 rng(6);
+  for (int i = 0; i < 100; ++i) {
+    const Eigen::Quaterniond q(Eigen::AngleAxisd(1.0 + i, random_unit(rng)));
+    const Eigen::Quaterniond r(Eigen::AngleAxisd(2.0 - i, random_unit(rng)));
+    const Eigen::Vector4d expected = wxyz(q * r);
+    EXPECT_LT((left_product_matrix(q) * wxyz(r) - expected).cwiseAbs().maxCoeff(), 1e-15);
+    EXPECT_LT((right_product_matrix(r) * wxyz(q) - expected).cwiseAbs().maxCoeff(), 1e-15);
+  }
+}
+
+}  // namespace
+}  // namespace loadcomp::math

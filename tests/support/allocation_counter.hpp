@@ -1,0 +1,22 @@
+#pragma once
+/// @file Counts every heap allocation of the process (operator new and malloc family) while a
+/// scope is open, so tests can prove that a real-time path never allocates.
+
+#include <cstddef>
+
+namespace loadcomp::test {
+
+/// Allocations made between construction and count(); Eigen's malloc guard is also closed.
+class AllocationCounter {
+ public:
+  AllocationCounter();
+  ~AllocationCounter();
+  AllocationCounter(const AllocationCounter&) = delete;
+  AllocationCounter& operator=(const AllocationCounter&) = delete;
+  std::size_t count() const;
+
+ private:
+  std::size_t start_;
+};
+
+}  // namespace loadcomp::test
