@@ -49,6 +49,7 @@ void LinearKalmanFilter::update(const Eigen::Vector3d& position, double dt) noex
     Eigen::Matrix3d I_KC = Eigen::Matrix3d::Identity();
     I_KC.col(0) -= K;
     axis.P = I_KC * P_pred * I_KC.transpose() + R * K * K.transpose();
+    axis.P = 0.5 * (axis.P + axis.P.transpose()).eval();
   }
 }
 

@@ -1,1 +1,123 @@
-// placeholder replaced below
+#include "loadcomp/estimation/quaternion_ekf.hpp"
+
+#include <random>
+
+#include <Eigen/Eigenvalues>
+#include <gtest/gtest.h>
+
+#include "loadcomp/math/quaternion.hpp"
+#include "loadcomp/sim/pose_noise.hpp"
+#include "loadcomp/sim/trajectory.hpp"
+
+namespace loadcomp::estimation {
+namespace {
+
+Vector10d random_state(std::mt19937_64& rng) {
+  std::normal_distribution<double> n;
+  Vector10d x;
+  x.head<4>() = Eigen::Vector4d(n(rng), n(rng), n(rng), n(rng)).normalized();
+  x.segment<3>(4) = 3.0 * Eigen::Vector3d(n(rng), n(rng), n(rng));   // rad/s
+  x.segment<3>(7) = 30.0 * Eigen::Vector3d(n(rng), n(rng), n(rng));  // rad/s²
+  return x;
+}
+
+TEST(QuaternionEkf, TransitionJacobianMatchesCentralDifferences) {
+  std::mt19937_64 rng(21);
+  const double h = 1e-7;
+  double worst = 0.0;
+  for (double dt : {0.001, 0.002, 0.004, 0.01, 0.033, 0.1}) {
+    for (int trial = 0; trial < 50; ++trial) {
+      const Vector10d x = random_state(rng);
+      const Matrix10d F = QuaternionEkf::transition_jacobian(x, dt);
+      Matrix10d F_fd;
+      for (int j = 0; j < 10; ++j) {
+        const Vector10d dx = h * Vector10d::Unit(j);
+        F_fd.col(j) = (QuaternionEkf::predict_state(x + dx, dt) -
+                       QuaternionEkf::predict_state(x - dx, dt)) / (2.0 * h);
+      }
+      const double err = (F - F_fd).cwiseAbs().maxCoeff();
+      worst = std::max(worst, err);
+      EXPECT_LT(err, 1e-7) << "dt " << dt;
+    }
+  }
+  RecordProperty("worst_jacobian_error", std::to_string(worst));
+}
+
+TEST(QuaternionEkf, PredictionIsEq26AndKeepsTheNorm) {
+  std::mt19937_64 rng(22);
+  for (int trial = 0; trial < 100; ++trial) {
+    const Vector10d x = random_state(rng);
+    const double dt = 0.002 * (1 + trial % 7);
+    const Vector10d next = QuaternionEkf::predict_state(x, dt);
+    const Eigen::Quaterniond expected =
+        math::integrate(math::from_wxyz(x.head<4>()), x.segment<3>(4), x.segment<3>(7), dt);
+    EXPECT_LT((next.head<4>() - math::wxyz(expected)).cwiseAbs().maxCoeff(), 1e-15);
+    EXPECT_NEAR(next.head<4>().norm(), 1.0, 1e-15);
+    EXPECT_EQ(next.segment<3>(4), x.segment<3>(4) + x.segment<3>(7) * dt);
+    EXPECT_EQ(next.segment<3>(7), x.segment<3>(7));
+  }
+}
+
+// Runs the filter on a trajectory with orientation noise; returns the filter.
+QuaternionEkf run(const sim::Trajectory& trajectory, double dt, double rotation_noise,
+                  bool flip_signs, std::vector<Vector10d>* states = nullptr) {
+  QuaternionEkf ekf(QuaternionEkfParams{}, 0.002);
+  sim::PoseNoise noise(0.0, rotation_noise, 5);
+  ekf.initialize(trajectory.at(0.0).q_base);
+  for (int k = 1; k * dt <= trajectory.duration(); ++k) {
+    Eigen::Quaterniond q = noise.orientation(trajectory.at(k * dt).q_base);
+    if (flip_signs && k % 3 == 0) q.coeffs() = -q.coeffs();
+    ekf.update(q, dt);
+    if (states) states->push_back(ekf.state());
+  }
+  return ekf;
+}
+
+TEST(QuaternionEkf, SignFlippedMeasurementsChangeNothing) {
+  // The robot reports −q on every third sample: the estimates are bit-identical.
+  const auto trajectory = sim::SinusoidTrajectory::standard(4.0);
+  std::vector<Vector10d> plain, flipped;
+  run(trajectory, 0.002, 1e-5, false, &plain);
+  run(trajectory, 0.002, 1e-5, true, &flipped);
+  ASSERT_EQ(plain.size(), flipped.size());
+  double worst = 0.0;
+  for (std::size_t k = 0; k < plain.size(); ++k)
+    worst = std::max(worst, (plain[k] - flipped[k]).cwiseAbs().maxCoeff());
+  EXPECT_EQ(worst, 0.0);
+}
+
+TEST(QuaternionEkf, StateStaysUnitAndCovarianceSymmetricPositiveDefinite) {
+  QuaternionEkf ekf(QuaternionEkfParams{}, 0.002);
+  const auto trajectory = sim::SinusoidTrajectory::standard(20.0);
+  sim::PoseNoise noise(0.0, 1e-5, 9);
+  ekf.initialize(trajectory.at(0.0).q_base);
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<double> jitter(0.0005, 0.02);
+  double t = 0.0;
+  for (int k = 0; k < 4000; ++k) {
+    const double dt = jitter(rng);
+    t += dt;
+    ekf.update(noise.orientation(trajectory.at(t).q_base), dt);
+    EXPECT_NEAR(ekf.state().head<4>().norm(), 1.0, 1e-15);
+    const Matrix10d& P = ekf.covariance();
+    ASSERT_EQ((P - P.transpose()).cwiseAbs().maxCoeff(), 0.0);
+    if (k % 100 == 0) {
+      ASSERT_GT(Eigen::SelfAdjointEigenSolver<Matrix10d>(P).eigenvalues().minCoeff(), 0.0) << k;
+    }
+  }
+}
+
+TEST(QuaternionEkfParams, RejectsInvalidValues) {
+  QuaternionEkfParams p;
+  p.process_noise(7) = -1e-3;
+  EXPECT_THROW(p.validate(), std::invalid_argument);
+  p = {};
+  p.measurement_noise(0) = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(p.validate(), std::invalid_argument);
+  p = {};
+  p.initial_domega_std = 0.0;
+  EXPECT_THROW(p.validate(), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace loadcomp::estimation
