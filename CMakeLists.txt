@@ -59,7 +59,7 @@ endif()
 
 # Install and export the core and the configuration loader.
 install(DIRECTORY include/ io/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(TARGETS loadcomp ${core_targets} EXPORT loadcompTargets
+install(TARGETS loadcomp ${core_targets} loadcomp_io EXPORT loadcompTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(EXPORT loadcompTargets NAMESPACE loadcomp::

@@ -19,3 +19,12 @@ loadcomp_add_test(quaternion_test math/quaternion_test.cpp)
 loadcomp_add_test(linear_kalman_filter_test estimation/linear_kalman_filter_test.cpp LIBS loadcomp::sim)
 loadcomp_add_test(quaternion_ekf_test estimation/quaternion_ekf_test.cpp LIBS loadcomp::sim)
 loadcomp_add_test(pose_differentiator_test estimation/pose_differentiator_test.cpp LIBS loadcomp::sim)
+loadcomp_add_test(kdl_differentiator_test baseline/kdl_differentiator_test.cpp LIBS loadcomp::baseline loadcomp::sim)
+loadcomp_add_test(config_test io/config_test.cpp LIBS loadcomp::io)
+target_compile_definitions(config_test PRIVATE LOADCOMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Installs the build tree into a temporary prefix and builds examples/consumer against it.
+add_test(NAME installed_package_consumer
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_BINARY_DIR}
+                 ${PROJECT_SOURCE_DIR}/examples/consumer)
+set_tests_properties(installed_package_consumer PROPERTIES TIMEOUT 600 RESOURCE_LOCK install)

@@ -1,6 +1,6 @@
 #include "loadcomp/estimation/quaternion_ekf.hpp"
 
-#include <Eigen/Cholesky>
+#include <Eigen/LU>
 
 #include "loadcomp/math/quaternion.hpp"
 #include "loadcomp/math/validate.hpp"
@@ -51,10 +51,11 @@ Matrix10d QuaternionEkf::transition_jacobian(const Vector10d& x, double dt) noex
   // q⁻ = q ⊗ e(δ):  ∂q⁻/∂q = right(e),  ∂q⁻/∂δ = left(q)·∂e/∂δ,  ∂δ/∂ω = ½Δt,  ∂δ/∂ω̇ = ¼Δt².
   const Eigen::Vector3d delta = half_increment(x, dt);
   const Eigen::Quaterniond q = math::from_wxyz(x.segment<4>(kQ));
-  const Eigen::Matrix<double, 4, 3> J_q_delta =
-      math::left_product_matrix(q) * math::exp_pure_jacobian(delta);
+  Eigen::Matrix<double, 4, 3> J_e_delta;
+  const Eigen::Quaterniond e = math::exp_pure(delta, &J_e_delta);
+  const Eigen::Matrix<double, 4, 3> J_q_delta = math::left_product_matrix(q) * J_e_delta;
   Matrix10d F = Matrix10d::Identity();
-  F.block<4, 4>(kQ, kQ) = math::right_product_matrix(math::exp_pure(delta));
+  F.block<4, 4>(kQ, kQ) = math::right_product_matrix(e);
   F.block<4, 3>(kQ, kOmega) = 0.5 * dt * J_q_delta;
   F.block<4, 3>(kQ, kDomega) = 0.25 * dt * dt * J_q_delta;
   F.block<3, 3>(kOmega, kDomega).diagonal().setConstant(dt);
@@ -62,24 +63,48 @@ Matrix10d QuaternionEkf::transition_jacobian(const Vector10d& x, double dt) noex
 }
 
 void QuaternionEkf::update(const Eigen::Quaterniond& q_measured, double dt) noexcept {
-  // Prediction (Eq. 26, Eq. 16 with F of Eq. 24).
-  const Matrix10d F = transition_jacobian(x_, dt);
-  const Vector10d x_pred = predict_state(x_, dt);
-  Matrix10d P_pred = F * P_ * F.transpose();
+  // Prediction (Eq. 26; Eq. 16 with F of Eq. 24). F = [A B; 0 G] with A = ∂q⁻/∂q (4×4),
+  // B = ∂q⁻/∂(ω, ω̇) (4×6) and G = [1 Δt·1; 0 1] (6×6): the product is taken block by block.
+  const Eigen::Vector3d delta = half_increment(x_, dt);
+  const Eigen::Quaterniond q = orientation();
+  Eigen::Matrix<double, 4, 3> J_e_delta;
+  const Eigen::Quaterniond e = math::exp_pure(delta, &J_e_delta);
+  const Eigen::Matrix4d A = math::right_product_matrix(e);
+  const Eigen::Matrix<double, 4, 3> J_q_delta = math::left_product_matrix(q) * J_e_delta;
+  Eigen::Matrix<double, 4, 6> B;
+  B << 0.5 * dt * J_q_delta, 0.25 * dt * dt * J_q_delta;
+  const auto apply_G = [dt](const auto& X) {  // G·X for X with 6 rows
+    Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 10> Y(6, X.cols());
+    Y.template topRows<3>() = X.template topRows<3>() + dt * X.template bottomRows<3>();
+    Y.template bottomRows<3>() = X.template bottomRows<3>();
+    return Y;
+  };
+  Eigen::Matrix<double, 10, 10> FP;  // F·P
+  FP.topRows<4>() = A.lazyProduct(P_.topRows<4>()) + B.lazyProduct(P_.bottomRows<6>());
+  FP.bottomRows<6>() = apply_G(P_.bottomRows<6>());
+  Matrix10d P_pred;  // (F·P)·Fᵀ = ((F·(F·P)ᵀ))ᵀ, and F·P·Fᵀ is symmetric
+  const Matrix10d FPt = FP.transpose();
+  P_pred.topRows<4>() = A.lazyProduct(FPt.topRows<4>()) + B.lazyProduct(FPt.bottomRows<6>());
+  P_pred.bottomRows<6>() = apply_G(FPt.bottomRows<6>());
   P_pred.diagonal() += (dt / nominal_dt_) * params_.process_noise;
+  Vector10d x_pred;
+  x_pred.segment<4>(kQ) = math::wxyz(q * e);
+  x_pred.segment<3>(kOmega) = omega() + domega() * dt;
+  x_pred.segment<3>(kDomega) = domega();
 
   // Correction (Eq. 17–19, C of Eq. 27) with y in the prediction's hemisphere.
   Eigen::Vector4d y = math::wxyz(q_measured.normalized());
   if (y.dot(x_pred.segment<4>(kQ)) < 0.0) y = -y;
-  const Eigen::Matrix<double, 4, 10> CP = P_pred.topRows<4>();  // C·P⁻
-  Eigen::Matrix4d S = CP.leftCols<4>();
+  Eigen::Matrix4d S = P_pred.topLeftCorner<4, 4>();
   S.diagonal() += params_.measurement_noise;
-  const Eigen::LLT<Eigen::Matrix4d> S_llt(S);
-  const Eigen::Matrix<double, 10, 4> K = S_llt.solve(CP).transpose();
+  const Eigen::Matrix<double, 10, 4> K = P_pred.leftCols<4>().lazyProduct(S.inverse());
   x_ = x_pred + K * (y - x_pred.segment<4>(kQ));
-  // Joseph form expanded: (1−KC)P⁻(1−KC)ᵀ + KRKᵀ = P⁻ − K·CP − (K·CP)ᵀ + K·S·Kᵀ.
-  const Matrix10d KCP = K * CP;
-  P_ = P_pred - KCP - KCP.transpose() + K * S * K.transpose();
+  // Eq. 19 in Joseph form, T·P⁻·Tᵀ + K·R·Kᵀ with T = 1 − K·C:
+  //   W = T·P⁻ = P⁻ − K·(C·P⁻),   T·P⁻·Tᵀ + K·R·Kᵀ = W − (W·Cᵀ − K·R)·Kᵀ.
+  const Matrix10d W = P_pred - K.lazyProduct(P_pred.topRows<4>());
+  const Eigen::Matrix<double, 10, 4> WCt_KR =
+      W.leftCols<4>() - K * params_.measurement_noise.asDiagonal();
+  P_ = W - WCt_KR.lazyProduct(K.transpose());
   P_ = 0.5 * (P_ + P_.transpose()).eval();
 
   x_.segment<4>(kQ).normalize();

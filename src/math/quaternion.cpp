@@ -4,38 +4,27 @@
 
 namespace loadcomp::math {
 
-Eigen::Quaterniond exp_pure(const Eigen::Vector3d& v) noexcept {
+Eigen::Quaterniond exp_pure(const Eigen::Vector3d& v, Eigen::Matrix<double, 4, 3>* J_e_v) noexcept {
+  // w = cos θ, xyz = sinc(θ)·v with sinc(θ) = sin θ/θ;
+  // ∂w/∂v = −sinc(θ)·vᵀ,  ∂xyz/∂v = sinc(θ)·1 + (sinc′(θ)/θ)·v·vᵀ.
   const double theta2 = v.squaredNorm();
-  double c = 0.0;
-  double sinc = 0.0;  // sin θ / θ
+  double c = 0.0, sinc = 0.0, dsinc_over_theta = 0.0;  // the last: (θ cos θ − sin θ)/θ³
   if (theta2 < kSmallAngle * kSmallAngle) {
     c = 1.0 - theta2 / 2.0 + theta2 * theta2 / 24.0;
-    sinc = 1.0 - theta2 / 6.0 + theta2 * theta2 / 120.0;
-  } else {
-    const double theta = std::sqrt(theta2);
-    c = std::cos(theta);
-    sinc = std::sin(theta) / theta;
-  }
-  return Eigen::Quaterniond(c, sinc * v.x(), sinc * v.y(), sinc * v.z());
-}
-
-Eigen::Matrix<double, 4, 3> exp_pure_jacobian(const Eigen::Vector3d& v) noexcept {
-  // w = cos θ, xyz = sinc(θ)·v:  ∂w/∂v = −sinc(θ)·vᵀ,  ∂xyz/∂v = sinc(θ)·1 + (sinc′(θ)/θ)·v·vᵀ.
-  const double theta2 = v.squaredNorm();
-  double sinc = 0.0;
-  double dsinc_over_theta = 0.0;  // (θ cos θ − sin θ)/θ³
-  if (theta2 < kSmallAngle * kSmallAngle) {
     sinc = 1.0 - theta2 / 6.0 + theta2 * theta2 / 120.0;
     dsinc_over_theta = -1.0 / 3.0 + theta2 / 30.0 - theta2 * theta2 / 840.0;
   } else {
     const double theta = std::sqrt(theta2);
+    c = std::cos(theta);
     sinc = std::sin(theta) / theta;
-    dsinc_over_theta = (theta * std::cos(theta) - std::sin(theta)) / (theta2 * theta);
+    dsinc_over_theta = (c - sinc) / theta2;
   }
-  Eigen::Matrix<double, 4, 3> J;
-  J.row(0) = -sinc * v.transpose();
-  J.bottomRows<3>() = sinc * Eigen::Matrix3d::Identity() + dsinc_over_theta * v * v.transpose();
-  return J;
+  if (J_e_v) {
+    J_e_v->row(0) = -sinc * v.transpose();
+    J_e_v->bottomRows<3>() =
+        sinc * Eigen::Matrix3d::Identity() + dsinc_over_theta * v * v.transpose();
+  }
+  return Eigen::Quaterniond(c, sinc * v.x(), sinc * v.y(), sinc * v.z());
 }
 
 Eigen::Vector3d log_unit(const Eigen::Quaterniond& q) noexcept {

@@ -52,7 +52,7 @@ TEST(ExpPure, MatchesSeriesNearZeroOnBothSidesOfTheBranch) {
   }
 }
 
-TEST(ExpPureJacobian, MatchesCentralDifferences) {
+TEST(ExpPure, JacobianMatchesCentralDifferences) {
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> magnitude(0.0, 3.0);
   const double h = 1e-6;
@@ -60,7 +60,9 @@ TEST(ExpPureJacobian, MatchesCentralDifferences) {
     // Mix large vectors with ones inside the small-angle branch.
     const double norm = i % 3 == 0 ? 1e-3 * magnitude(rng) * kSmallAngle : magnitude(rng);
     const Eigen::Vector3d v = norm * random_unit(rng);
-    const Eigen::Matrix<double, 4, 3> J = exp_pure_jacobian(v);
+    Eigen::Matrix<double, 4, 3> J;
+    const Eigen::Quaterniond e = exp_pure(v, &J);
+    EXPECT_EQ(e.coeffs(), exp_pure(v).coeffs());
     for (int j = 0; j < 3; ++j) {
       const Eigen::Vector3d dv = h * Eigen::Vector3d::Unit(j);
       const Eigen::Vector4d fd = (wxyz(exp_pure(v + dv)) - wxyz(exp_pure(v - dv))) / (2.0 * h);

@@ -16,10 +16,9 @@ inline constexpr double kSmallAngle = 1e-4;
 /// Exponential of the pure quaternion [0, v] (Eq. 4–5):
 ///   e^[0,v] = [cos‖v‖, sin‖v‖·v/‖v‖].
 /// A rotation by angle θ about unit axis u is exp_pure(θ·u/2) (Eq. 6).
-Eigen::Quaterniond exp_pure(const Eigen::Vector3d& v) noexcept;
-
-/// Jacobian of exp_pure(v)'s coefficients (w, x, y, z) with respect to v (4×3).
-Eigen::Matrix<double, 4, 3> exp_pure_jacobian(const Eigen::Vector3d& v) noexcept;
+/// @param[out] J_e_v -optional- Jacobian of the result's coefficients (w, x, y, z) wrt v (4×3).
+Eigen::Quaterniond exp_pure(const Eigen::Vector3d& v,
+                            Eigen::Matrix<double, 4, 3>* J_e_v = nullptr) noexcept;
 
 /// Logarithm of a unit quaternion: the v with exp_pure(v) = q and ‖v‖ ≤ π.
 /// q and −q give different v (‖v‖ and π − ‖v‖); use same_hemisphere first when that matters.

@@ -1,0 +1,236 @@
+#include "loadcomp/io/config.hpp"
+
+#include <cstdio>
+#include <fstream>
+#include <ostream>
+#include <stdexcept>
+#include <string>
+
+#include <gtest/gtest.h>
+
+namespace loadcomp::io {
+namespace {
+
+/// Field-by-field equality of two configurations.
+void expect_same(const Config& actual, const Config& expected) {
+  EXPECT_EQ(actual.rate, expected.rate);
+  EXPECT_EQ(actual.gravity_base, expected.gravity_base);
+  const estimation::PoseDifferentiatorParams& a = actual.differentiator;
+  const estimation::PoseDifferentiatorParams& e = expected.differentiator;
+  EXPECT_EQ(a.nominal_dt, e.nominal_dt);
+  EXPECT_EQ(a.max_dt, e.max_dt);
+  EXPECT_EQ(a.quaternion_norm_tolerance, e.quaternion_norm_tolerance);
+  EXPECT_EQ(a.flange_to_sensor.p, e.flange_to_sensor.p);
+  EXPECT_EQ(a.flange_to_sensor.q.coeffs(), e.flange_to_sensor.q.coeffs());
+  EXPECT_EQ(a.linear.process_noise, e.linear.process_noise);
+  EXPECT_EQ(a.linear.measurement_noise, e.linear.measurement_noise);
+  EXPECT_EQ(a.linear.initial_velocity_std, e.linear.initial_velocity_std);
+  EXPECT_EQ(a.linear.initial_acceleration_std, e.linear.initial_acceleration_std);
+  EXPECT_EQ(a.angular.process_noise, e.angular.process_noise);
+  EXPECT_EQ(a.angular.measurement_noise, e.angular.measurement_noise);
+  EXPECT_EQ(a.angular.initial_omega_std, e.angular.initial_omega_std);
+  EXPECT_EQ(a.angular.initial_domega_std, e.angular.initial_domega_std);
+}
+
+/// The message of the std::invalid_argument that parsing yaml throws, or "" if it does not.
+std::string rejection(const std::string& yaml) {
+  try {
+    parse_config(yaml, "cfg.yaml");
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Config, DefaultYamlHoldsEveryCppDefault) {
+  expect_same(load_config(LOADCOMP_SOURCE_DIR "/config/default.yaml"), Config{});
+}
+
+TEST(Config, EmptyDocumentsGiveTheDefaults) {
+  for (const char* yaml : {"", "# nothing but a comment\n", "differentiator:\n", "{}"}) {
+    SCOPED_TRACE(yaml);
+    expect_same(parse_config(yaml), Config{});
+  }
+}
+
+TEST(Config, ReadsEveryKey) {
+  const Config config = parse_config(R"(
+rate: 1000
+gravity: [0.1, 0.2, -9.8]
+flange_to_sensor:
+  translation: [0.01, 0.02, 0.03]
+  rotation: [0, 0, 0, 1]
+differentiator:
+  max_dt: 0.1
+  quaternion_norm_tolerance: 1e-2
+  linear:
+    process_noise: [1, 2, 3, 4, 5, 6, 7, 8, 9]
+    measurement_noise:
+      - 1e-9
+      - 2e-9
+      - 3e-9
+    initial_velocity_std: 2
+    initial_acceleration_std: 20
+  angular:
+    process_noise: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]
+    measurement_noise: [1e-8, 2e-8, 3e-8, 4e-8]
+    initial_omega_std: 3
+    initial_domega_std: 30
+)");
+  const estimation::PoseDifferentiatorParams& p = config.differentiator;
+  EXPECT_EQ(config.rate, 1000.0);
+  EXPECT_EQ(config.gravity_base, Eigen::Vector3d(0.1, 0.2, -9.8));
+  EXPECT_EQ(p.flange_to_sensor.p, Eigen::Vector3d(0.01, 0.02, 0.03));
+  EXPECT_EQ(p.flange_to_sensor.q.coeffs(), Eigen::Vector4d(0, 0, 1, 0));  // (x, y, z, w)
+  EXPECT_EQ(p.max_dt, 0.1);
+  EXPECT_EQ(p.quaternion_norm_tolerance, 1e-2);
+  EXPECT_EQ(p.linear.process_noise(8), 9.0);
+  EXPECT_EQ(p.linear.measurement_noise, Eigen::Vector3d(1e-9, 2e-9, 3e-9));
+  EXPECT_EQ(p.linear.initial_velocity_std, 2.0);
+  EXPECT_EQ(p.linear.initial_acceleration_std, 20.0);
+  EXPECT_EQ(p.angular.process_noise(9), 10.0);
+  EXPECT_EQ(p.angular.measurement_noise, Eigen::Vector4d(1e-8, 2e-8, 3e-8, 4e-8));
+  EXPECT_EQ(p.angular.initial_omega_std, 3.0);
+  EXPECT_EQ(p.angular.initial_domega_std, 30.0);
+}
+
+TEST(Config, RateSetsTheNominalStep) {
+  EXPECT_DOUBLE_EQ(parse_config("rate: 1000").differentiator.nominal_dt, 1e-3);
+  EXPECT_DOUBLE_EQ(parse_config("rate: 125").differentiator.nominal_dt, 8e-3);
+}
+
+TEST(Config, NearlyUnitRotationIsNormalised) {
+  const Config config = parse_config("flange_to_sensor: {rotation: [0.7071068, 0, 0.7071068, 0]}");
+  const Eigen::Quaterniond& q = config.differentiator.flange_to_sensor.q;
+  EXPECT_NEAR(q.norm(), 1.0, 1e-15);
+  EXPECT_NEAR(q.w(), q.y(), 1e-15);
+  EXPECT_EQ(q.x(), 0.0);
+}
+
+struct Rejection {
+  const char* yaml;
+  const char* message;  ///< must appear in the exception's message
+};
+
+/// Names each case by the message it expects (in test output and ctest names).
+void PrintTo(const Rejection& rejection, std::ostream* os) { *os << rejection.message; }
+
+class ConfigRejects : public testing::TestWithParam<Rejection> {};
+
+TEST_P(ConfigRejects, NamingSourceLineAndKey) {
+  const std::string message = rejection(GetParam().yaml);
+  EXPECT_NE(message.find(GetParam().message), std::string::npos)
+      << "message: '" << message << "'\nexpected to contain: '" << GetParam().message << "'";
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Config, ConfigRejects,
+    testing::Values(
+        // Unknown keys, at every depth.
+        Rejection{"rat: 500", "cfg.yaml:1: rat: unknown key (expected one of: rate, gravity,"},
+        Rejection{"differentiator:\n  linear:\n    proces_noise: [0]\n",
+                  "cfg.yaml:3: differentiator.linear.proces_noise: unknown key"},
+        Rejection{"flange_to_sensor:\n  translation: [0, 0, 0]\n  quaternion: [1, 0, 0, 0]\n",
+                  "cfg.yaml:3: flange_to_sensor.quaternion: unknown key"},
+        Rejection{"rate: 500\nrate: 250\n", "cfg.yaml:2: rate: duplicate key (first at line 1)"},
+        // Wrong sizes.
+        Rejection{"# a comment\n\nrate: 500\n"
+                  "differentiator:\n"
+                  "  max_dt: 0.5\n"
+                  "  linear:\n"
+                  "    measurement_noise: [1e-10, 1e-10, 1e-10]\n"
+                  "    initial_velocity_std: 1.0\n"
+                  "    initial_acceleration_std: 10.0\n"
+                  "\n"
+                  "\n"
+                  "    process_noise: [0, 0, 0]\n",
+                  "cfg.yaml:12: differentiator.linear.process_noise: expected 9 values, got 3"},
+        Rejection{"differentiator:\n  angular:\n    measurement_noise: [1, 1, 1, 1, 1]\n",
+                  "cfg.yaml:3: differentiator.angular.measurement_noise: expected 4 values, got 5"},
+        Rejection{"gravity: []", "cfg.yaml:1: gravity: expected 3 values, got 0"},
+        // Wrong types.
+        Rejection{"rate: {hz: 500}", "cfg.yaml:1: rate: expected a number, got a map"},
+        Rejection{"rate: [500]", "cfg.yaml:1: rate: expected a number, got a sequence"},
+        Rejection{"rate:\n", "cfg.yaml:1: rate: expected a number, got nothing"},
+        Rejection{"differentiator:\n  max_dt: fast\n",
+                  "cfg.yaml:2: differentiator.max_dt: expected a number, got 'fast'"},
+        Rejection{"gravity: [0, 0, g]", "cfg.yaml:1: gravity[2]: expected a number, got 'g'"},
+        Rejection{"gravity: -9.81",
+                  "cfg.yaml:1: gravity: expected a sequence of 3 numbers, got '-9.81'"},
+        Rejection{"differentiator: 3", "cfg.yaml:1: differentiator: expected a map, got '3'"},
+        Rejection{"flange_to_sensor: [0, 0, 0]",
+                  "cfg.yaml:1: flange_to_sensor: expected a map, got a sequence"},
+        Rejection{"- rate\n- 500\n", "cfg.yaml:1: expected a map of keys at the top level"},
+        // Non-finite numbers.
+        Rejection{"rate: .inf", "cfg.yaml:1: rate: must be finite, got .inf"},
+        Rejection{"gravity: [0, 0, .nan]", "cfg.yaml:1: gravity[2]: must be finite, got .nan"},
+        Rejection{"flange_to_sensor:\n  translation: [0, -.inf, 0]\n",
+                  "cfg.yaml:2: flange_to_sensor.translation[1]: must be finite"},
+        // Negative variances: the line is the element's in a block sequence.
+        Rejection{"differentiator:\n  linear:\n    process_noise:\n"
+                  "      - 0\n      - 0\n      - 0\n      - 1e-6\n      - -1e-6\n"
+                  "      - 1e-6\n      - 1e-2\n      - 1e-2\n      - 1e-2\n",
+                  "cfg.yaml:8: differentiator.linear.process_noise[4]: must be non-negative, "
+                  "got -1e-6"},
+        Rejection{"differentiator:\n  angular:\n"
+                  "    process_noise: [0, 0, 0, 0, 0, 0, 0, 0, 0, -1]\n",
+                  "cfg.yaml:3: differentiator.angular.process_noise[9]: must be non-negative"},
+        Rejection{"differentiator:\n  linear:\n    measurement_noise: [1e-10, -1e-10, 1e-10]\n",
+                  "cfg.yaml:3: differentiator.linear.measurement_noise[1]: must be positive"},
+        Rejection{"differentiator:\n  angular:\n    measurement_noise: [0, 1, 1, 1]\n",
+                  "cfg.yaml:3: differentiator.angular.measurement_noise[0]: must be positive"},
+        // Non-positive standard deviations, rate and steps.
+        Rejection{"differentiator:\n  linear:\n    initial_velocity_std: 0\n",
+                  "cfg.yaml:3: differentiator.linear.initial_velocity_std: must be positive, "
+                  "got 0"},
+        Rejection{"differentiator:\n  linear:\n    initial_acceleration_std: -10\n",
+                  "cfg.yaml:3: differentiator.linear.initial_acceleration_std: must be positive"},
+        Rejection{"differentiator:\n  angular:\n    initial_omega_std: -1\n",
+                  "cfg.yaml:3: differentiator.angular.initial_omega_std: must be positive"},
+        Rejection{"differentiator:\n  angular:\n    initial_domega_std: 0.0\n",
+                  "cfg.yaml:3: differentiator.angular.initial_domega_std: must be positive"},
+        Rejection{"rate: 0", "cfg.yaml:1: rate: must be positive, got 0"},
+        Rejection{"rate: -500", "cfg.yaml:1: rate: must be positive, got -500"},
+        Rejection{"differentiator:\n  max_dt: 0\n",
+                  "cfg.yaml:2: differentiator.max_dt: must be positive"},
+        Rejection{"differentiator:\n  quaternion_norm_tolerance: -1e-3\n",
+                  "cfg.yaml:2: differentiator.quaternion_norm_tolerance: must be positive"},
+        // Non-unit rotation.
+        Rejection{"flange_to_sensor:\n  rotation: [1, 0, 0, 0.01]\n",
+                  "cfg.yaml:2: flange_to_sensor.rotation: must be a unit quaternion (w, x, y, z)"},
+        Rejection{"flange_to_sensor:\n  rotation: [0, 0, 0, 0]\n",
+                  "cfg.yaml:2: flange_to_sensor.rotation: must be a unit quaternion"},
+        // YAML syntax errors.
+        Rejection{"rate: 500\ngravity: [0, 0, -9.81\n", "cfg.yaml:3: YAML syntax error"},
+        Rejection{"rate: 500\n  gravity: [0, 0, -9.81]\n", "cfg.yaml:2: YAML syntax error"},
+        // What the blocks' validate() rejects, wrapped with the source.
+        Rejection{"rate: 1\n", "cfg.yaml: differentiator.max_dt: must be at least nominal_dt"},
+        Rejection{"differentiator:\n  quaternion_norm_tolerance: 0.5\n",
+                  "cfg.yaml: differentiator.quaternion_norm_tolerance: must be below 0.5"}));
+
+TEST(Config, MissingFileIsRejectedWithItsPath) {
+  const std::string path = testing::TempDir() + "/loadcomp_no_such_config.yaml";
+  try {
+    load_config(path);
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()), path + ": cannot read the configuration file");
+  }
+  EXPECT_THROW(load_config(testing::TempDir()), std::invalid_argument);  // a directory
+}
+
+TEST(Config, FileErrorsNameTheFile) {
+  const std::string path = testing::TempDir() + "/loadcomp_config_test.yaml";
+  std::ofstream(path) << "rate: 500\ndifferentiator:\n  max_dt: 0.5\n  linear:\n    bad: 1\n";
+  try {
+    load_config(path);
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    const std::string expected = path + ":5: differentiator.linear.bad: unknown key";
+    EXPECT_EQ(std::string(e.what()).rfind(expected, 0), 0u) << e.what();
+  }
+  std::remove(path.c_str());
+}
+
+}  // namespace
+}  // namespace loadcomp::io
