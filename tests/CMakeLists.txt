@@ -28,3 +28,22 @@ add_test(NAME installed_package_consumer
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_BINARY_DIR}
                  ${PROJECT_SOURCE_DIR}/examples/consumer)
 set_tests_properties(installed_package_consumer PROPERTIES TIMEOUT 600 RESOURCE_LOCK install)
+loadcomp_add_test(inertial_parameters_test load/inertial_parameters_test.cpp)
+loadcomp_add_test(regressor_test load/regressor_test.cpp)
+loadcomp_add_test(compensation_test load/compensation_test.cpp LIBS loadcomp::sim)
+loadcomp_add_test(dead_zone_test contact/dead_zone_test.cpp)
+loadcomp_add_test(uncertainty_threshold_test contact/uncertainty_threshold_test.cpp)
+loadcomp_add_test(butterworth_test contact/butterworth_test.cpp)
+loadcomp_add_test(free_motion_test contact/free_motion_test.cpp LIBS loadcomp::sim)
+# The loadcomp command-line tool (apps/loadcomp).
+if(TARGET loadcomp_cli)
+  loadcomp_add_test(csv_test apps/csv_test.cpp LIBS loadcomp_cli)
+  loadcomp_add_test(replay_test apps/replay_test.cpp LIBS loadcomp_cli loadcomp::sim)
+  add_test(NAME loadcomp_cli_end_to_end
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/apps/cli_test.sh $<TARGET_FILE:loadcomp_app>
+                   ${CMAKE_CURRENT_BINARY_DIR}/cli_test)
+  add_test(NAME loadcomp_demo
+           COMMAND loadcomp_app demo --out-dir ${CMAKE_CURRENT_BINARY_DIR}/demo_report)
+  set_tests_properties(loadcomp_cli_end_to_end loadcomp_demo PROPERTIES TIMEOUT 120)
+endif()
+loadcomp_add_test(contact_estimator_test contact/contact_estimator_test.cpp LIBS loadcomp::sim)

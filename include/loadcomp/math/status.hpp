@@ -11,6 +11,9 @@ enum class Status {
   kNonFinite,         ///< an input held NaN or infinity; state untouched
   kBadQuaternion,     ///< quaternion norm off by more than the tolerance; state untouched
   kTimeNotIncreasing, ///< timestamp not after the previous one; state untouched
+  kSaturated,         ///< an input reached the sensor's range: used, but the result is unreliable
+  kNotAtRest,         ///< a rest was required (offset estimation) and the robot was moving
+  kNotReady,          ///< the sample was used, but the block has no valid output yet
 };
 
 /// True when the block used the sample.
@@ -23,6 +26,9 @@ constexpr std::string_view to_string(Status s) noexcept {
     case Status::kNonFinite: return "non-finite input";
     case Status::kBadQuaternion: return "quaternion not unit";
     case Status::kTimeNotIncreasing: return "time not increasing";
+    case Status::kSaturated: return "sensor saturated";
+    case Status::kNotAtRest: return "not at rest";
+    case Status::kNotReady: return "not ready";
   }
   return "unknown";
 }

@@ -1,0 +1,103 @@
+#pragma once
+/// @file The contact estimator: from an F/T reading and the pose derivatives to the human input
+/// (paper Sec. IV, Eq. 28–33; the "load compensation" and "human-input detection" blocks of Fig. 2).
+
+#include <Eigen/Core>
+
+#include "loadcomp/contact/butterworth.hpp"
+#include "loadcomp/contact/offset_estimator.hpp"
+#include "loadcomp/contact/uncertainty_threshold.hpp"
+#include "loadcomp/estimation/pose_differentiator.hpp"
+#include "loadcomp/load/compensation.hpp"
+#include "loadcomp/math/status.hpp"
+#include "loadcomp/math/types.hpp"
+
+namespace loadcomp::contact {
+
+struct ContactEstimatorParams {
+  load::CompensationParams compensation;  ///< load Φ (must be set), gravity, reading sign, F_o
+  UncertaintyThresholdParams threshold;   ///< Eq. 31–32
+  ButterworthParams low_pass;             ///< 4th order, 2.5 Hz, 500 Hz by default
+  OffsetEstimatorParams offset_estimation;
+  /// true: estimate F_o from the first rest window (the outputs are zero until then);
+  /// false: use compensation.offset (or set_offset() / set_tared_at()) from the first sample.
+  bool estimate_offset = true;
+  /// N ×3, N·m ×3: |reading_i| ≥ range_i is saturation. Default: ATI Mini45 (±145 N x, y,
+  /// ±290 N z, ±5 N·m).
+  Vector6d sensor_range = (Vector6d() << 145.0, 145.0, 290.0, 5.0, 5.0, 5.0).finished();
+
+  /// Throws std::invalid_argument naming the offending field.
+  void validate() const;
+};
+
+/// One step's outputs. Wrenches are [f; τ] (N, N·m) at the sensor origin in sensor axes.
+struct ContactEstimate {
+  double t = 0.0;                           ///< s
+  Vector6d nc = Vector6d::Zero();           ///< Eq. 28: F̂_nc, the sensor's wrench on the load
+  Vector6d contact = Vector6d::Zero();      ///< Eq. 30: the environment's wrench on the load, raw
+  Vector6d filtered = Vector6d::Zero();     ///< F̂_c_f: contact after the low-pass
+  Vector6d threshold = Vector6d::Zero();    ///< Eq. 32: F_th
+  Vector6d human = Vector6d::Zero();        ///< Eq. 33: F̂_c_h, the input to the admittance control
+  bool saturated = false;                   ///< a component of the reading reached its range
+  bool offset_ready = false;                ///< F_o known; before that contact..human are zero
+};
+
+/// Chains, per sample:
+///   F̂_nc = V_s(â_s, ω̂_s, ω̂̇_s, g_s)·Φ̂                 (Eq. 28–29; â_s = R̂ᵀ·â_base, g_s = R̂ᵀ·g_base)
+///   F̂_c  = F̂_nc − s·(F_s − F_o)                       (Eq. 30 with explicit signs, see
+///                                                       load::Compensation)
+///   F̂_c_f = Butterworth(F̂_c)                          (low-pass)
+///   F_th = ΔF̂_nc + F_min                               (Eq. 31–32, UncertaintyThreshold)
+///   F̂_c_h = dead_zone(F̂_c_f, F_th)                    (Eq. 33)
+/// The output wrench is the one the human applies to the load, positive along the push.
+///
+/// Input: the reading F_s (sensor frame, in the configured convention) at time t and the
+/// PoseDifferentiator's estimate of the same instant (R̂ = q_base_sensor, â_base with σ in base
+/// axes, ω̂, ω̂̇ with σ in sensor axes). The low-pass assumes samples at low_pass.sample_rate.
+///
+/// Offset: with estimate_offset, the first samples go to an OffsetEstimator: the status is
+/// kNotReady while it collects and kNotAtRest when it refuses a window (it then starts again);
+/// the sample that completes it returns kInitialized and the outputs start (filter at zero).
+///
+/// Statuses: kOk; kInitialized (offset just estimated); kNotReady / kNotAtRest (offset still
+/// unknown; nc and threshold are computed, the other outputs zero); kSaturated: some |F_s^i| ≥
+/// sensor_range^i — the sample is used as is (state advances, `saturated` is set) but the true
+/// wrench is unknown, so `human` is forced to zero for that sample; treat it as a fault (note
+/// loadcomp::accepted() is false for it). kNonFinite and kTimeNotIncreasing leave the state and
+/// the last estimate untouched.
+/// update() is real-time safe: no allocation, no exceptions.
+class ContactEstimator {
+ public:
+  using Params = ContactEstimatorParams;
+
+  /// Validates params; throws std::invalid_argument naming the field.
+  explicit ContactEstimator(const Params& params);
+
+  Status update(double t, const Vector6d& reading_sensor,
+                const estimation::PoseDerivatives& motion) noexcept;
+
+  /// Forgets the filter state and time; with estimate_offset, also the offset.
+  void reset() noexcept;
+  /// Sets F_o (reading sign) and stops any offset estimation.
+  void set_offset(const Vector6d& offset) noexcept;
+  /// The sensor was tared at rest with this orientation (paper's F_g_init); stops estimation.
+  void set_tared_at(const Eigen::Quaterniond& q_base_sensor_init) noexcept;
+
+  const ContactEstimate& estimate() const noexcept { return estimate_; }
+  const load::Compensation& compensation() const noexcept { return compensation_; }
+  const OffsetEstimator& offset_estimator() const noexcept { return offset_estimator_; }
+  const Params& params() const noexcept { return params_; }
+
+ private:
+  Params params_;
+  load::Compensation compensation_;
+  UncertaintyThreshold threshold_;
+  ButterworthFilter<6> low_pass_;
+  OffsetEstimator offset_estimator_;
+  bool offset_ready_ = false;
+  bool started_ = false;
+  double t_last_ = 0.0;
+  ContactEstimate estimate_;
+};
+
+}  // namespace loadcomp::contact

@@ -1,0 +1,54 @@
+#pragma once
+/// @file The non-contact wrench of the load and its regressor (paper Sec. IV, Eq. 28–29, 31).
+
+#include <Eigen/Core>
+
+#include "loadcomp/load/inertial_parameters.hpp"
+#include "loadcomp/math/types.hpp"
+
+namespace loadcomp::load {
+
+/// The motion of the sensor frame and gravity, all in sensor axes.
+struct SensorMotion {
+  Eigen::Vector3d a_sensor = Eigen::Vector3d::Zero();       ///< m/s², acceleration of the origin
+  Eigen::Vector3d omega_sensor = Eigen::Vector3d::Zero();   ///< rad/s, relative to the base
+  Eigen::Vector3d domega_sensor = Eigen::Vector3d::Zero();  ///< rad/s²
+  Eigen::Vector3d g_sensor = Eigen::Vector3d::Zero();       ///< m/s², gravity (≈ 9.81 downwards)
+};
+
+/// Builds a SensorMotion from base-axis linear quantities: a_s = R_base_sensorᵀ·a_base,
+/// g_s = R_base_sensorᵀ·g_base; ω, ω̇ are already in sensor axes.
+SensorMotion to_sensor_motion(const Eigen::Matrix3d& R_base_sensor,
+                              const Eigen::Vector3d& a_base_sensor,
+                              const Eigen::Vector3d& omega_sensor,
+                              const Eigen::Vector3d& domega_sensor,
+                              const Eigen::Vector3d& g_base) noexcept;
+
+using Regressor = Eigen::Matrix<double, 6, 10>;
+/// ∂F_nc/∂Θ with Θ = [a_s, ω_s, ω̇_s, Φ] (3 + 3 + 3 + 10 = 19, Eq. 31).
+using NonContactJacobian = Eigen::Matrix<double, 6, 19>;
+/// Offsets of each block of Θ.
+inline constexpr int kThetaA = 0, kThetaOmega = 3, kThetaDomega = 6, kThetaPhi = 9, kThetaSize = 19;
+
+/// Eq. 28: the wrench [f; τ] that the SENSOR applies to the load, at the sensor origin, in
+/// sensor axes, for a load moving with the sensor and no contact (at rest f = −m·g_s):
+///   f = m(a − g) + ω̇ × m c + ω × (ω × m c),
+///   τ = I_s ω̇ + ω × I_s ω + m c × (a − g).
+/// N, N·m. Real-time safe.
+Vector6d non_contact_wrench(const SensorMotion& motion, const Vector10d& phi) noexcept;
+
+/// Eq. 29: the 6×10 matrix V_s with F_nc = V_s(a, ω, ω̇, g)·Φ. With h = m c, and
+/// L(w) the 3×6 matrix with I·w = L(w)·[I_xx I_xy I_xz I_yy I_yz I_zz]ᵀ:
+///   V_s = [ a − g   [ω̇]× + [ω]×[ω]×   0
+///           0       −[a − g]×          L(ω̇) + [ω]× L(ω) ].
+/// Real-time safe.
+Regressor regressor(const SensorMotion& motion) noexcept;
+
+/// ∂F_nc/∂Θ (6×19) at the given motion and Φ, analytic; gravity is taken as exact:
+///   ∂f/∂a = m·1,        ∂f/∂ω = ω hᵀ + (ω·h)·1 − 2 h ωᵀ,   ∂f/∂ω̇ = −[h]×,
+///   ∂τ/∂a = [h]×,       ∂τ/∂ω = [ω]× I_s − [I_s ω]×,       ∂τ/∂ω̇ = I_s,
+///   ∂F/∂Φ = V_s.
+/// Real-time safe.
+NonContactJacobian non_contact_jacobian(const SensorMotion& motion, const Vector10d& phi) noexcept;
+
+}  // namespace loadcomp::load

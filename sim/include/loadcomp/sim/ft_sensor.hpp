@@ -1,0 +1,65 @@
+#pragma once
+/// @file A simulated 6-axis F/T sensor carrying a load: the twin of a real sensor for tests.
+
+#include <cstdint>
+#include <random>
+
+#include <Eigen/Core>
+
+#include "loadcomp/load/compensation.hpp"
+#include "loadcomp/load/inertial_parameters.hpp"
+#include "loadcomp/math/types.hpp"
+#include "loadcomp/sim/trajectory.hpp"
+
+namespace loadcomp::sim {
+
+struct FtSensorParams {
+  load::ReadingConvention reading = load::ReadingConvention::kSensorOnLoad;
+  Eigen::Vector3d g_base = Eigen::Vector3d(0.0, 0.0, -9.81);  ///< m/s²
+  /// σ of white Gaussian noise per component (N ×3, N·m ×3).
+  Vector6d noise_std = (Vector6d() << 0.03, 0.03, 0.03, 8e-4, 8e-4, 8e-4).finished();
+  /// Quantisation step (N, N·m); 0 disables. Default: ATI Mini45 (1/16 N, 1/752 N·m).
+  Vector6d resolution =
+      (Vector6d() << 1.0 / 16, 1.0 / 16, 1.0 / 16, 1.0 / 752, 1.0 / 752, 1.0 / 752).finished();
+  Vector6d offset = Vector6d::Zero();  ///< F_o added to every reading (reading sign)
+  /// Readings are clamped to ±range. Default: ATI Mini45 (±145 N x, y, ±290 N z, ±5 N·m).
+  Vector6d range = (Vector6d() << 145.0, 145.0, 290.0, 5.0, 5.0, 5.0).finished();
+  std::uint64_t seed = 1;
+
+  /// Throws std::invalid_argument naming the offending field.
+  void validate() const;
+};
+
+/// reading = clamp(quantise(s·W_sl + F_o + n), ±range), with W_sl = F_nc(true motion) − W_env
+/// the wrench the sensor applies to the load (Newton–Euler: W_sl + W_env = F_nc, Eq. 28),
+/// s = reading_sign(reading), n the noise. The true motion is the TrajectoryPoint's
+/// (a_s = Rᵀa_base, g_s = Rᵀg_base, ω, ω̇ in sensor axes).
+class FtSensor {
+ public:
+  using Params = FtSensorParams;
+
+  /// Validates params and load; throws std::invalid_argument naming the field.
+  FtSensor(const Params& params, const load::InertialParameters& load);
+
+  /// contact_sensor: the wrench the environment applies to the load, at the sensor origin, in
+  /// sensor axes (N, N·m), see contact_at().
+  Vector6d read(const TrajectoryPoint& motion, const Vector6d& contact_sensor = Vector6d::Zero());
+  /// The exact non-contact wrench F_nc (Eq. 28) for this motion.
+  Vector6d non_contact(const TrajectoryPoint& motion) const;
+  /// True when the last read() clamped a component.
+  bool saturated() const noexcept { return saturated_; }
+
+  /// A force f (sensor axes, N) applied at point p (sensor frame, m), moved to the sensor
+  /// origin: [f; p × f].
+  static Vector6d contact_at(const Eigen::Vector3d& force_sensor,
+                             const Eigen::Vector3d& point_sensor);
+
+ private:
+  Params params_;
+  load::InertialParameters load_;
+  std::mt19937_64 rng_;
+  std::normal_distribution<double> normal_{0.0, 1.0};
+  bool saturated_ = false;
+};
+
+}  // namespace loadcomp::sim

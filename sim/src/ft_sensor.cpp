@@ -1,0 +1,54 @@
+#include "loadcomp/sim/ft_sensor.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "loadcomp/load/regressor.hpp"
+#include "loadcomp/math/validate.hpp"
+
+namespace loadcomp::sim {
+
+void FtSensorParams::validate() const {
+  math::require_finite(g_base, "g_base");
+  math::require_non_negative(noise_std, "noise_std");
+  math::require_non_negative(resolution, "resolution");
+  math::require_finite(offset, "offset");
+  math::require_positive(range, "range");
+}
+
+FtSensor::FtSensor(const Params& params, const load::InertialParameters& load)
+    : params_((params.validate(), params)), load_((load.validate("load"), load)),
+      rng_(params.seed) {}
+
+Vector6d FtSensor::non_contact(const TrajectoryPoint& motion) const {
+  const Eigen::Matrix3d R = motion.q_base.normalized().toRotationMatrix();
+  return load::non_contact_wrench(
+      load::to_sensor_motion(R, motion.a_base, motion.omega_body, motion.domega_body,
+                             params_.g_base),
+      load_.vector());
+}
+
+Vector6d FtSensor::read(const TrajectoryPoint& motion, const Vector6d& contact_sensor) {
+  const Vector6d sensor_on_load = non_contact(motion) - contact_sensor;
+  Vector6d r = load::reading_sign(params_.reading) * sensor_on_load + params_.offset;
+  saturated_ = false;
+  for (int i = 0; i < 6; ++i) {
+    r(i) += params_.noise_std(i) * normal_(rng_);
+    if (params_.resolution(i) > 0.0)
+      r(i) = std::round(r(i) / params_.resolution(i)) * params_.resolution(i);
+    if (std::abs(r(i)) >= params_.range(i)) {
+      saturated_ = true;
+      r(i) = std::clamp(r(i), -params_.range(i), params_.range(i));
+    }
+  }
+  return r;
+}
+
+Vector6d FtSensor::contact_at(const Eigen::Vector3d& force_sensor,
+                              const Eigen::Vector3d& point_sensor) {
+  Vector6d w;
+  w << force_sensor, point_sensor.cross(force_sensor);
+  return w;
+}
+
+}  // namespace loadcomp::sim

@@ -1,0 +1,108 @@
+#include "loadcomp/contact/contact_estimator.hpp"
+
+#include <cmath>
+
+#include "loadcomp/contact/dead_zone.hpp"
+#include "loadcomp/math/validate.hpp"
+
+namespace loadcomp::contact {
+namespace {
+
+bool finite(const estimation::PoseDerivatives& m) noexcept {
+  return std::isfinite(m.t) && m.q_base_sensor.coeffs().allFinite() &&
+         m.v_base_sensor.allFinite() && m.a_base_sensor.allFinite() &&
+         m.omega_sensor.allFinite() && m.domega_sensor.allFinite() &&
+         m.a_base_sensor_std.allFinite() && m.omega_sensor_std.allFinite() &&
+         m.domega_sensor_std.allFinite();
+}
+
+}  // namespace
+
+void ContactEstimatorParams::validate() const {
+  compensation.validate();
+  threshold.validate();
+  low_pass.validate();
+  offset_estimation.validate();
+  math::require_positive(sensor_range, "sensor_range");
+}
+
+ContactEstimator::ContactEstimator(const Params& params)
+    : params_((params.validate(), params)),
+      compensation_(params.compensation),
+      threshold_(params.threshold, params.compensation.load),
+      low_pass_(params.low_pass),
+      offset_estimator_(params.offset_estimation),
+      offset_ready_(!params.estimate_offset) {}
+
+void ContactEstimator::reset() noexcept {
+  low_pass_.reset();
+  started_ = false;
+  if (params_.estimate_offset) {
+    offset_estimator_.reset();
+    offset_ready_ = false;
+  }
+  estimate_ = ContactEstimate{};
+}
+
+void ContactEstimator::set_offset(const Vector6d& offset) noexcept {
+  compensation_.set_offset(offset);
+  offset_ready_ = true;
+}
+
+void ContactEstimator::set_tared_at(const Eigen::Quaterniond& q_base_sensor_init) noexcept {
+  compensation_.set_tared_at(q_base_sensor_init.normalized().toRotationMatrix());
+  offset_ready_ = true;
+}
+
+Status ContactEstimator::update(double t, const Vector6d& reading_sensor,
+                                const estimation::PoseDerivatives& motion) noexcept {
+  if (!std::isfinite(t) || !reading_sensor.allFinite() || !finite(motion))
+    return Status::kNonFinite;
+  if (started_ && !(t > t_last_)) return Status::kTimeNotIncreasing;
+  started_ = true;
+  t_last_ = t;
+
+  ContactEstimate& e = estimate_;
+  e.t = t;
+  e.saturated = (reading_sensor.cwiseAbs().array() >= params_.sensor_range.array()).any();
+
+  const Eigen::Matrix3d R_base_sensor = motion.q_base_sensor.normalized().toRotationMatrix();
+  const load::SensorMotion m = compensation_.sensor_motion(
+      R_base_sensor, motion.a_base_sensor, motion.omega_sensor, motion.domega_sensor);
+  e.nc = compensation_.non_contact(m);
+  e.threshold = threshold_.threshold(m, R_base_sensor, motion.a_base_sensor_std,
+                                     motion.omega_sensor_std, motion.domega_sensor_std);
+
+  Status status = Status::kOk;
+  if (!offset_ready_) {
+    if (e.saturated) {
+      offset_estimator_.reset();
+      status = Status::kSaturated;
+    } else {
+      status = offset_estimator_.add(t, reading_sensor - compensation_.sign() * e.nc, motion);
+    }
+    if (status == Status::kOk) {
+      compensation_.set_offset(offset_estimator_.offset());
+      offset_ready_ = true;
+      low_pass_.reset();
+      status = Status::kInitialized;
+    } else {
+      e.contact.setZero();
+      e.filtered.setZero();
+      e.human.setZero();
+      e.offset_ready = false;
+      return status;
+    }
+  }
+  e.offset_ready = true;
+  e.contact = compensation_.contact(reading_sensor, e.nc);
+  e.filtered = low_pass_.filter(e.contact);
+  e.human = dead_zone(e.filtered, e.threshold);
+  if (e.saturated) {
+    e.human.setZero();
+    return Status::kSaturated;
+  }
+  return status;
+}
+
+}  // namespace loadcomp::contact

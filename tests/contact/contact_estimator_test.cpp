@@ -1,0 +1,210 @@
+#include "loadcomp/contact/contact_estimator.hpp"
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <vector>
+#include <stdexcept>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "loadcomp/sim/ft_sensor.hpp"
+#include "loadcomp/sim/trajectory.hpp"
+#include "support/allocation_counter.hpp"
+
+namespace loadcomp::contact {
+namespace {
+
+load::InertialParameters cylinder() {
+  return load::InertialParameters::from_com_inertia(
+      1.042, Eigen::Vector3d(0.0, 0.0, 0.038),
+      load::InertialParameters::solid_cylinder_inertia(1.042, 0.0575, 0.036));
+}
+
+ContactEstimatorParams default_params() {
+  ContactEstimatorParams p;
+  p.compensation.load = cylinder();
+  return p;
+}
+
+/// Exact pose derivatives of a trajectory point, with small σ.
+estimation::PoseDerivatives exact(const sim::TrajectoryPoint& x) {
+  estimation::PoseDerivatives d;
+  d.t = x.t;
+  d.p_base_sensor = x.p_base;
+  d.q_base_sensor = x.q_base;
+  d.v_base_sensor = x.v_base;
+  d.a_base_sensor = x.a_base;
+  d.omega_sensor = x.omega_body;
+  d.domega_sensor = x.domega_body;
+  d.a_base_sensor_std.setConstant(0.01);
+  d.omega_sensor_std.setConstant(1e-4);
+  d.domega_sensor_std.setConstant(1e-2);
+  return d;
+}
+
+sim::FtSensorParams sensor_params(load::ReadingConvention reading) {
+  sim::FtSensorParams p;
+  p.reading = reading;
+  p.offset << 0.5, -0.4, 1.0, 0.01, -0.02, 0.005;
+  return p;
+}
+
+TEST(ContactEstimator, ValidatesParams) {
+  ContactEstimatorParams p;  // no load
+  try {
+    ContactEstimator e(p);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("load.mass"), std::string::npos);
+  }
+  p = default_params();
+  p.sensor_range(2) = 0.0;
+  EXPECT_THROW(ContactEstimator{p}, std::invalid_argument);
+  p = default_params();
+  p.low_pass.cutoff = 300.0;
+  EXPECT_THROW(ContactEstimator{p}, std::invalid_argument);
+  p = default_params();
+  p.offset_estimation.duration = -1.0;
+  EXPECT_THROW(ContactEstimator{p}, std::invalid_argument);
+}
+
+TEST(ContactEstimator, StatusesThroughOffsetEstimationAndBothConventions) {
+  for (auto conv : {load::ReadingConvention::kSensorOnLoad, load::ReadingConvention::kLoadOnSensor}) {
+    ContactEstimatorParams p = default_params();
+    p.compensation.reading = conv;
+    ContactEstimator est(p);
+    sim::FtSensor sensor(sensor_params(conv), cylinder());
+    sim::TrajectoryPoint rest;
+    rest.q_base = Eigen::Quaterniond(Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitX()));
+    Status s = Status::kOk;
+    int k = 0;
+    for (; k < 1000; ++k) {
+      rest.t = k * 0.002;
+      s = est.update(rest.t, sensor.read(rest), exact(rest));
+      if (s != Status::kNotReady) break;
+      EXPECT_FALSE(est.estimate().offset_ready);
+      EXPECT_EQ(est.estimate().human.norm(), 0.0);
+    }
+    EXPECT_EQ(s, Status::kInitialized);
+    EXPECT_NEAR(k * 0.002, p.offset_estimation.duration, 0.003);
+    EXPECT_NEAR((est.compensation().offset() - sensor_params(conv).offset).head<3>().norm(), 0.0, 0.02);
+    // A 5 N push along +z is returned as +5 N after the filter settles, whatever the convention.
+    const Vector6d push = sim::FtSensor::contact_at(Eigen::Vector3d(0, 0, 5.0), Eigen::Vector3d(0, 0, 0.056));
+    for (int j = 0; j < 1500; ++j) {
+      rest.t += 0.002;
+      ASSERT_EQ(est.update(rest.t, sensor.read(rest, push), exact(rest)), Status::kOk);
+    }
+    EXPECT_NEAR(est.estimate().filtered(2), 5.0, 0.03);
+    EXPECT_NEAR(est.estimate().human(2), 5.0 - est.estimate().threshold(2), 0.03);
+    EXPECT_GT(est.estimate().threshold(2), 0.4);
+  }
+}
+
+TEST(ContactEstimator, RefusesAnOffsetWindowWhileMoving) {
+  const sim::MinimumJerkTrajectory traj = sim::MinimumJerkTrajectory::standard();
+  ContactEstimator est(default_params());
+  sim::FtSensor sensor(sensor_params(load::ReadingConvention::kSensorOnLoad), cylinder());
+  int refused = 0;
+  for (double t = 0.6; t < 1.4; t += 0.002) {  // inside the first move
+    const sim::TrajectoryPoint x = traj.at(t);
+    const Status s = est.update(t, sensor.read(x), exact(x));
+    EXPECT_NE(s, Status::kInitialized);
+    refused += s == Status::kNotAtRest;
+    EXPECT_FALSE(est.estimate().offset_ready);
+  }
+  EXPECT_GT(refused, 300);
+
+  // Still motion (exact derivatives zero) but someone touching the load: refused on the spread.
+  ContactEstimator touched(default_params());
+  sim::TrajectoryPoint rest;
+  int spread_refusals = 0;
+  for (int k = 0; k < 500; ++k) {
+    rest.t = k * 0.002;
+    const Vector6d w = sim::FtSensor::contact_at(
+        Eigen::Vector3d(2.0 * std::sin(2 * std::numbers::pi * 2.0 * rest.t), 0, 0), Eigen::Vector3d(0, 0, 0.05));
+    const Status s = touched.update(rest.t, sensor.read(rest, w), exact(rest));
+    EXPECT_NE(s, Status::kInitialized);
+    spread_refusals += s == Status::kNotAtRest;
+  }
+  EXPECT_GE(spread_refusals, 2);
+}
+
+TEST(ContactEstimator, SaturationNonFiniteAndTime) {
+  ContactEstimatorParams p = default_params();
+  p.estimate_offset = false;
+  ContactEstimator est(p);
+  sim::TrajectoryPoint rest;
+  sim::FtSensorParams sp = sensor_params(load::ReadingConvention::kSensorOnLoad);
+  sp.offset.setZero();
+  sim::FtSensor sensor(sp, cylinder());
+  ASSERT_EQ(est.update(0.0, sensor.read(rest), exact(rest)), Status::kOk);
+  const ContactEstimate before = est.estimate();
+
+  Vector6d bad = sensor.read(rest);
+  bad(3) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(est.update(0.002, bad, exact(rest)), Status::kNonFinite);
+  estimation::PoseDerivatives d = exact(rest);
+  d.a_base_sensor_std(1) = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(est.update(0.002, sensor.read(rest), d), Status::kNonFinite);
+  EXPECT_EQ(est.update(0.0, sensor.read(rest), exact(rest)), Status::kTimeNotIncreasing);
+  EXPECT_EQ(est.estimate().t, before.t);
+  EXPECT_EQ(est.estimate().filtered, before.filtered);
+
+  // Pushing 150 N along −x: the sensor holds +150 N on x, beyond its ±145 N range.
+  const Vector6d hard = sim::FtSensor::contact_at(Eigen::Vector3d(-150.0, 0, 0), Eigen::Vector3d::Zero());
+  const Vector6d reading = sensor.read(rest, hard);
+  EXPECT_TRUE(sensor.saturated());
+  EXPECT_DOUBLE_EQ(reading(0), 145.0);
+  EXPECT_EQ(est.update(0.002, reading, exact(rest)), Status::kSaturated);
+  EXPECT_TRUE(est.estimate().saturated);
+  EXPECT_EQ(est.estimate().human.norm(), 0.0);
+  EXPECT_NEAR(est.estimate().contact(0), -145.0, 0.1);
+  EXPECT_EQ(est.update(0.004, sensor.read(rest), exact(rest)), Status::kOk);
+  EXPECT_FALSE(est.estimate().saturated);
+}
+
+TEST(ContactEstimator, TareAtRestMatchesKnownOffset) {
+  // The sensor's own tare at a tilted rest, then set_tared_at(): contact ≈ 0 at another pose.
+  ContactEstimatorParams p = default_params();
+  p.estimate_offset = false;
+  ContactEstimator est(p);
+  sim::FtSensorParams sp = sensor_params(load::ReadingConvention::kSensorOnLoad);
+  sp.noise_std.setZero();
+  sp.resolution.setZero();
+  sim::FtSensor sensor(sp, cylinder());
+  sim::TrajectoryPoint init;
+  init.q_base = Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 1, 0).normalized()));
+  const Vector6d tare = sensor.read(init);
+  est.set_tared_at(init.q_base);
+  sim::TrajectoryPoint other;
+  other.q_base = Eigen::Quaterniond(Eigen::AngleAxisd(-1.2, Eigen::Vector3d::UnitY()));
+  ASSERT_EQ(est.update(0.0, sensor.read(other) - tare, exact(other)), Status::kOk);
+  EXPECT_NEAR(est.estimate().contact.norm(), 0.0, 1e-10);
+}
+
+TEST(ContactEstimator, UpdateDoesNotAllocate) {
+  ContactEstimator est(default_params());
+  const sim::MinimumJerkTrajectory traj = sim::MinimumJerkTrajectory::standard();
+  sim::FtSensor sensor(sensor_params(load::ReadingConvention::kSensorOnLoad), cylinder());
+  // Precompute the inputs: the simulator may allocate, the estimator must not.
+  std::vector<Vector6d> readings;
+  std::vector<estimation::PoseDerivatives> motions;
+  for (int k = 0; k < 1500; ++k) {
+    const sim::TrajectoryPoint x = traj.at(k * 0.002);
+    readings.push_back(sensor.read(x));
+    motions.push_back(exact(x));
+  }
+  int initialized = 0;
+  test::AllocationCounter c;
+  for (int k = 0; k < 1500; ++k)
+    initialized += est.update(k * 0.002, readings[k], motions[k]) == Status::kInitialized;
+  est.reset();
+  est.set_offset(Vector6d::Zero());
+  EXPECT_EQ(c.count(), 0u);
+  EXPECT_EQ(initialized, 1);
+}
+
+}  // namespace
+}  // namespace loadcomp::contact
