@@ -1,0 +1,2 @@
+# The loadcomp command-line tool (replay, generate, demo): a leaf target.
+add_subdirectory(loadcomp)

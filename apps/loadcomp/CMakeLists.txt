@@ -1,0 +1,19 @@
+# The loadcomp command-line tool. loadcomp_cli holds the testable pieces (CSV logs, replay,
+# generate, demo); the executable is only the CLI11 front end. The target is loadcomp_app
+# (the name `loadcomp` is the umbrella library's); the program it builds is `loadcomp`.
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+
+add_library(loadcomp_cli STATIC src/csv.cpp src/replay.cpp src/generate.cpp src/demo.cpp)
+target_include_directories(loadcomp_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(loadcomp_cli PUBLIC loadcomp::loadcomp
+                      PRIVATE loadcomp::sim Threads::Threads loadcomp_warnings)
+
+add_executable(loadcomp_app src/main.cpp)
+set_target_properties(loadcomp_app PROPERTIES OUTPUT_NAME loadcomp)
+target_link_libraries(loadcomp_app PRIVATE loadcomp_cli loadcomp::io CLI11::CLI11
+                      loadcomp_warnings)
+# `loadcomp demo` finds the bundled log here unless --in says otherwise.
+target_compile_definitions(loadcomp_app PRIVATE LOADCOMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+install(TARGETS loadcomp_app RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,82 @@
+#pragma once
+/// @file The replay job: a logged flange-pose trajectory through the PoseDifferentiator.
+///
+/// Input: a CSV log (see csv.hpp) with the columns `t` (s), `px, py, pz` (m), `qw, qx, qy, qz`
+/// — the flange pose in the robot base frame, quaternion of either sign — in any order, among
+/// any others.
+/// Output: one row per accepted input row with the same `t` (written exactly), then
+/// `vx vy vz` (m/s) and `ax ay az` (m/s²) of the sensor origin in base axes, `wx wy wz` (rad/s)
+/// and `dwx dwy dwz` (rad/s²) of the sensor frame in sensor axes, then `<name>_std` of each of
+/// these twelve (√diag P of the filters), all with 9 significant digits.
+///
+/// Two kinds of bad rows, handled differently:
+///  - a *malformed* row (wrong field count, a required field that is not a number) means the
+///    file is not what it claims to be: replay stops, deletes the partial output and throws
+///    CsvError naming the line and the column (the CLI exits with code 2);
+///  - a *rejected* row parses but the differentiator refuses it (NaN or infinity, quaternion
+///    not unit, time not increasing — the Status it returns): it is skipped, counted per reason
+///    with its first line numbers, and the filters carry on. A row whose estimate came out
+///    non-finite is skipped the same way, so the output never holds NaN.
+///
+/// Reading and parsing, filtering, and formatting and writing run as three stages on their own
+/// threads, handing over preallocated blocks of rows: nothing is allocated per row.
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <iosfwd>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "loadcomp/estimation/pose_differentiator.hpp"
+#include "loadcomp/math/status.hpp"
+
+namespace loadcomp::cli {
+
+/// Input columns replay needs, in the order of FlangePoseSample.
+inline constexpr std::array<std::string_view, 8> kPoseColumns = {"t",  "px", "py", "pz",
+                                                                 "qw", "qx", "qy", "qz"};
+/// The twelve estimate columns; the output has `t`, these, then these with "_std".
+inline constexpr std::array<std::string_view, 12> kEstimateColumns = {
+    "vx", "vy", "vz", "ax", "ay", "az", "wx", "wy", "wz", "dwx", "dwy", "dwz"};
+
+struct ReplayOptions {
+  estimation::PoseDifferentiatorParams differentiator;  ///< the filters' tuning
+  /// Called from the filtering thread after every block of rows (a few thousand) and once at
+  /// the end with (input bytes done, input file size). Optional.
+  std::function<void(std::uint64_t bytes_done, std::uint64_t bytes_total)> progress;
+};
+
+/// Rows skipped for one reason.
+struct RejectedRows {
+  static constexpr std::size_t kLinesKept = 5;
+  std::string reason;
+  std::uint64_t count = 0;
+  std::vector<std::uint64_t> first_lines;  ///< file line numbers (1-based) of the first few
+};
+
+struct ReplayReport {
+  std::string in_path, out_path;
+  std::uint64_t rows_read = 0;     ///< data rows parsed
+  std::uint64_t rows_written = 0;  ///< rows_read − rows_rejected()
+  std::uint64_t initializations = 0;  ///< first sample, plus restarts after gaps > max_dt
+  std::uint64_t sign_flips = 0;  ///< accepted rows whose quaternion has the opposite sign of the previous one
+  std::vector<RejectedRows> rejected;  ///< one entry per reason that occurred
+  double elapsed = 0.0;           ///< s, wall time of the whole replay
+  double step_time_mean = 0.0;    ///< s, PoseDifferentiator::update, mean
+  double step_time_max = 0.0;     ///< s, PoseDifferentiator::update, worst
+
+  std::uint64_t rows_rejected() const noexcept;
+};
+
+/// Replays in_path into out_path (created or truncated). Throws CsvError for a missing column
+/// or a malformed row (no output file is left behind), std::runtime_error when a file cannot
+/// be read or written, std::invalid_argument for invalid differentiator parameters.
+ReplayReport replay(const std::string& in_path, const std::string& out_path,
+                    const ReplayOptions& options = {});
+
+/// The human-readable summary: rows read, written, rejected per reason with first lines.
+void print_summary(const ReplayReport& report, std::ostream& out);
+
+}  // namespace loadcomp::cli

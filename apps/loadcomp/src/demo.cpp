@@ -1,0 +1,142 @@
+#include "loadcomp/cli/demo.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <ostream>
+#include <sstream>
+
+#include "loadcomp/cli/csv.hpp"
+
+namespace loadcomp::cli {
+
+namespace {
+
+struct Quantity {
+  const char* name;
+  const char* unit;
+};
+constexpr std::array<Quantity, 4> kQuantities = {
+    {{"v", "m/s"}, {"a", "m/s^2"}, {"w", "rad/s"}, {"dw", "rad/s^2"}}};
+
+std::vector<std::string> with_time(const std::string& prefix) {
+  std::vector<std::string> names{"t"};
+  for (const auto name : kEstimateColumns) names.push_back(prefix + std::string(name));
+  return names;
+}
+
+}  // namespace
+
+DemoResult run_demo(const DemoOptions& options, std::ostream& progress) {
+  DemoResult result;
+  std::filesystem::create_directories(options.out_dir);
+  result.out_csv = (std::filesystem::path(options.out_dir) / "replay.csv").string();
+  result.summary_txt = (std::filesystem::path(options.out_dir) / "summary.txt").string();
+
+  progress << "[1/3] replaying " << options.in_path << "\n" << std::flush;
+  ReplayOptions replay_options;
+  replay_options.differentiator = options.differentiator;
+  int last_percent = -1;
+  replay_options.progress = [&](std::uint64_t done, std::uint64_t total) {
+    const int percent = total > 0 ? static_cast<int>(100 * done / total) : 100;
+    if (percent / 10 == last_percent / 10) return;
+    last_percent = percent;
+    progress << "      " << percent << " %\n" << std::flush;
+  };
+  result.replay = replay(options.in_path, result.out_csv, replay_options);
+  {
+    std::ostringstream line;
+    line << "      " << result.replay.rows_written << " rows in " << std::fixed
+         << std::setprecision(3) << result.replay.elapsed << " s -> " << result.out_csv << "\n";
+    progress << line.str();
+  }
+
+  progress << "[2/3] comparing with the truth after " << options.convergence_time
+           << " s of convergence\n" << std::flush;
+  CsvReader truth(options.in_path, with_time("true_"));
+  CsvReader estimate(result.out_csv, with_time(""));
+  std::array<double, 13> x{}, y{};  // t then the twelve values: truth, estimate
+  std::array<double, 12> sum_sq{}, max_abs{}, truth_sq{};
+  bool have_truth = truth.next(x);
+  const double t_start = have_truth ? x[0] : 0.0;
+  while (estimate.next(y)) {
+    while (have_truth && x[0] < y[0]) have_truth = truth.next(x);
+    if (!have_truth || x[0] != y[0]) {
+      result.failures.push_back(result.out_csv + ":" + std::to_string(estimate.line_number()) +
+                                ": t has no match in the input");
+      break;
+    }
+    if (y[0] < t_start + options.convergence_time) continue;
+    for (std::size_t i = 0; i < 12; ++i) {
+      const double e = y[i + 1] - x[i + 1];
+      sum_sq[i] += e * e;
+      max_abs[i] = std::max(max_abs[i], std::abs(e));
+      truth_sq[i] += x[i + 1] * x[i + 1];
+    }
+    ++result.rows_compared;
+  }
+  const double n = static_cast<double>(result.rows_compared);
+  const std::array<double, 4> bounds = {options.max_rms_v, options.max_rms_a, options.max_rms_w,
+                                        options.max_rms_dw};
+  for (std::size_t q = 0; q < 4; ++q) {
+    for (std::size_t k = 0; k < 3; ++k) {
+      const std::size_t i = 3 * q + k;
+      ErrorStats& s = result.errors[q];
+      s.rms[k] = n > 0 ? std::sqrt(sum_sq[i] / n) : 0.0;
+      s.max[k] = max_abs[i];
+      s.truth_rms[k] = n > 0 ? std::sqrt(truth_sq[i] / n) : 0.0;
+      if (!(s.rms[k] <= bounds[q])) {
+        std::ostringstream m;
+        m << "RMS error of " << kEstimateColumns[i] << " is " << s.rms[k] << " "
+          << kQuantities[q].unit << ", above the bound " << bounds[q];
+        result.failures.push_back(m.str());
+      }
+    }
+  }
+  if (result.rows_compared == 0) result.failures.push_back("no rows compared");
+  if (result.replay.rows_rejected() > 0)
+    result.failures.push_back(std::to_string(result.replay.rows_rejected()) +
+                              " rows rejected by the differentiator");
+
+  progress << "[3/3] writing " << result.summary_txt << "\n" << std::flush;
+  std::ofstream summary(result.summary_txt);
+  print_demo_summary(result, options, summary);
+  if (!summary) result.failures.push_back(result.summary_txt + ": write failed");
+  return result;
+}
+
+void print_demo_summary(const DemoResult& result, const DemoOptions& options, std::ostream& out) {
+  const auto flags = out.flags();
+  const ReplayReport& r = result.replay;
+  out << "loadcomp demo: " << options.in_path << "\n"
+      << "  rows read " << r.rows_read << ", written " << r.rows_written << ", rejected "
+      << r.rows_rejected() << "; compared " << result.rows_compared << " (after "
+      << options.convergence_time << " s)\n"
+      << "  quaternion sign flips absorbed: " << r.sign_flips << "\n"
+      << std::fixed << std::setprecision(2) << "  step time: " << r.step_time_mean * 1e6
+      << " us mean, " << r.step_time_max * 1e6 << " us max (PoseDifferentiator::update)\n\n";
+  out << "  quantity  unit      axis    RMS error    max error   truth RMS\n"
+      << "  --------  -------   ----   ----------   ----------  ----------\n";
+  constexpr const char* kAxes[] = {"x", "y", "z"};
+  for (std::size_t q = 0; q < 4; ++q) {
+    for (std::size_t k = 0; k < 3; ++k) {
+      const ErrorStats& s = result.errors[q];
+      out << "  " << std::left << std::setw(8) << (k == 0 ? kQuantities[q].name : "") << "  "
+          << std::setw(7) << (k == 0 ? kQuantities[q].unit : "") << "   " << std::setw(4)
+          << kAxes[k] << std::right << std::scientific << std::setprecision(3) << "   "
+          << std::setw(10) << s.rms[k] << "   " << std::setw(10) << s.max[k] << "  "
+          << std::setw(10) << s.truth_rms[k] << "\n";
+    }
+  }
+  out << "\n";
+  if (result.passed()) {
+    out << "  PASSED\n";
+  } else {
+    out << "  FAILED\n";
+    for (const auto& f : result.failures) out << "    - " << f << "\n";
+  }
+  out.flags(flags);
+}
+
+}  // namespace loadcomp::cli

@@ -1,0 +1,118 @@
+#include "loadcomp/cli/generate.hpp"
+
+#include <cmath>
+#include <memory>
+#include <stdexcept>
+
+#include "loadcomp/cli/csv.hpp"
+#include "loadcomp/math/validate.hpp"
+#include "loadcomp/sim/pose_noise.hpp"
+#include "loadcomp/sim/trajectory.hpp"
+
+namespace loadcomp::cli {
+
+TrajectoryKind parse_trajectory_kind(std::string_view name) {
+  if (name == "sinusoid") return TrajectoryKind::kSinusoid;
+  if (name == "minjerk") return TrajectoryKind::kMinimumJerk;
+  throw std::invalid_argument("trajectory: expected sinusoid or minjerk, got '" +
+                              std::string(name) + "'");
+}
+
+std::string_view to_string(TrajectoryKind kind) noexcept {
+  return kind == TrajectoryKind::kSinusoid ? "sinusoid" : "minjerk";
+}
+
+void GenerateOptions::validate() const {
+  math::require_positive(seconds, "seconds");
+  math::require_positive(rate, "rate");
+  math::require(seconds * rate >= 1.0, "seconds", "must hold at least one sample at this rate");
+  math::require(seconds * rate <= 1e9, "seconds", "more than 1e9 samples");
+  math::require_finite(noise_position, "noise_position");
+  math::require(noise_position >= 0.0, "noise_position", "must be non-negative");
+  math::require_finite(noise_rotation, "noise_rotation");
+  math::require(noise_rotation >= 0.0, "noise_rotation", "must be non-negative");
+  math::require_finite(flange_to_sensor.p, "flange_to_sensor.translation");
+  math::require(std::abs(flange_to_sensor.q.norm() - 1.0) <= 1e-6, "flange_to_sensor.rotation",
+                "must be a unit quaternion");
+}
+
+namespace {
+
+/// The minimum-jerk moves repeated without end: repetition k is the first one moved by the
+/// net displacement of k repetitions, q_k(t) = Q^k ⊗ q(t'), p_k(t) = p(t') + k·Δp. A constant
+/// rotation on the left leaves body rates, and base-axis linear rates, unchanged.
+class RepeatedMinimumJerk {
+ public:
+  RepeatedMinimumJerk() : moves_(sim::MinimumJerkTrajectory::standard()) {
+    const sim::TrajectoryPoint first = moves_.at(0.0), last = moves_.at(moves_.duration());
+    dq_ = last.q_base * first.q_base.conjugate();
+    dp_ = last.p_base - first.p_base;
+  }
+  /// Fastest for increasing t: Q^k is updated, not recomputed.
+  sim::TrajectoryPoint at(double t) {
+    const double period = moves_.duration();
+    const double k = std::floor(t / period);
+    if (k < k_) {
+      k_ = 0.0;
+      dq_k_ = Eigen::Quaterniond::Identity();
+    }
+    for (; k_ < k; k_ += 1.0) dq_k_ = (dq_ * dq_k_).normalized();
+    sim::TrajectoryPoint point = moves_.at(t - k * period);
+    point.t = t;
+    point.q_base = dq_k_ * point.q_base;
+    point.p_base += k * dp_;
+    return point;
+  }
+
+ private:
+  sim::MinimumJerkTrajectory moves_;
+  Eigen::Quaterniond dq_;  ///< net rotation of one repetition
+  Eigen::Vector3d dp_;     ///< m, net displacement of one repetition
+  double k_ = 0.0;         ///< repetitions in dq_k_
+  Eigen::Quaterniond dq_k_ = Eigen::Quaterniond::Identity();
+};
+
+}  // namespace
+
+std::uint64_t generate_log(const GenerateOptions& options, const std::string& out_path) {
+  options.validate();
+  const auto rows = static_cast<std::uint64_t>(std::llround(options.seconds * options.rate));
+  std::unique_ptr<sim::SinusoidTrajectory> sinusoid;
+  std::unique_ptr<RepeatedMinimumJerk> minjerk;
+  if (options.trajectory == TrajectoryKind::kSinusoid)
+    sinusoid = std::make_unique<sim::SinusoidTrajectory>(
+        sim::SinusoidTrajectory::standard(options.seconds));
+  else
+    minjerk = std::make_unique<RepeatedMinimumJerk>();
+  sim::PoseNoise noise(options.noise_position, options.noise_rotation, options.seed);
+  const Eigen::Quaterniond q_sensor_flange = options.flange_to_sensor.q.normalized().conjugate();
+
+  CsvWriter out(out_path);
+  for (const char* name : {"t", "px", "py", "pz", "qw", "qx", "qy", "qz"}) out.text(name);
+  for (const char* name : {"true_vx", "true_vy", "true_vz", "true_ax", "true_ay", "true_az",
+                           "true_wx", "true_wy", "true_wz", "true_dwx", "true_dwy", "true_dwz"})
+    out.text(name);
+  out.end_row();
+
+  for (std::uint64_t i = 0; i < rows; ++i) {
+    const double t = static_cast<double>(i) / options.rate;
+    const sim::TrajectoryPoint s = sinusoid ? sinusoid->at(t) : minjerk->at(t);
+    const Eigen::Quaterniond q_base_flange = s.q_base * q_sensor_flange;
+    const Eigen::Vector3d p_base_flange = s.p_base - q_base_flange * options.flange_to_sensor.p;
+    const Eigen::Vector3d p = noise.position(p_base_flange);
+    Eigen::Quaterniond q = noise.orientation(q_base_flange);
+    if (options.flip_sign_every > 0 && (i / options.flip_sign_every) % 2 == 1)
+      q.coeffs() = -q.coeffs();
+
+    out.exact(t);
+    for (int k = 0; k < 3; ++k) out.number(p(k));
+    for (const double c : {q.w(), q.x(), q.y(), q.z()}) out.number(c);
+    for (const Eigen::Vector3d* v : {&s.v_base, &s.a_base, &s.omega_body, &s.domega_body})
+      for (int k = 0; k < 3; ++k) out.number((*v)(k));
+    out.end_row();
+  }
+  out.close();
+  return rows;
+}
+
+}  // namespace loadcomp::cli

@@ -1,0 +1,254 @@
+#include "loadcomp/cli/replay.hpp"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "loadcomp/cli/csv.hpp"
+#include "loadcomp/cli/demo.hpp"
+#include "loadcomp/cli/generate.hpp"
+#include "loadcomp/sim/trajectory.hpp"
+
+namespace loadcomp::cli {
+namespace {
+
+std::string temp_path(const std::string& name) {
+  return (std::filesystem::temp_directory_path() /
+          ("loadcomp_replay_test_" + std::to_string(::getpid()) + "_" + name))
+      .string();
+}
+
+std::string temp_file(const std::string& name, const std::string& contents) {
+  const auto path = temp_path(name);
+  std::ofstream(path, std::ios::binary) << contents;
+  return path;
+}
+
+std::vector<std::string> read_lines(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+/// A pose row of a slow rotation about z and a translation along x: "t,px,py,pz,qw,qx,qy,qz".
+std::string pose_row(double t) {
+  std::ostringstream s;
+  s.precision(17);
+  const double angle = 0.3 * t;
+  s << t << "," << 0.5 + 0.1 * t << ",0,0.4," << std::cos(angle / 2) << ",0,0,"
+    << std::sin(angle / 2);
+  return s.str();
+}
+
+TEST(Replay, OutputHasOneRowPerInputRowWithTheNamedColumns) {
+  std::string log = "t,px,py,pz,qw,qx,qy,qz\n";
+  for (int i = 0; i < 1000; ++i) log += pose_row(i * 0.002) + "\n";
+  const auto in = temp_file("shape.csv", log), out = temp_path("shape_out.csv");
+  const ReplayReport report = replay(in, out);
+  EXPECT_EQ(report.rows_read, 1000u);
+  EXPECT_EQ(report.rows_written, 1000u);
+  EXPECT_EQ(report.rows_rejected(), 0u);
+  EXPECT_EQ(report.initializations, 1u);
+  const auto lines = read_lines(out);
+  ASSERT_EQ(lines.size(), 1001u);
+  EXPECT_EQ(lines[0],
+            "t,vx,vy,vz,ax,ay,az,wx,wy,wz,dwx,dwy,dwz,vx_std,vy_std,vz_std,ax_std,ay_std,az_std,"
+            "wx_std,wy_std,wz_std,dwx_std,dwy_std,dwz_std");
+  EXPECT_EQ(lines[2].substr(0, 6), "0.002,");
+  // After convergence: v = (0.1, 0, 0) m/s, ω = (0, 0, 0.3) rad/s.
+  CsvReader reader(out, {"t", "vx", "vy", "wz", "wx"});
+  std::array<double, 5> v{};
+  while (reader.next(v)) {}
+  EXPECT_NEAR(v[1], 0.1, 1e-3);
+  EXPECT_NEAR(v[2], 0.0, 1e-3);
+  EXPECT_NEAR(v[3], 0.3, 1e-3);
+  EXPECT_NEAR(v[4], 0.0, 1e-3);
+  std::filesystem::remove(in);
+  std::filesystem::remove(out);
+}
+
+TEST(Replay, ColumnsAreFoundByNameAmongExtraAndReorderedOnes) {
+  std::string plain = "t,px,py,pz,qw,qx,qy,qz\n";
+  std::string shuffled = "qz,note,t,qy,py,extra,px,qx,pz,qw\n";
+  for (int i = 0; i < 200; ++i) {
+    const std::string row = pose_row(i * 0.002);
+    plain += row + "\n";
+    std::vector<std::string> f;
+    std::stringstream ss(row);
+    for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
+    // f: t px py pz qw qx qy qz
+    shuffled += f[7] + ",hi," + f[0] + "," + f[6] + "," + f[2] + ",42," + f[1] + "," + f[5] +
+                "," + f[3] + "," + f[4] + "\n";
+  }
+  const auto a = temp_file("plain.csv", plain), b = temp_file("shuffled.csv", shuffled);
+  const auto a_out = temp_path("plain_out.csv"), b_out = temp_path("shuffled_out.csv");
+  replay(a, a_out);
+  replay(b, b_out);
+  EXPECT_EQ(read_lines(a_out), read_lines(b_out));
+  for (const auto& p : {a, b, a_out, b_out}) std::filesystem::remove(p);
+}
+
+TEST(Replay, RejectedRowsAreCountedWithTheirLinesAndNotWritten) {
+  std::string log = "t,px,py,pz,qw,qx,qy,qz\n";  // line 1
+  for (int i = 0; i < 100; ++i) {                // lines 2…101, with bad rows among them
+    const double t = i * 0.002;
+    if (i == 10) log += "0.02,nan,0,0.4,1,0,0,0\n";            // line 12: non-finite
+    else if (i == 20) log += "0.04,0.5,0,0.4,0.9,0,0,0\n";      // line 22: |q| = 0.9
+    else if (i == 30) log += "0.0,0.5,0,0.4,1,0,0,0\n";         // line 32: time goes back
+    else if (i == 31) log += "0.06,0.5,0,0.4,1,0,0,0\n";        // line 33: time repeats (i=30's)
+    else log += pose_row(t) + "\n";
+  }
+  const auto in = temp_file("rejected.csv", log), out = temp_path("rejected_out.csv");
+  const ReplayReport report = replay(in, out);
+  EXPECT_EQ(report.rows_read, 100u);
+  EXPECT_EQ(report.rows_rejected(), 3u);
+  EXPECT_EQ(report.rows_written, 97u);
+  auto find = [&](std::string_view reason) -> const RejectedRows* {
+    for (const auto& r : report.rejected)
+      if (r.reason == reason) return &r;
+    return nullptr;
+  };
+  const RejectedRows* non_finite = find(to_string(Status::kNonFinite));
+  const RejectedRows* bad_q = find(to_string(Status::kBadQuaternion));
+  const RejectedRows* time = find(to_string(Status::kTimeNotIncreasing));
+  ASSERT_TRUE(non_finite && bad_q && time);
+  EXPECT_EQ(non_finite->first_lines, std::vector<std::uint64_t>{12});
+  EXPECT_EQ(bad_q->first_lines, std::vector<std::uint64_t>{22});
+  EXPECT_EQ(time->first_lines, std::vector<std::uint64_t>{32});
+  // Line 33 (t = 0.06 after t = 0.058) is accepted: only line 32 went back in time.
+
+  const auto lines = read_lines(out);
+  ASSERT_EQ(lines.size(), 98u);
+  for (const auto& line : lines) {
+    EXPECT_EQ(line.find("nan"), std::string::npos) << line;
+    EXPECT_EQ(line.find("inf"), std::string::npos) << line;
+  }
+  std::ostringstream summary;
+  print_summary(report, summary);
+  EXPECT_NE(summary.str().find("quaternion not unit"), std::string::npos) << summary.str();
+  EXPECT_NE(summary.str().find("(line 22)"), std::string::npos) << summary.str();
+  std::filesystem::remove(in);
+  std::filesystem::remove(out);
+}
+
+TEST(Replay, MalformedRowThrowsNamingTheLineAndLeavesNoOutput) {
+  std::string log = "t,px,py,pz,qw,qx,qy,qz\n";
+  for (int i = 0; i < 10000; ++i) log += (i == 9000 ? std::string("0.5,0.5,0,oops,1,0,0,0")
+                                                    : pose_row(i * 0.002)) + "\n";
+  const auto in = temp_file("malformed.csv", log), out = temp_path("malformed_out.csv");
+  try {
+    replay(in, out);
+    FAIL() << "no error";
+  } catch (const CsvError& e) {
+    EXPECT_EQ(e.line(), 9002u);
+    EXPECT_EQ(e.column(), "pz");
+  }
+  EXPECT_FALSE(std::filesystem::exists(out));
+  std::filesystem::remove(in);
+}
+
+TEST(Replay, MissingColumnThrowsNamingIt) {
+  const auto in = temp_file("missing.csv", "t,px,py,pz,qw,qx,qy\n0,0,0,0,1,0,0\n");
+  const auto out = temp_path("missing_out.csv");
+  try {
+    replay(in, out);
+    FAIL() << "no error";
+  } catch (const CsvError& e) {
+    EXPECT_EQ(e.column(), "qz");
+  }
+  EXPECT_FALSE(std::filesystem::exists(out));
+  std::filesystem::remove(in);
+}
+
+TEST(Replay, GeneratedLogRoundTripTracksTheTruth) {
+  GenerateOptions gen;
+  gen.trajectory = TrajectoryKind::kSinusoid;
+  gen.seconds = 6.0;
+  gen.flip_sign_every = 700;
+  gen.seed = 11;
+  gen.flange_to_sensor.p = Eigen::Vector3d(0.0, 0.0, 0.05);
+  gen.flange_to_sensor.q = Eigen::Quaterniond(Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ()));
+  const auto log = temp_path("generated.csv");
+  ASSERT_EQ(generate_log(gen, log), 3000u);
+
+  DemoOptions demo;
+  demo.in_path = log;
+  demo.out_dir = temp_path("generated_report");
+  demo.differentiator.flange_to_sensor = gen.flange_to_sensor;
+  std::ostringstream progress;
+  const DemoResult result = run_demo(demo, progress);
+  EXPECT_TRUE(result.passed()) << result.failures.front();
+  EXPECT_EQ(result.replay.rows_written, 3000u);
+  EXPECT_EQ(result.replay.sign_flips, 4u);  // toggles at rows 700, 1400, 2100, 2800
+  EXPECT_EQ(result.rows_compared, 2500u);
+  // The exact truth, independently of the demo's reading: sinusoid at t = 5 s.
+  const sim::TrajectoryPoint truth = sim::SinusoidTrajectory::standard(6.0).at(5.0);
+  CsvReader out(result.out_csv, {"t", "vx", "vy", "vz", "wx", "wy", "wz"});
+  std::array<double, 7> v{};
+  while (out.next(v) && v[0] < 5.0) {}
+  ASSERT_EQ(v[0], 5.0);
+  EXPECT_NEAR(v[1], truth.v_base.x(), 0.01);
+  EXPECT_NEAR(v[2], truth.v_base.y(), 0.01);
+  EXPECT_NEAR(v[3], truth.v_base.z(), 0.01);
+  EXPECT_NEAR(v[4], truth.omega_body.x(), 0.02);
+  EXPECT_NEAR(v[5], truth.omega_body.y(), 0.02);
+  EXPECT_NEAR(v[6], truth.omega_body.z(), 0.02);
+  std::filesystem::remove(log);
+  std::filesystem::remove_all(demo.out_dir);
+}
+
+TEST(Replay, WrongFlangeToSensorFailsTheDemo) {
+  GenerateOptions gen;
+  gen.seconds = 5.0;
+  gen.flange_to_sensor.p = Eigen::Vector3d(0.0, 0.0, 0.3);
+  const auto log = temp_path("offset.csv");
+  generate_log(gen, log);
+  DemoOptions demo;  // identity flange_to_sensor: the lever arm is ignored
+  demo.in_path = log;
+  demo.out_dir = temp_path("offset_report");
+  std::ostringstream progress;
+  EXPECT_FALSE(run_demo(demo, progress).passed());
+  std::filesystem::remove(log);
+  std::filesystem::remove_all(demo.out_dir);
+}
+
+TEST(Generate, MinimumJerkRepetitionsAreContinuous) {
+  GenerateOptions gen;
+  gen.seconds = 12.0;
+  gen.noise_position = gen.noise_rotation = 0.0;
+  const auto log = temp_path("minjerk.csv");
+  generate_log(gen, log);
+  CsvReader reader(log, {"t", "px", "py", "pz", "qw", "qx", "qy", "qz"});
+  std::array<double, 8> prev{}, v{};
+  ASSERT_TRUE(reader.next(prev));
+  while (reader.next(v)) {
+    for (int i = 1; i < 4; ++i) ASSERT_LT(std::abs(v[i] - prev[i]), 0.003) << "t = " << v[0];
+    double dot = 0.0;
+    for (int i = 4; i < 8; ++i) dot += v[i] * prev[i];
+    ASSERT_GT(dot, 0.9999) << "t = " << v[0];
+    prev = v;
+  }
+  std::filesystem::remove(log);
+}
+
+TEST(Generate, InvalidOptionsAreNamed) {
+  GenerateOptions gen;
+  gen.rate = 0.0;
+  try {
+    gen.validate();
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("rate"), std::string::npos);
+  }
+  EXPECT_THROW(parse_trajectory_kind("circle"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace loadcomp::cli
