@@ -2,7 +2,7 @@
 # A leaf target: it depends on the core, never the other way round, and is not installed.
 find_package(orocos_kdl REQUIRED)
 
-add_library(loadcomp_baseline src/kdl_differentiator.cpp)
+add_library(loadcomp_baseline src/kdl_differentiator.cpp src/remez.cpp)
 add_library(loadcomp::baseline ALIAS loadcomp_baseline)
 target_include_directories(loadcomp_baseline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                            ${orocos_kdl_INCLUDE_DIRS})
