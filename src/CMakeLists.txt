@@ -10,3 +10,6 @@ loadcomp_add_core_library(contact
   SOURCES contact/uncertainty_threshold.cpp contact/butterworth.cpp
           contact/offset_estimator.cpp contact/contact_estimator.cpp
   DEPENDS loadcomp_load loadcomp_estimation)
+loadcomp_add_core_library(control
+  SOURCES control/admittance_controller.cpp control/pipeline.cpp
+  DEPENDS loadcomp_contact loadcomp_estimation)
