@@ -3,10 +3,11 @@
 # Reference: docs/configuration.md. Units are SI; frames are named per key.
 
 # Hz, nominal rate of the filter and control loop. Sets differentiator.nominal_dt = 1/rate,
-# the step at which the process noises below are given. > 0.
+# the step at which the process noises below are given, and the sample rate of contact.low_pass. > 0.
 rate: 500
 
-# m/s², gravity acceleration in the robot base frame.
+# m/s², gravity acceleration in the robot base frame: the only source of gravity (the load
+# compensation, Eq. 28, rotates it into the sensor frame).
 gravity: [0.0, 0.0, -9.81]
 
 # The F/T sensor frame in the robot flange frame (fixed, from the mounting drawing).
@@ -38,3 +39,63 @@ differentiator:
     measurement_noise: [1.0e-10, 1.0e-10, 1.0e-10, 1.0e-10]
     initial_omega_std: 1.0           # rad/s, prior σ of ω at (re)start; > 0
     initial_domega_std: 10.0         # rad/s², prior σ of ω̇ at (re)start; > 0
+
+# The load carried by the F/T sensor (paper Eq. 29), in the sensor frame. Default: the paper's
+# aluminium cylinder, 1.042 kg, 11.5 cm diameter, 3.6 cm high, its axis along the sensor's z and
+# its centre of mass 3.8 cm along z (a 2 cm adapter plus half the height: the offset used by
+# tests/contact/free_motion_test.cpp).
+load:
+  mass: 1.042                 # kg; > 0
+  com: [0.0, 0.0, 0.038]      # m, centre of mass, sensor frame
+  # kg·m², inertia tensor about the centre of mass, sensor axes; products of inertia are tensor
+  # entries (xy = −Σ m·x·y, as in URDF). Give EITHER inertia_com OR inertia_sensor (about the
+  # sensor origin), not both; xx, yy, zz required, xy, xz, yz default to 0. Must be physical:
+  # positive definite with principal moments I1 + I2 >= I3.
+  # Here the solid cylinder: xx = yy = m(3r² + h²)/12, zz = m r²/2 (r = 5.75 cm, h = 3.6 cm).
+  inertia_com: {xx: 9.738141e-4, xy: 0.0, xz: 0.0, yy: 9.738141e-4, yz: 0.0, zz: 1.722556e-3}
+  # Uncertainty of the parameters Φ = [m, m·c_x, m·c_y, m·c_z, I_xx, I_xy, I_xz, I_yy, I_yz, I_zz]
+  # about the sensor origin (Eq. 31): ΔΦ_j = relative·|Φ_j| + absolute_j.
+  uncertainty:
+    relative: 0.02            # 1, the paper's 2 % of nominal; >= 0
+    # kg, kg·m ×3, kg·m² ×6, in Φ's order; >= 0. For entries whose nominal value is 0.
+    absolute: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
+
+# The 6-axis F/T sensor. Wrenches are [fx, fy, fz, tx, ty, tz] (N, N·m) at the sensor origin in
+# sensor axes.
+sensor:
+  # What the sensor reports:
+  #   sensor_on_load: the wrench the sensor applies to the load (Eq. 28's sign: at rest with the
+  #                   z axis up it reads fz = +m·9.81);
+  #   load_on_sensor: the wrench the load applies to the sensor (the opposite sign, fz = −m·9.81).
+  reading: sensor_on_load
+  # N ×3, N·m ×3; |reading_i| >= range_i is saturation. ATI Mini45: ±145, ±145, ±290 N, ±5 N·m.
+  range: [145.0, 145.0, 290.0, 5.0, 5.0, 5.0]
+
+# Contact estimation (paper Sec. IV, Eq. 30–33): the load's non-contact wrench is removed from the
+# reading, the rest is low-passed and passed through an adaptive dead-zone.
+contact:
+  # The sensor's offset F_o (Eq. 30), in the reading's own sign.
+  offset:
+    # estimate: mean of (reading − model) over the first `window` s, which must be at rest
+    #           without contact (loadcomp replay refuses the log otherwise);
+    # tare:     the sensor was zeroed at rest at the first sample's pose without contact;
+    # fixed:    `value` below.
+    mode: estimate
+    window: 0.5                     # s, length of the rest window; > 0 (mode: estimate)
+    # "At rest" during the window (mode: estimate); each > 0. The differentiator's estimates:
+    max_speed: 0.01                 # m/s, ‖v‖
+    max_acceleration: 0.6           # m/s², ‖a‖ (the filter's σ of a at rest is ≈ 0.29)
+    max_angular_speed: 0.03         # rad/s, ‖ω‖
+    max_angular_acceleration: 1.0   # rad/s², ‖ω̇‖
+    # N ×3, N·m ×3: standard deviation of (reading − model) over the window (sensor noise is
+    # ~0.05 N, ~1e-3 N·m; more means something moved or touched the load).
+    max_residual_std: [0.25, 0.25, 0.25, 0.01, 0.01, 0.01]
+    value: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]  # N ×3, N·m ×3, F_o (mode: fixed only)
+  # Butterworth low-pass of the contact estimate, run at `rate` (the paper: 4th order, 2.5 Hz).
+  low_pass:
+    order: 4                        # 1 … 16
+    cutoff: 2.5                     # Hz; > 0 and < rate / 2
+  # N ×3, N·m ×3: F_min of Eq. 32, the threshold's constant margin (the paper's); >= 0.
+  f_min: [0.4, 0.4, 0.4, 0.1, 0.1, 0.1]
+  # ΔΘ = confidence·σ for the Kalman estimates in Eq. 31 (2 → 95 %, the paper's); > 0.
+  confidence: 2.0

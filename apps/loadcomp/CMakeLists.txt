@@ -1,12 +1,13 @@
 # The loadcomp command-line tool. loadcomp_cli holds the testable pieces (CSV logs, replay,
-# generate, demo); the executable is only the CLI11 front end. The target is loadcomp_app
+# generate, demo; it uses loadcomp::io for the configuration's defaults, e.g. the default load);
+# the executable is only the CLI11 front end. The target is loadcomp_app
 # (the name `loadcomp` is the umbrella library's); the program it builds is `loadcomp`.
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 
 add_library(loadcomp_cli STATIC src/csv.cpp src/replay.cpp src/generate.cpp src/demo.cpp)
 target_include_directories(loadcomp_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(loadcomp_cli PUBLIC loadcomp::loadcomp
+target_link_libraries(loadcomp_cli PUBLIC loadcomp::loadcomp loadcomp::io
                       PRIVATE loadcomp::sim Threads::Threads loadcomp_warnings)
 
 add_executable(loadcomp_app src/main.cpp)

@@ -1,5 +1,6 @@
 #include "loadcomp/io/config.hpp"
 
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <filesystem>
@@ -70,6 +71,34 @@ class Section {
     return true;
   }
 
+  /// Reads an integer if the key is present; returns whether it was.
+  bool read(std::string_view key, int& value, Bound bound) {
+    const Entry* entry = consume(key);
+    if (entry == nullptr) return false;
+    const double x = number(entry->value, entry->key, dotted(key), bound);
+    if (x != std::floor(x) || std::abs(x) > 1e9)
+      fail_at(entry->key, dotted(key), "expected an integer, got " + entry->value.Scalar());
+    value = static_cast<int>(x);
+    return true;
+  }
+
+  /// Reads one of the names in choices (pairs of name and value) if the key is present.
+  template <typename T, std::size_t N>
+  bool read(std::string_view key, T& value,
+            const std::array<std::pair<std::string_view, T>, N>& choices) {
+    const Entry* entry = consume(key);
+    if (entry == nullptr) return false;
+    std::string names;
+    for (const auto& [name, choice] : choices) {
+      if (entry->value.IsScalar() && entry->value.Scalar() == name) {
+        value = choice;
+        return true;
+      }
+      names += (names.empty() ? "" : ", ") + std::string(name);
+    }
+    fail_at(entry->key, dotted(key), "expected one of " + names + ", got " + describe(entry->value));
+  }
+
   /// Reads a sequence of exactly N numbers if the key is present; returns whether it was.
   template <int N>
   bool read(std::string_view key, Eigen::Matrix<double, N, 1>& value, Bound bound) {
@@ -91,16 +120,17 @@ class Section {
   }
 
   /// Reads the nested map under key, if present, with read_body(Section&), then rejects the
-  /// nested keys read_body did not read.
+  /// nested keys read_body did not read. Returns whether the key was present.
   template <typename ReadBody>
-  void section(std::string_view key, ReadBody&& read_body) {
+  bool section(std::string_view key, ReadBody&& read_body) {
     const Entry* entry = consume(key);
-    if (entry == nullptr) return;
+    if (entry == nullptr) return false;
     if (!entry->value.IsMap() && !entry->value.IsNull())
       fail_at(entry->key, dotted(key), "expected a map, got " + describe(entry->value));
     Section nested(entry->value, dotted(key), source_);
     read_body(nested);
     nested.finish();
+    return true;
   }
 
   /// Throws for the first key that nothing read, listing the keys this section knows.
@@ -205,6 +235,104 @@ void read_differentiator(Section& section, estimation::PoseDifferentiatorParams&
   });
 }
 
+constexpr std::array<std::pair<std::string_view, load::ReadingConvention>, 2> kReadings = {{
+    {"sensor_on_load", load::ReadingConvention::kSensorOnLoad},
+    {"load_on_sensor", load::ReadingConvention::kLoadOnSensor},
+}};
+constexpr std::array<std::pair<std::string_view, OffsetMode>, 3> kOffsetModes = {{
+    {"estimate", OffsetMode::kEstimate},
+    {"tare", OffsetMode::kTare},
+    {"fixed", OffsetMode::kFixed},
+}};
+
+/// What a block's std::invalid_argument says after its "field: " prefix.
+std::string without_field(const std::invalid_argument& e) {
+  const std::string what = e.what();
+  const std::size_t colon = what.find(": ");
+  return colon == std::string::npos ? what : what.substr(colon + 2);
+}
+
+/// A symmetric tensor from the map {xx, xy, xz, yy, yz, zz} (kg·m², tensor entries); the
+/// diagonal is required, products of inertia default to 0. Returns whether key was present.
+bool read_inertia(Section& parent, std::string_view key, Eigen::Matrix3d& inertia) {
+  inertia.setZero();
+  int diagonal = 0;
+  const bool present = parent.section(key, [&](Section& s) {
+    if (s.read("xx", inertia(0, 0), Bound::kAny)) ++diagonal;
+    s.read("xy", inertia(0, 1), Bound::kAny);
+    s.read("xz", inertia(0, 2), Bound::kAny);
+    if (s.read("yy", inertia(1, 1), Bound::kAny)) ++diagonal;
+    s.read("yz", inertia(1, 2), Bound::kAny);
+    if (s.read("zz", inertia(2, 2), Bound::kAny)) ++diagonal;
+  });
+  if (present && diagonal < 3)
+    parent.fail(key, "needs xx, yy and zz (kg*m^2); xy, xz and yz default to 0");
+  inertia(1, 0) = inertia(0, 1);
+  inertia(2, 0) = inertia(0, 2);
+  inertia(2, 1) = inertia(1, 2);
+  return present;
+}
+
+void read_load(Section& section, contact::ContactEstimatorParams& params) {
+  const load::InertialParameters previous = params.compensation.load;
+  double mass = previous.mass();
+  Eigen::Vector3d com = previous.com();
+  const bool has_mass = section.read("mass", mass, Bound::kPositive);
+  const bool has_com = section.read("com", com, Bound::kAny);
+  Eigen::Matrix3d inertia_com, inertia_sensor;
+  const bool about_com = read_inertia(section, "inertia_com", inertia_com);
+  const bool about_sensor = read_inertia(section, "inertia_sensor", inertia_sensor);
+  if (about_com && about_sensor)
+    section.fail("inertia_sensor", "give either inertia_com or inertia_sensor, not both");
+  section.section("uncertainty", [&p = params.threshold](Section& s) {
+    s.read("relative", p.load_relative, Bound::kNonNegative);
+    s.read("absolute", p.load_absolute, Bound::kNonNegative);
+  });
+  if (!has_mass && !has_com && !about_com && !about_sensor) return;
+  const char* blamed = about_sensor ? "inertia_sensor"
+                       : about_com  ? "inertia_com"
+                       : has_mass   ? "mass"
+                                    : "com";
+  try {
+    params.compensation.load =
+        about_sensor ? load::InertialParameters::from_sensor_inertia(mass, com, inertia_sensor)
+                     : load::InertialParameters::from_com_inertia(
+                           mass, com, about_com ? inertia_com : previous.inertia_com());
+  } catch (const std::invalid_argument& e) {
+    section.fail(blamed, "physically impossible load: " + without_field(e));
+  }
+}
+
+void read_sensor(Section& section, contact::ContactEstimatorParams& params) {
+  section.read("reading", params.compensation.reading, kReadings);
+  section.read("range", params.sensor_range, Bound::kPositive);
+}
+
+void read_contact(Section& section, Config& config) {
+  contact::ContactEstimatorParams& p = config.contact;
+  section.section("offset", [&](Section& offset) {
+    offset.read("mode", config.offset_mode, kOffsetModes);
+    offset.read("window", p.offset_estimation.duration, Bound::kPositive);
+    offset.read("max_speed", p.offset_estimation.max_speed, Bound::kPositive);
+    offset.read("max_acceleration", p.offset_estimation.max_acceleration, Bound::kPositive);
+    offset.read("max_angular_speed", p.offset_estimation.max_angular_speed, Bound::kPositive);
+    offset.read("max_angular_acceleration", p.offset_estimation.max_angular_acceleration,
+                Bound::kPositive);
+    offset.read("max_residual_std", p.offset_estimation.max_residual_std, Bound::kPositive);
+    offset.read("value", p.compensation.offset, Bound::kAny);
+  });
+  section.section("low_pass", [&p](Section& low_pass) {
+    if (low_pass.read("order", p.low_pass.order, Bound::kPositive) &&
+        p.low_pass.order > contact::ButterworthDesign::kMaxOrder)
+      low_pass.fail("order", "must be at most " +
+                                 std::to_string(contact::ButterworthDesign::kMaxOrder) + ", got " +
+                                 std::to_string(p.low_pass.order));
+    low_pass.read("cutoff", p.low_pass.cutoff, Bound::kPositive);
+  });
+  section.read("f_min", p.threshold.f_min, Bound::kNonNegative);
+  section.read("confidence", p.threshold.confidence, Bound::kPositive);
+}
+
 void read_config(Section& root, Config& config) {
   root.read("rate", config.rate, Bound::kPositive);
   root.read("gravity", config.gravity_base, Bound::kAny);
@@ -214,10 +342,31 @@ void read_config(Section& root, Config& config) {
   root.section("differentiator", [&config](Section& section) {
     read_differentiator(section, config.differentiator);
   });
+  root.section("load", [&config](Section& section) { read_load(section, config.contact); });
+  root.section("sensor", [&config](Section& section) { read_sensor(section, config.contact); });
+  root.section("contact", [&config](Section& section) { read_contact(section, config); });
   config.differentiator.nominal_dt = 1.0 / config.rate;
+  config.contact.compensation.g_base = config.gravity_base;
+  config.contact.low_pass.sample_rate = config.rate;
+  config.contact.estimate_offset = config.offset_mode == OffsetMode::kEstimate;
 }
 
 }  // namespace
+
+load::InertialParameters default_load() {
+  // m(3r² + h²)/12 and m·r²/2 for r = 5.75 cm, h = 3.6 cm, rounded to 7 digits.
+  const Eigen::Vector3d principal(9.738141e-4, 9.738141e-4, 1.722556e-3);
+  return load::InertialParameters::from_com_inertia(1.042, Eigen::Vector3d(0.0, 0.0, 0.038),
+                                                    principal.asDiagonal().toDenseMatrix());
+}
+
+contact::ContactEstimatorParams default_contact_params() {
+  contact::ContactEstimatorParams params;
+  params.compensation.load = default_load();
+  params.offset_estimation.duration = 0.5;
+  params.offset_estimation.max_acceleration = 0.6;
+  return params;
+}
 
 Config parse_config(const std::string& yaml_text, const std::string& source_name) {
   YAML::Node document;
@@ -238,6 +387,11 @@ Config parse_config(const std::string& yaml_text, const std::string& source_name
     config.differentiator.validate();
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(source_name + ": differentiator." + e.what());
+  }
+  try {
+    config.contact.validate();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(source_name + ": contact." + e.what());
   }
   return config;
 }

@@ -1,7 +1,9 @@
 #!/bin/sh
 # End-to-end test of the loadcomp executable: cli_test.sh <path to loadcomp> <scratch dir>.
-# generate -> replay succeeds; a malformed log exits 2 naming its line; a missing column
-# exits 2 naming it; bad options fail.
+# generate -> replay succeeds (with the contact columns); a malformed log exits 2 naming its
+# line; a missing column, or some but not all wrench columns, exits 2 naming it; a log that moves
+# during the offset window exits 1 saying so, unless the configuration tares the sensor; bad
+# options fail.
 set -u
 loadcomp=$1
 dir=$2
@@ -15,9 +17,12 @@ fail() { echo "FAIL: $*" >&2; exit 1; }
 [ "$(wc -l <"$dir/out.csv")" -eq 1001 ] || fail "expected 1001 output lines"
 grep -q "rows written     1000" "$dir/replay.err" || fail "summary: $(cat "$dir/replay.err")"
 grep -qi nan "$dir/out.csv" && fail "NaN in the output"
+head -n 1 "$dir/out.csv" | grep -q ",contact_fx,.*,human_tz,saturated,offset_ready$" ||
+  fail "contact columns missing: $(head -n 1 "$dir/out.csv")"
+grep -q "offset known at t = " "$dir/replay.err" || fail "no offset: $(cat "$dir/replay.err")"
 
 # A malformed row on file line 5.
-{ head -n 4 "$dir/log.csv"; echo "0.008,0.5,abc,0.4,1,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0";
+{ head -n 4 "$dir/log.csv"; echo "0.008,0.5,abc,0.4,1,0,0,0$(printf ',0%.0s' $(seq 24))";
   tail -n +6 "$dir/log.csv"; } >"$dir/bad.csv"
 "$loadcomp" replay --in "$dir/bad.csv" --out "$dir/bad_out.csv" 2>"$dir/bad.err"
 rc=$?
@@ -31,6 +36,26 @@ cut -d, -f1-7 "$dir/log.csv" >"$dir/no_qz.csv"
 rc=$?
 [ $rc -eq 2 ] || fail "missing column exited $rc, expected 2"
 grep -q "'qz'" "$dir/no_qz.err" || fail "stderr lacks the column: $(cat "$dir/no_qz.err")"
+
+# Some but not all wrench columns (no tz, the last F/T column).
+cut -d, -f1-25,27- "$dir/log.csv" >"$dir/no_tz.csv"
+"$loadcomp" replay --in "$dir/no_tz.csv" --out "$dir/no_tz_out.csv" 2>"$dir/no_tz.err"
+rc=$?
+[ $rc -eq 2 ] || fail "partial wrench columns exited $rc, expected 2"
+grep -q "column 'tz'" "$dir/no_tz.err" || fail "stderr lacks the column: $(cat "$dir/no_tz.err")"
+
+# Motion from the first row: offset estimation refuses, a tare is accepted.
+"$loadcomp" generate --trajectory sinusoid --seconds 1 --rest 0 --out "$dir/moving.csv" 2>/dev/null ||
+  fail "generate --rest 0 exited $?"
+"$loadcomp" replay --in "$dir/moving.csv" --out "$dir/moving_out.csv" 2>"$dir/moving.err"
+rc=$?
+[ $rc -eq 1 ] || fail "moving offset window exited $rc, expected 1"
+grep -q "needs the robot at rest.*exceeded contact.offset.max_" "$dir/moving.err" ||
+  fail "unclear refusal: $(cat "$dir/moving.err")"
+[ -e "$dir/moving_out.csv" ] && fail "partial output left behind"
+printf 'contact:\n  offset: {mode: tare}\n' >"$dir/tare.yaml"
+"$loadcomp" replay --config "$dir/tare.yaml" --in "$dir/moving.csv" --out "$dir/moving_out.csv" \
+  2>/dev/null || fail "tared replay exited $?"
 
 # A configuration file: the repository's default one works, an invalid one fails with 1.
 config="$(dirname "$0")/../../config/default.yaml"

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -175,6 +176,7 @@ TEST(Replay, GeneratedLogRoundTripTracksTheTruth) {
   gen.seed = 11;
   gen.flange_to_sensor.p = Eigen::Vector3d(0.0, 0.0, 0.05);
   gen.flange_to_sensor.q = Eigen::Quaterniond(Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ()));
+  gen.rest = 0.0;  // the sinusoid from t = 0: the offset cannot be estimated, it is given
   const auto log = temp_path("generated.csv");
   ASSERT_EQ(generate_log(gen, log), 3000u);
 
@@ -182,12 +184,16 @@ TEST(Replay, GeneratedLogRoundTripTracksTheTruth) {
   demo.in_path = log;
   demo.out_dir = temp_path("generated_report");
   demo.differentiator.flange_to_sensor = gen.flange_to_sensor;
+  demo.contact.estimate_offset = false;
+  demo.contact.compensation.offset = gen.ft_offset;
   std::ostringstream progress;
   const DemoResult result = run_demo(demo, progress);
   EXPECT_TRUE(result.passed()) << result.failures.front();
   EXPECT_EQ(result.replay.rows_written, 3000u);
   EXPECT_EQ(result.replay.sign_flips, 4u);  // toggles at rows 700, 1400, 2100, 2800
   EXPECT_EQ(result.rows_compared, 2500u);
+  EXPECT_TRUE(result.contact.present);
+  EXPECT_EQ(result.contact.false_detections, 0u);
   // The exact truth, independently of the demo's reading: sinusoid at t = 5 s.
   const sim::TrajectoryPoint truth = sim::SinusoidTrajectory::standard(6.0).at(5.0);
   CsvReader out(result.out_csv, {"t", "vx", "vy", "vz", "wx", "wy", "wz"});
@@ -217,6 +223,183 @@ TEST(Replay, WrongFlangeToSensorFailsTheDemo) {
   EXPECT_FALSE(run_demo(demo, progress).passed());
   std::filesystem::remove(log);
   std::filesystem::remove_all(demo.out_dir);
+}
+
+/// A minimum-jerk log with the wrench columns (default: 1 s rest, untared sensor).
+std::string contact_log(const std::string& name, GenerateOptions gen = {}) {
+  gen.seconds = 6.0;
+  const auto log = temp_path(name);
+  generate_log(gen, log);
+  return log;
+}
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> fields;
+  std::stringstream ss(line);
+  for (std::string f; std::getline(ss, f, ',');) fields.push_back(f);
+  return fields;
+}
+
+TEST(ReplayContact, WritesEveryContactColumnAndNearZeroContactInFreeMotion) {
+  const auto log = contact_log("contact.csv"), out = temp_path("contact_out.csv");
+  const ReplayReport report = replay(log, out);  // default options: the paper's cylinder
+  EXPECT_TRUE(report.contact);
+  EXPECT_EQ(report.rows_written, 3000u);
+  EXPECT_TRUE(report.offset_known);
+  EXPECT_NEAR(report.offset_time, 0.5, 0.05);
+  EXPECT_LT((report.offset - GenerateOptions{}.ft_offset).head<3>().cwiseAbs().maxCoeff(), 0.02);
+
+  const auto lines = read_lines(out);
+  ASSERT_EQ(lines.size(), 3001u);
+  const auto header = split(lines[0]);
+  ASSERT_EQ(header.size(), 25u + 30u + 2u);
+  EXPECT_EQ(header[25], "nc_fx");
+  for (const char* name : {"contact_fx", "filtered_ty", "threshold_tz", "human_fx", "human_tz",
+                           "saturated", "offset_ready"})
+    EXPECT_NE(std::find(header.begin(), header.end(), name), header.end()) << name;
+  for (const auto& line : lines) {
+    ASSERT_EQ(line.find("nan"), std::string::npos) << line;
+    ASSERT_EQ(line.find("inf"), std::string::npos) << line;
+  }
+
+  CsvReader reader(out, {"t", "offset_ready", "contact_fx", "contact_fy", "contact_fz",
+                         "contact_tx", "contact_ty", "contact_tz", "human_fx", "human_tz",
+                         "nc_fz", "saturated"});
+  std::array<double, 12> v{};
+  Vector6d sum_sq = Vector6d::Zero();
+  int n = 0, before = 0;
+  while (reader.next(v)) {
+    EXPECT_EQ(v[11], 0.0);
+    if (v[1] == 0.0) {  // before the offset: zero outputs, nc computed (≈ +m·g at rest)
+      ++before;
+      for (int i = 2; i < 10; ++i) ASSERT_EQ(v[i], 0.0);
+      if (v[0] > 0.1) {
+        EXPECT_NEAR(v[10], 1.042 * 9.81, 0.5);
+      }
+      continue;
+    }
+    for (int i = 0; i < 6; ++i) sum_sq(i) += v[2 + i] * v[2 + i];
+    ++n;
+    ASSERT_EQ(v[8], 0.0) << "t = " << v[0];  // no false detection with exact parameters
+    ASSERT_EQ(v[9], 0.0) << "t = " << v[0];
+  }
+  EXPECT_EQ(static_cast<std::uint64_t>(before), report.rows_before_offset);
+  const Vector6d rms = (sum_sq / n).cwiseSqrt();
+  EXPECT_LT(rms.head<3>().maxCoeff(), 0.2) << rms.transpose();  // free-motion test: ≈ 0.14 N
+  EXPECT_LT(rms.tail<3>().maxCoeff(), 0.008) << rms.transpose();
+  std::filesystem::remove(log);
+  std::filesystem::remove(out);
+}
+
+TEST(ReplayContact, PushesAreDetected) {
+  GenerateOptions gen;
+  gen.push_every = 3.0;
+  const auto log = contact_log("push.csv", gen);
+  DemoOptions demo;
+  demo.in_path = log;
+  demo.out_dir = temp_path("push_report");
+  std::ostringstream progress;
+  const DemoResult result = run_demo(demo, progress);
+  EXPECT_TRUE(result.passed()) << result.failures.front();
+  EXPECT_GT(result.contact.push_rows, 900u);
+  EXPECT_GT(result.contact.push_rows_detected, result.contact.push_rows * 3 / 4);
+  std::filesystem::remove(log);
+  std::filesystem::remove_all(demo.out_dir);
+}
+
+TEST(ReplayContact, PartialWrenchColumnsAreAnErrorNamingTheMissingOne) {
+  std::string log = "t,px,py,pz,qw,qx,qy,qz,fx,fy,fz,tx,tz\n";
+  for (int i = 0; i < 10; ++i) log += pose_row(i * 0.002) + ",0,0,10,0,0\n";
+  const auto in = temp_file("partial.csv", log), out = temp_path("partial_out.csv");
+  try {
+    replay(in, out);
+    FAIL() << "no error";
+  } catch (const CsvError& e) {
+    EXPECT_EQ(e.column(), "ty");
+    EXPECT_EQ(e.line(), 1u);
+  }
+  EXPECT_FALSE(std::filesystem::exists(out));
+  std::filesystem::remove(in);
+}
+
+TEST(ReplayContact, MovingOffsetWindowIsRefusedWithAClearMessage) {
+  GenerateOptions gen;
+  gen.trajectory = TrajectoryKind::kSinusoid;
+  gen.rest = 0.0;
+  const auto log = contact_log("moving.csv", gen), out = temp_path("moving_out.csv");
+  try {
+    replay(log, out);
+    FAIL() << "no error";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("needs the robot at rest"), std::string::npos) << what;
+    EXPECT_NE(what.find("for the first 0.6 s"), std::string::npos) << what;
+    EXPECT_NE(what.find("exceeded contact.offset.max_speed = 0.01 m/s"), std::string::npos)
+        << what;
+    EXPECT_NE(what.find("contact.offset.mode to tare or fixed"), std::string::npos) << what;
+  }
+  EXPECT_FALSE(std::filesystem::exists(out));
+
+  // A push: the motion limits relaxed, the residual spread gives it away.
+  gen = GenerateOptions{};
+  gen.push_every = 4.0;  // the first push starts at rest + ramp = 2 s
+  const auto pushed = contact_log("pushed.csv", gen);
+  ReplayOptions late;
+  late.contact.offset_estimation.duration = 2.6;
+  late.contact.offset_estimation.max_speed = 10.0;
+  late.contact.offset_estimation.max_acceleration = 100.0;
+  late.contact.offset_estimation.max_angular_speed = 10.0;
+  late.contact.offset_estimation.max_angular_acceleration = 100.0;
+  try {
+    replay(pushed, out, late);
+    FAIL() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("exceeded contact.offset.max_residual_std[0] = 0.25"),
+              std::string::npos)
+        << e.what();
+  }
+
+  // The same moving log is fine when the offset is given (fixed) or the sensor was tared.
+  ReplayOptions fixed;
+  fixed.contact.estimate_offset = false;
+  fixed.contact.compensation.offset = GenerateOptions{}.ft_offset;
+  EXPECT_EQ(replay(log, out, fixed).rows_before_offset, 0u);
+  ReplayOptions tare;
+  tare.contact.estimate_offset = false;
+  tare.tare_offset = true;
+  EXPECT_EQ(replay(log, out, tare).rows_written, 3000u);
+  for (const auto& p : {log, pushed, out}) std::filesystem::remove(p);
+}
+
+TEST(Generate, RestThenSmoothStartAndTruthColumns) {
+  GenerateOptions gen;
+  gen.trajectory = TrajectoryKind::kSinusoid;
+  gen.seconds = 3.0;
+  gen.rest = 0.5;
+  gen.noise_position = gen.noise_rotation = 0.0;
+  gen.ft_noise = false;
+  const auto log = temp_path("rest.csv");
+  generate_log(gen, log);
+  CsvReader reader(log, {"t", "true_vx", "true_ax", "fz", "true_contact_fx", "px"});
+  std::array<double, 6> v{}, prev{};
+  bool first = true;
+  while (reader.next(v)) {
+    if (v[0] <= 0.5) {  // at rest: no motion, a constant (exact) reading
+      EXPECT_EQ(v[1], 0.0);
+      EXPECT_EQ(v[2], 0.0);
+      if (!first) {
+        EXPECT_EQ(v[3], prev[3]);
+      }
+    }
+    EXPECT_EQ(v[4], 0.0);
+    if (!first) {  // velocity and position continuous through the start
+      EXPECT_LT(std::abs(v[1] - prev[1]), 0.01) << v[0];
+      EXPECT_NEAR(v[5] - prev[5], 0.5 * (v[1] + prev[1]) * 0.002, 2e-5) << v[0];
+    }
+    prev = v;
+    first = false;
+  }
+  std::filesystem::remove(log);
 }
 
 TEST(Generate, MinimumJerkRepetitionsAreContinuous) {

@@ -30,6 +30,29 @@ void expect_same(const Config& actual, const Config& expected) {
   EXPECT_EQ(a.angular.measurement_noise, e.angular.measurement_noise);
   EXPECT_EQ(a.angular.initial_omega_std, e.angular.initial_omega_std);
   EXPECT_EQ(a.angular.initial_domega_std, e.angular.initial_domega_std);
+  const contact::ContactEstimatorParams& c = actual.contact;
+  const contact::ContactEstimatorParams& d = expected.contact;
+  EXPECT_EQ(c.compensation.load.vector(), d.compensation.load.vector());
+  EXPECT_EQ(c.compensation.g_base, d.compensation.g_base);
+  EXPECT_EQ(c.compensation.reading, d.compensation.reading);
+  EXPECT_EQ(c.compensation.offset, d.compensation.offset);
+  EXPECT_EQ(c.threshold.f_min, d.threshold.f_min);
+  EXPECT_EQ(c.threshold.confidence, d.threshold.confidence);
+  EXPECT_EQ(c.threshold.load_relative, d.threshold.load_relative);
+  EXPECT_EQ(c.threshold.load_absolute, d.threshold.load_absolute);
+  EXPECT_EQ(c.low_pass.order, d.low_pass.order);
+  EXPECT_EQ(c.low_pass.cutoff, d.low_pass.cutoff);
+  EXPECT_EQ(c.low_pass.sample_rate, d.low_pass.sample_rate);
+  EXPECT_EQ(c.offset_estimation.duration, d.offset_estimation.duration);
+  EXPECT_EQ(c.offset_estimation.max_speed, d.offset_estimation.max_speed);
+  EXPECT_EQ(c.offset_estimation.max_acceleration, d.offset_estimation.max_acceleration);
+  EXPECT_EQ(c.offset_estimation.max_angular_speed, d.offset_estimation.max_angular_speed);
+  EXPECT_EQ(c.offset_estimation.max_angular_acceleration,
+            d.offset_estimation.max_angular_acceleration);
+  EXPECT_EQ(c.offset_estimation.max_residual_std, d.offset_estimation.max_residual_std);
+  EXPECT_EQ(c.estimate_offset, d.estimate_offset);
+  EXPECT_EQ(c.sensor_range, d.sensor_range);
+  EXPECT_EQ(actual.offset_mode, expected.offset_mode);
 }
 
 /// The message of the std::invalid_argument that parsing yaml throws, or "" if it does not.
@@ -92,6 +115,79 @@ differentiator:
   EXPECT_EQ(p.angular.measurement_noise, Eigen::Vector4d(1e-8, 2e-8, 3e-8, 4e-8));
   EXPECT_EQ(p.angular.initial_omega_std, 3.0);
   EXPECT_EQ(p.angular.initial_domega_std, 30.0);
+}
+
+TEST(Config, DefaultsAreThePapersSetup) {
+  const Config config;
+  const load::InertialParameters& load = config.contact.compensation.load;
+  EXPECT_EQ(load.mass(), 1.042);
+  EXPECT_NEAR(load.com().z(), 0.038, 1e-15);
+  EXPECT_TRUE(load.inertia_com().isApprox(
+      load::InertialParameters::solid_cylinder_inertia(1.042, 0.0575, 0.036), 1e-6));
+  EXPECT_EQ(config.contact.compensation.g_base, config.gravity_base);
+  EXPECT_EQ(config.contact.low_pass.sample_rate, config.rate);
+  EXPECT_EQ(config.contact.offset_estimation.duration, 0.5);
+  EXPECT_TRUE(config.contact.estimate_offset);
+  EXPECT_NO_THROW(config.contact.validate());
+}
+
+TEST(Config, ReadsTheContactKeys) {
+  const Config config = parse_config(R"(
+rate: 1000
+gravity: [0, 0, -9.8]
+load:
+  mass: 2.0
+  com: [0.01, 0.0, 0.05]
+  inertia_sensor: {xx: 0.01, xy: -0.0001, yy: 0.012, zz: 0.004}
+  uncertainty: {relative: 0.05, absolute: [0.01, 0, 0, 0, 0, 0, 0, 0, 0, 0]}
+sensor:
+  reading: load_on_sensor
+  range: [100, 100, 200, 4, 4, 4]
+contact:
+  offset: {mode: fixed, window: 1.0, max_speed: 0.02, max_acceleration: 0.5,
+           max_angular_speed: 0.05, max_angular_acceleration: 2.0,
+           max_residual_std: [1, 1, 1, 0.1, 0.1, 0.1], value: [1, 2, 3, 0.1, 0.2, 0.3]}
+  low_pass: {order: 2, cutoff: 5}
+  f_min: [1, 1, 1, 0.2, 0.2, 0.2]
+  confidence: 3
+)");
+  const contact::ContactEstimatorParams& c = config.contact;
+  const Vector10d phi = c.compensation.load.vector();
+  EXPECT_EQ(phi(load::InertialParameters::kMass), 2.0);
+  EXPECT_DOUBLE_EQ(phi(1), 0.02);   // m·c_x
+  EXPECT_DOUBLE_EQ(phi(3), 0.1);    // m·c_z
+  EXPECT_EQ(phi(load::InertialParameters::kIxx), 0.01);  // about the sensor origin, as given
+  EXPECT_EQ(phi(load::InertialParameters::kIxy), -0.0001);
+  EXPECT_EQ(phi(load::InertialParameters::kIxz), 0.0);
+  EXPECT_EQ(phi(load::InertialParameters::kIzz), 0.004);
+  EXPECT_EQ(c.threshold.load_relative, 0.05);
+  EXPECT_EQ(c.threshold.load_absolute(0), 0.01);
+  EXPECT_EQ(c.compensation.reading, load::ReadingConvention::kLoadOnSensor);
+  EXPECT_EQ(c.compensation.g_base, Eigen::Vector3d(0, 0, -9.8));
+  EXPECT_EQ(c.sensor_range(2), 200.0);
+  EXPECT_EQ(config.offset_mode, OffsetMode::kFixed);
+  EXPECT_FALSE(c.estimate_offset);
+  EXPECT_EQ(c.compensation.offset(5), 0.3);
+  EXPECT_EQ(c.offset_estimation.duration, 1.0);
+  EXPECT_EQ(c.offset_estimation.max_speed, 0.02);
+  EXPECT_EQ(c.offset_estimation.max_acceleration, 0.5);
+  EXPECT_EQ(c.offset_estimation.max_angular_speed, 0.05);
+  EXPECT_EQ(c.offset_estimation.max_angular_acceleration, 2.0);
+  EXPECT_EQ(c.offset_estimation.max_residual_std(3), 0.1);
+  EXPECT_EQ(c.low_pass.order, 2);
+  EXPECT_EQ(c.low_pass.cutoff, 5.0);
+  EXPECT_EQ(c.low_pass.sample_rate, 1000.0);
+  EXPECT_EQ(c.threshold.f_min(0), 1.0);
+  EXPECT_EQ(c.threshold.confidence, 3.0);
+  EXPECT_EQ(parse_config("contact: {offset: {mode: tare}}").offset_mode, OffsetMode::kTare);
+}
+
+TEST(Config, InertiaAboutTheCentreOfMassIsMovedToTheSensorOrigin) {
+  const Config config = parse_config(
+      "load:\n  mass: 2\n  com: [0, 0, 0.1]\n  inertia_com: {xx: 0.01, yy: 0.01, zz: 0.005}\n");
+  const Eigen::Matrix3d I_s = config.contact.compensation.load.inertia_sensor();
+  EXPECT_DOUBLE_EQ(I_s(0, 0), 0.01 + 2 * 0.01);  // + m(‖c‖² − c_x²)
+  EXPECT_DOUBLE_EQ(I_s(2, 2), 0.005);
 }
 
 TEST(Config, RateSetsTheNominalStep) {
@@ -203,7 +299,66 @@ INSTANTIATE_TEST_SUITE_P(
         // YAML syntax errors.
         Rejection{"rate: 500\ngravity: [0, 0, -9.81\n", "cfg.yaml:3: YAML syntax error"},
         Rejection{"rate: 500\n  gravity: [0, 0, -9.81]\n", "cfg.yaml:2: YAML syntax error"},
+        // The load.
+        Rejection{"load:\n  mass: 0\n", "cfg.yaml:2: load.mass: must be positive, got 0"},
+        Rejection{"load:\n  mass: -1.0\n", "cfg.yaml:2: load.mass: must be positive"},
+        Rejection{"load:\n  inertia_com: {xx: 1e-3, yy: 1e-3, zz: 1e-3}\n"
+                  "  inertia_sensor: {xx: 1e-3, yy: 1e-3, zz: 1e-3}\n",
+                  "cfg.yaml:3: load.inertia_sensor: give either inertia_com or inertia_sensor, "
+                  "not both"},
+        Rejection{"load:\n  com: [0, 0, 0.04]\n  inertia_com: {xx: 1e-3, yy: 1e-3, zz: 3e-3}\n",
+                  "cfg.yaml:3: load.inertia_com: physically impossible load: violates the "
+                  "triangle inequality"},
+        Rejection{"load:\n  inertia_com: {xx: 1e-3, yy: -1e-3, zz: 1e-3}\n",
+                  "cfg.yaml:2: load.inertia_com: physically impossible load: must be positive "
+                  "definite"},
+        Rejection{"load:\n  mass: 1\n  com: [0, 0, 0.1]\n"
+                  "  inertia_sensor: {xx: 1e-3, yy: 1e-3, zz: 1e-3}\n",
+                  "cfg.yaml:4: load.inertia_sensor: physically impossible load"},
+        Rejection{"load:\n  inertia_com: {xx: 1e-3, zz: 1e-3}\n",
+                  "cfg.yaml:2: load.inertia_com: needs xx, yy and zz"},
+        Rejection{"load:\n  inertia_com: {xx: 1e-3, yy: 1e-3, zz: 1e-3, yx: 0}\n",
+                  "cfg.yaml:2: load.inertia_com.yx: unknown key (expected one of: xx, xy, xz"},
+        Rejection{"load:\n  com: [0, 0]\n", "cfg.yaml:2: load.com: expected 3 values, got 2"},
+        Rejection{"load:\n  uncertainty:\n    relative: -0.02\n",
+                  "cfg.yaml:3: load.uncertainty.relative: must be non-negative"},
+        Rejection{"load:\n  uncertainty:\n    absolute: [0, 0, 0]\n",
+                  "cfg.yaml:3: load.uncertainty.absolute: expected 10 values, got 3"},
+        // The sensor.
+        Rejection{"sensor:\n  reading: sensor\n",
+                  "cfg.yaml:2: sensor.reading: expected one of sensor_on_load, load_on_sensor, "
+                  "got 'sensor'"},
+        Rejection{"sensor:\n  range: [145, 145, 290, 5, 5, 0]\n",
+                  "cfg.yaml:2: sensor.range[5]: must be positive"},
+        // Contact estimation.
+        Rejection{"contact:\n  offset:\n    mode: zero\n",
+                  "cfg.yaml:3: contact.offset.mode: expected one of estimate, tare, fixed, got "
+                  "'zero'"},
+        Rejection{"contact:\n  offset:\n    window: 0\n",
+                  "cfg.yaml:3: contact.offset.window: must be positive"},
+        Rejection{"contact:\n  offset:\n    max_acceleration: -1\n",
+                  "cfg.yaml:3: contact.offset.max_acceleration: must be positive"},
+        Rejection{"contact:\n  offset:\n    max_residual_std: [1, 1, 1, 1, 1, 0]\n",
+                  "cfg.yaml:3: contact.offset.max_residual_std[5]: must be positive"},
+        Rejection{"contact:\n  offset:\n    value: [0, 0, 0, 0, 0, .nan]\n",
+                  "cfg.yaml:3: contact.offset.value[5]: must be finite"},
+        Rejection{"contact:\n  offset:\n    duration: 0.5\n",
+                  "cfg.yaml:3: contact.offset.duration: unknown key"},
+        Rejection{"contact:\n  low_pass:\n    order: 2.5\n",
+                  "cfg.yaml:3: contact.low_pass.order: expected an integer, got 2.5"},
+        Rejection{"contact:\n  low_pass:\n    order: 0\n",
+                  "cfg.yaml:3: contact.low_pass.order: must be positive"},
+        Rejection{"contact:\n  low_pass:\n    order: 17\n",
+                  "cfg.yaml:3: contact.low_pass.order: must be at most 16, got 17"},
+        Rejection{"contact:\n  low_pass:\n    cutoff: -2.5\n",
+                  "cfg.yaml:3: contact.low_pass.cutoff: must be positive"},
+        Rejection{"contact:\n  f_min: [0.4, 0.4, 0.4, 0.1, 0.1, -0.1]\n",
+                  "cfg.yaml:2: contact.f_min[5]: must be non-negative"},
+        Rejection{"contact:\n  confidence: 0\n", "cfg.yaml:2: contact.confidence: must be positive"},
+        Rejection{"contact:\n  threshold: 1\n", "cfg.yaml:2: contact.threshold: unknown key"},
         // What the blocks' validate() rejects, wrapped with the source.
+        Rejection{"rate: 4\ndifferentiator:\n  max_dt: 1\n",
+                  "cfg.yaml: contact.low_pass.cutoff: must be below half the sample rate"},
         Rejection{"rate: 1\n", "cfg.yaml: differentiator.max_dt: must be at least nominal_dt"},
         Rejection{"differentiator:\n  quaternion_norm_tolerance: 0.5\n",
                   "cfg.yaml: differentiator.quaternion_norm_tolerance: must be below 0.5"}));

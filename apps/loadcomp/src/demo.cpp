@@ -1,5 +1,6 @@
 #include "loadcomp/cli/demo.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -26,6 +27,73 @@ std::vector<std::string> with_time(const std::string& prefix) {
   return names;
 }
 
+std::vector<std::string> wrench_names(const std::string& prefix) {
+  std::vector<std::string> names;
+  for (const auto axis : kWrenchColumns) names.push_back(prefix + std::string(axis));
+  return names;
+}
+
+/// Scores contact_* and human_* against true_contact_* during free motion.
+void compare_contact(const DemoOptions& options, DemoResult& result) {
+  ContactStats& c = result.contact;
+  c.present = true;
+  std::vector<std::string> truth_columns{"t"}, out_columns{"t", "offset_ready"};
+  for (const auto& n : wrench_names("true_contact_")) truth_columns.push_back(n);
+  for (const auto& n : wrench_names("contact_")) out_columns.push_back(n);
+  for (const auto& n : wrench_names("human_")) out_columns.push_back(n);
+  CsvReader truth(options.in_path, truth_columns);
+  CsvReader estimate(result.out_csv, out_columns);
+  std::array<double, 7> x{};
+  std::array<double, 14> y{};
+  std::array<double, 6> contact_sq{}, human_sq{};
+  bool have_truth = truth.next(x);
+  const double t_start = have_truth ? x[0] : 0.0;
+  double last_push = -1e300;
+  while (estimate.next(y)) {
+    while (have_truth && x[0] < y[0]) {
+      have_truth = truth.next(x);
+      if (have_truth && std::any_of(x.begin() + 1, x.end(), [](double v) { return v != 0.0; }))
+        last_push = x[0];
+    }
+    if (!have_truth || x[0] != y[0]) break;  // reported by the pose comparison
+    const bool pushed = std::any_of(x.begin() + 1, x.end(), [](double v) { return v != 0.0; });
+    if (pushed) last_push = x[0];
+    const bool human = std::any_of(y.begin() + 8, y.end(), [](double v) { return v != 0.0; });
+    if (pushed) {
+      ++c.push_rows;
+      c.push_rows_detected += human;
+    }
+    if (y[1] == 0.0 || y[0] < t_start + options.convergence_time ||
+        y[0] < last_push + DemoOptions::kSettle)
+      continue;
+    for (std::size_t i = 0; i < 6; ++i) {
+      const double ec = y[2 + i] - x[1 + i], eh = y[8 + i] - x[1 + i];
+      contact_sq[i] += ec * ec;
+      human_sq[i] += eh * eh;
+      c.contact_peak[i] = std::max(c.contact_peak[i], std::abs(ec));
+      c.human_peak[i] = std::max(c.human_peak[i], std::abs(eh));
+    }
+    c.false_detections += human;
+    ++c.rows;
+  }
+  const double n = static_cast<double>(std::max<std::uint64_t>(c.rows, 1));
+  for (std::size_t i = 0; i < 6; ++i) {
+    c.contact_rms[i] = std::sqrt(contact_sq[i] / n);
+    c.human_rms[i] = std::sqrt(human_sq[i] / n);
+    const double bound = i < 3 ? options.max_rms_contact_force : options.max_rms_contact_torque;
+    if (!(c.contact_rms[i] <= bound)) {
+      std::ostringstream m;
+      m << "free-motion RMS of contact_" << kWrenchColumns[i] << " is " << c.contact_rms[i]
+        << (i < 3 ? " N" : " N*m") << ", above the bound " << bound;
+      result.failures.push_back(m.str());
+    }
+  }
+  if (c.rows == 0) result.failures.push_back("no free-motion rows with a known offset compared");
+  if (c.false_detections > options.max_false_detections)
+    result.failures.push_back(std::to_string(c.false_detections) +
+                              " free-motion rows with a nonzero human output (false detections)");
+}
+
 }  // namespace
 
 DemoResult run_demo(const DemoOptions& options, std::ostream& progress) {
@@ -37,6 +105,8 @@ DemoResult run_demo(const DemoOptions& options, std::ostream& progress) {
   progress << "[1/3] replaying " << options.in_path << "\n" << std::flush;
   ReplayOptions replay_options;
   replay_options.differentiator = options.differentiator;
+  replay_options.contact = options.contact;
+  replay_options.tare_offset = options.tare_offset;
   int last_percent = -1;
   replay_options.progress = [&](std::uint64_t done, std::uint64_t total) {
     const int percent = total > 0 ? static_cast<int>(100 * done / total) : 100;
@@ -95,6 +165,7 @@ DemoResult run_demo(const DemoOptions& options, std::ostream& progress) {
     }
   }
   if (result.rows_compared == 0) result.failures.push_back("no rows compared");
+  if (result.replay.contact) compare_contact(options, result);
   if (result.replay.rows_rejected() > 0)
     result.failures.push_back(std::to_string(result.replay.rows_rejected()) +
                               " rows rejected by the differentiator");
@@ -130,6 +201,31 @@ void print_demo_summary(const DemoResult& result, const DemoOptions& options, st
     }
   }
   out << "\n";
+  const ContactStats& c = result.contact;
+  if (c.present) {
+    out << "  contact, free motion (" << c.rows << " rows: offset known, no push for "
+        << std::defaultfloat << DemoOptions::kSettle << " s, after " << options.convergence_time
+        << " s; offset known at t = " << r.offset_time << " s)\n"
+        << "  output    unit    axis    RMS error    max error\n"
+        << "  -------   -----   ----   ----------   ----------\n";
+    for (int which = 0; which < 2; ++which) {
+      const auto& rms = which == 0 ? c.contact_rms : c.human_rms;
+      const auto& peak = which == 0 ? c.contact_peak : c.human_peak;
+      for (std::size_t i = 0; i < 6; ++i)
+        out << "  " << std::left << std::setw(8) << (i == 0 ? (which == 0 ? "contact" : "human") : "")
+            << "  " << std::setw(5) << (i < 3 ? "N" : "N*m") << "   " << std::setw(4)
+            << kWrenchColumns[i] << std::right << std::scientific << std::setprecision(3) << "   "
+            << std::setw(10) << rms[i] << "   " << std::setw(10) << peak[i] << "\n";
+    }
+    out << "  false human detections (free-motion rows with human != 0): " << c.false_detections
+        << "\n";
+    if (c.push_rows > 0)
+      out << "  rows with a true push: " << c.push_rows << ", human output nonzero in "
+          << c.push_rows_detected << "\n";
+    out << "  saturated rows: " << r.rows_saturated << "\n\n";
+  } else {
+    out << "  contact: the log has no fx..tz columns, not scored\n\n";
+  }
   if (result.passed()) {
     out << "  PASSED\n";
   } else {

@@ -1,11 +1,14 @@
 #include "loadcomp/cli/generate.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
+#include <numbers>
 #include <stdexcept>
 
 #include "loadcomp/cli/csv.hpp"
 #include "loadcomp/math/validate.hpp"
+#include "loadcomp/sim/ft_sensor.hpp"
 #include "loadcomp/sim/pose_noise.hpp"
 #include "loadcomp/sim/trajectory.hpp"
 
@@ -34,6 +37,16 @@ void GenerateOptions::validate() const {
   math::require_finite(flange_to_sensor.p, "flange_to_sensor.translation");
   math::require(std::abs(flange_to_sensor.q.norm() - 1.0) <= 1e-6, "flange_to_sensor.rotation",
                 "must be a unit quaternion");
+  math::require_finite(rest, "rest");
+  math::require(rest >= 0.0, "rest", "must be non-negative");
+  load.validate("load");
+  math::require_finite(g_base, "g_base");
+  math::require_positive(ft_range, "ft_range");
+  math::require_finite(ft_offset, "ft_offset");
+  math::require_finite(push_every, "push_every");
+  math::require(push_every == 0.0 || push_every >= 3.0, "push_every",
+                "must be 0 (no pushes) or at least 3 s (2 s pushes and 1 s of free motion)");
+  math::require_finite(push_force, "push_force");
 }
 
 namespace {
@@ -72,6 +85,45 @@ class RepeatedMinimumJerk {
   Eigen::Quaterniond dq_k_ = Eigen::Quaterniond::Identity();
 };
 
+/// The rest and the smooth start: τ(t), τ̇, τ̈ (see generate.hpp).
+struct TimeWarp {
+  double tau, rate, rate_dot;
+};
+TimeWarp warp(double t, double rest) {
+  if (rest <= 0.0) return {t, 1.0, 0.0};
+  if (t <= rest) return {0.0, 0.0, 0.0};
+  const double T = kStartRamp, u = (t - rest) / T;
+  if (u >= 1.0) return {0.5 * T + (t - rest - T), 1.0, 0.0};
+  const double u2 = u * u, u3 = u2 * u;
+  return {T * u3 * u * (2.5 - 3.0 * u + u2), u3 * (10.0 - 15.0 * u + 6.0 * u2),
+          30.0 * u2 * (1.0 - 2.0 * u + u2) / T};
+}
+
+/// The trajectory's point at τ, seen at time t through the warp.
+sim::TrajectoryPoint warped(sim::TrajectoryPoint p, double t, const TimeWarp& w) {
+  p.t = t;
+  p.a_base = p.a_base * (w.rate * w.rate) + p.v_base * w.rate_dot;
+  p.v_base *= w.rate;
+  p.domega_body = p.domega_body * (w.rate * w.rate) + p.omega_body * w.rate_dot;
+  p.omega_body *= w.rate;
+  return p;
+}
+
+/// The environment's wrench on the load at t (zero without pushes).
+Vector6d push(const GenerateOptions& o, double t) {
+  if (o.push_every <= 0.0) return Vector6d::Zero();
+  const double start = o.rest + (o.rest > 0.0 ? kStartRamp : 0.0);
+  if (t <= start) return Vector6d::Zero();
+  const double k = std::floor((t - start) / o.push_every);
+  const double s = t - start - k * o.push_every;  // s into this period
+  constexpr double kLength = 2.0, kEdge = 0.3;
+  if (s >= kLength) return Vector6d::Zero();
+  const double u = std::min({1.0, s / kEdge, (kLength - s) / kEdge});
+  const double sign = std::fmod(k, 2.0) == 0.0 ? 1.0 : -1.0;
+  const double f = sign * o.push_force * (0.5 - 0.5 * std::cos(std::numbers::pi * u));
+  return sim::FtSensor::contact_at(Eigen::Vector3d(f, 0.0, 0.0), Eigen::Vector3d(0.0, 0.0575, 0.038));
+}
+
 }  // namespace
 
 std::uint64_t generate_log(const GenerateOptions& options, const std::string& out_path) {
@@ -86,17 +138,35 @@ std::uint64_t generate_log(const GenerateOptions& options, const std::string& ou
     minjerk = std::make_unique<RepeatedMinimumJerk>();
   sim::PoseNoise noise(options.noise_position, options.noise_rotation, options.seed);
   const Eigen::Quaterniond q_sensor_flange = options.flange_to_sensor.q.normalized().conjugate();
+  sim::FtSensorParams ft;
+  ft.reading = options.reading;
+  ft.g_base = options.g_base;
+  ft.offset = options.ft_offset;
+  ft.range = options.ft_range;
+  ft.seed = options.seed + 1000;
+  if (!options.ft_noise) {
+    ft.noise_std.setZero();
+    ft.resolution.setZero();
+  }
+  sim::FtSensor sensor(ft, options.load);
 
   CsvWriter out(out_path);
   for (const char* name : {"t", "px", "py", "pz", "qw", "qx", "qy", "qz"}) out.text(name);
   for (const char* name : {"true_vx", "true_vy", "true_vz", "true_ax", "true_ay", "true_az",
-                           "true_wx", "true_wy", "true_wz", "true_dwx", "true_dwy", "true_dwz"})
+                           "true_wx", "true_wy", "true_wz", "true_dwx", "true_dwy", "true_dwz",
+                           "fx", "fy", "fz", "tx", "ty", "tz", "true_contact_fx",
+                           "true_contact_fy", "true_contact_fz", "true_contact_tx",
+                           "true_contact_ty", "true_contact_tz"})
     out.text(name);
   out.end_row();
 
   for (std::uint64_t i = 0; i < rows; ++i) {
     const double t = static_cast<double>(i) / options.rate;
-    const sim::TrajectoryPoint s = sinusoid ? sinusoid->at(t) : minjerk->at(t);
+    const TimeWarp w = warp(t, options.rest);
+    const sim::TrajectoryPoint s =
+        warped(sinusoid ? sinusoid->at(w.tau) : minjerk->at(w.tau), t, w);
+    const Vector6d contact = push(options, t);
+    const Vector6d reading = sensor.read(s, contact);
     const Eigen::Quaterniond q_base_flange = s.q_base * q_sensor_flange;
     const Eigen::Vector3d p_base_flange = s.p_base - q_base_flange * options.flange_to_sensor.p;
     const Eigen::Vector3d p = noise.position(p_base_flange);
@@ -109,6 +179,8 @@ std::uint64_t generate_log(const GenerateOptions& options, const std::string& ou
     for (const double c : {q.w(), q.x(), q.y(), q.z()}) out.number(c);
     for (const Eigen::Vector3d* v : {&s.v_base, &s.a_base, &s.omega_body, &s.domega_body})
       for (int k = 0; k < 3; ++k) out.number((*v)(k));
+    for (const Vector6d* v : {&reading, &contact})
+      for (int k = 0; k < 6; ++k) out.number((*v)(k));
     out.end_row();
   }
   out.close();

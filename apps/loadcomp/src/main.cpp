@@ -1,7 +1,8 @@
 /// @file The loadcomp command-line tool.
 ///
 ///   loadcomp replay   [--config FILE] --in LOG.csv --out OUT.csv
-///   loadcomp generate [--trajectory sinusoid|minjerk] [--seconds S] [--rate HZ] ... --out LOG.csv
+///   loadcomp generate [--trajectory sinusoid|minjerk] [--seconds S] [--rate HZ] [--rest S]
+///                     [--ft-exact] [--push-every S] ... --out LOG.csv
 ///   loadcomp demo     [--config FILE] [--in LOG.csv] [--out-dir DIR]
 ///
 /// Exit codes: 0 success; 1 failure (file not readable or writable, invalid configuration or
@@ -61,9 +62,11 @@ int main(int argc, char** argv) {
       "replay", "Estimate velocities and accelerations from a logged flange-pose trajectory");
   replay_cmd->add_option("--config", config_path, "YAML configuration (default: built-in)")
       ->check(CLI::ExistingFile);
-  replay_cmd->add_option("--in", in_path, "input CSV: t, px, py, pz, qw, qx, qy, qz (by name)")
+  replay_cmd->add_option("--in", in_path,
+                         "input CSV: t, px, py, pz, qw, qx, qy, qz, optionally fx..tz (by name)")
       ->required();
-  replay_cmd->add_option("--out", out_path, "output CSV: t, estimates, their standard deviations")
+  replay_cmd->add_option("--out", out_path,
+                         "output CSV: t, estimates, their standard deviations, contact outputs")
       ->required();
 
   cli::GenerateOptions gen;
@@ -83,8 +86,19 @@ int main(int argc, char** argv) {
                            "toggle the quaternion's sign every N rows (0: never)")
       ->capture_default_str();
   generate_cmd->add_option("--seed", gen.seed, "noise seed")->capture_default_str();
+  generate_cmd->add_option("--rest", gen.rest, "rest at the start pose before the motion, s")
+      ->capture_default_str();
+  bool ft_exact = false;
+  generate_cmd->add_flag("--ft-exact", ft_exact,
+                         "F/T readings without noise and quantisation (the offset stays)");
+  generate_cmd->add_option("--push-every", gen.push_every,
+                           "a 2 s human push along sensor x every S seconds (0: none)")
+      ->capture_default_str();
+  generate_cmd->add_option("--push-force", gen.push_force, "peak force of each push, N")
+      ->capture_default_str();
   generate_cmd->add_option("--config", gen_config_path,
-                           "YAML configuration whose flange_to_sensor is applied")
+                           "YAML configuration whose flange_to_sensor, gravity, load and "
+                           "sensor are simulated")
       ->check(CLI::ExistingFile);
   generate_cmd->add_option("--out", gen_out, "output CSV")->required();
 
@@ -104,7 +118,10 @@ int main(int argc, char** argv) {
   try {
     if (*replay_cmd) {
       cli::ReplayOptions options;
-      options.differentiator = config_from(config_path).differentiator;
+      const io::Config config = config_from(config_path);
+      options.differentiator = config.differentiator;
+      options.contact = config.contact;
+      options.tare_offset = config.offset_mode == io::OffsetMode::kTare;
       options.progress = terminal_progress();
       const cli::ReplayReport report = cli::replay(in_path, out_path, options);
       cli::print_summary(report, std::cerr);
@@ -112,14 +129,24 @@ int main(int argc, char** argv) {
     }
     if (*generate_cmd) {
       gen.trajectory = cli::parse_trajectory_kind(trajectory);
-      if (!gen_config_path.empty())
-        gen.flange_to_sensor = io::load_config(gen_config_path).differentiator.flange_to_sensor;
+      gen.ft_noise = !ft_exact;
+      if (!gen_config_path.empty()) {
+        const io::Config config = io::load_config(gen_config_path);
+        gen.flange_to_sensor = config.differentiator.flange_to_sensor;
+        gen.load = config.contact.compensation.load;
+        gen.g_base = config.gravity_base;
+        gen.reading = config.contact.compensation.reading;
+        gen.ft_range = config.contact.sensor_range;
+      }
       const std::uint64_t rows = cli::generate_log(gen, gen_out);
       std::cerr << "generate: " << rows << " rows of " << trajectory << " -> " << gen_out << "\n";
       return 0;
     }
     if (*demo_cmd) {
-      demo.differentiator = config_from(demo_config_path).differentiator;
+      const io::Config config = config_from(demo_config_path);
+      demo.differentiator = config.differentiator;
+      demo.contact = config.contact;
+      demo.tare_offset = config.offset_mode == io::OffsetMode::kTare;
       const cli::DemoResult result = cli::run_demo(demo, std::cout);
       std::cout << "\n";
       cli::print_demo_summary(result, demo, std::cout);

@@ -12,6 +12,8 @@
 #include <mutex>
 #include <ostream>
 #include <span>
+#include <sstream>
+#include <stdexcept>
 #include <thread>
 
 #include "loadcomp/cli/csv.hpp"
@@ -24,11 +26,20 @@ using Clock = std::chrono::steady_clock;
 
 constexpr std::size_t kRowsPerBlock = 4096;
 constexpr std::size_t kBlocksPerStage = 4;
-constexpr std::size_t kOutputValues = 2 * kEstimateColumns.size();
+/// s after the first row during which a refused offset window just restarts: the
+/// differentiator's start-up transient (up to ~5 m/s² of â in the first 0.1 s with the paper's
+/// tuning and pose noise) exceeds the at-rest thresholds. Later refusals abort the replay.
+constexpr double kStartupGrace = 0.1;
+
+constexpr std::size_t kPoseValues = 2 * kEstimateColumns.size();
+/// nc … human (6 each), then saturated and offset_ready.
+constexpr std::size_t kContactValues = 6 * kContactOutputs.size() + 2;
+constexpr std::size_t kOutputValues = kPoseValues + kContactValues;
+constexpr std::size_t kInputValues = kPoseColumns.size() + kWrenchColumns.size();
 
 struct InputRow {
   std::uint64_t line = 0;
-  std::array<double, kPoseColumns.size()> values{};  ///< t, p, q as in kPoseColumns
+  std::array<double, kInputValues> values{};  ///< t, p, q as in kPoseColumns, then the wrench
 };
 struct InputBlock {
   std::array<InputRow, kRowsPerBlock> rows;
@@ -37,7 +48,8 @@ struct InputBlock {
 };
 struct OutputRow {
   double t = 0.0;
-  std::array<double, kOutputValues> values{};  ///< estimates then their σ, as in the header
+  /// estimates then their σ, then (with the wrench columns) the contact outputs, as in the header
+  std::array<double, kOutputValues> values{};
 };
 struct OutputBlock {
   std::array<OutputRow, kRowsPerBlock> rows;
@@ -105,6 +117,92 @@ void count_rejection(std::vector<RejectedRows>& rejected, std::string_view reaso
   if (it->first_lines.size() < RejectedRows::kLinesKept) it->first_lines.push_back(line);
 }
 
+void fill(OutputRow& row, const contact::ContactEstimate& e) {
+  std::size_t k = kPoseValues;
+  for (const Vector6d* w : {&e.nc, &e.contact, &e.filtered, &e.threshold, &e.human})
+    for (int i = 0; i < 6; ++i) row.values[k++] = (*w)(i);
+  row.values[k++] = e.saturated ? 1.0 : 0.0;
+  row.values[k++] = e.offset_ready ? 1.0 : 0.0;
+}
+
+/// Which input columns the log has: the pose, and the wrench if all six are there.
+std::vector<std::string> input_columns(const std::string& in_path) {
+  std::vector<std::string> columns(kPoseColumns.begin(), kPoseColumns.end());
+  const CsvReader probe(in_path, columns);
+  const std::vector<std::string>& header = probe.header();
+  auto has = [&](std::string_view name) {
+    return std::find(header.begin(), header.end(), name) != header.end();
+  };
+  const auto present = std::count_if(kWrenchColumns.begin(), kWrenchColumns.end(), has);
+  if (present == 0) return columns;
+  for (const auto name : kWrenchColumns)
+    if (!has(name))
+      throw CsvError(in_path, 1, std::string(name),
+                     "missing: the F/T reading needs all of fx, fy, fz, tx, ty, tz (or none)");
+  columns.insert(columns.end(), kWrenchColumns.begin(), kWrenchColumns.end());
+  return columns;
+}
+
+/// Mean and spread of the residual (reading − model) over the current offset window, kept
+/// beside the OffsetEstimator so that a refusal can say what was exceeded (Welford).
+struct WindowSpread {
+  int n = 0;
+  Vector6d mean = Vector6d::Zero(), m2 = Vector6d::Zero();
+  void add(const Vector6d& x) {
+    ++n;
+    const Vector6d d = x - mean;
+    mean += d / n;
+    m2 += d.cwiseProduct(x - mean);
+  }
+  Vector6d std_dev() const { return n < 2 ? Vector6d::Zero() : Vector6d((m2 / (n - 1)).cwiseSqrt()); }
+};
+
+/// Why a row broke the offset window: the first threshold exceeded, with its key.
+std::string not_at_rest(const std::string& in_path, std::uint64_t line, double t,
+                        const contact::OffsetEstimatorParams& p,
+                        const estimation::PoseDerivatives& m, const Vector6d& residual_std,
+                        bool saturated) {
+  std::ostringstream what;
+  what << in_path << ":" << line << ": contact offset estimation needs the robot at rest, with "
+       << "nothing touching the load, for the first " << p.duration + kStartupGrace
+       << " s of the log (contact.offset.window = " << p.duration << " s after a "
+       << kStartupGrace << " s start-up), but at t = " << t << " s ";
+  struct Limit {
+    const char* quantity;
+    double value, limit;
+    const char* key;
+    const char* unit;
+  };
+  const Limit limits[] = {
+      {"|v|", m.v_base_sensor.norm(), p.max_speed, "max_speed", "m/s"},
+      {"|a|", m.a_base_sensor.norm(), p.max_acceleration, "max_acceleration", "m/s^2"},
+      {"|w|", m.omega_sensor.norm(), p.max_angular_speed, "max_angular_speed", "rad/s"},
+      {"|dw|", m.domega_sensor.norm(), p.max_angular_acceleration, "max_angular_acceleration",
+       "rad/s^2"}};
+  bool found = false;
+  if (saturated) {
+    what << "the sensor saturated (sensor.range)";
+    found = true;
+  }
+  for (const Limit& l : limits) {
+    if (found || l.value <= l.limit) continue;
+    what << "the estimated " << l.quantity << " = " << l.value << " " << l.unit
+         << " exceeded contact.offset." << l.key << " = " << l.limit << " " << l.unit;
+    found = true;
+  }
+  for (int i = 0; i < 6 && !found; ++i) {
+    if (residual_std(i) <= p.max_residual_std(i)) continue;
+    what << "the standard deviation of the " << kWrenchColumns[static_cast<std::size_t>(i)]
+         << " residual (reading - load model) over the window = " << residual_std(i)
+         << (i < 3 ? " N" : " N*m") << " exceeded contact.offset.max_residual_std[" << i
+         << "] = " << p.max_residual_std(i) << " (the load moved or was touched)";
+    found = true;
+  }
+  if (!found) what << "the window was refused";
+  what << ". Record a longer rest at the start, or set contact.offset.mode to tare or fixed.";
+  return what.str();
+}
+
 void fill(OutputRow& row, const estimation::PoseDerivatives& e) {
   row.t = e.t;
   const Eigen::Vector3d* blocks[] = {&e.v_base_sensor,     &e.a_base_sensor,
@@ -128,7 +226,12 @@ ReplayReport replay(const std::string& in_path, const std::string& out_path,
                     const ReplayOptions& options) {
   const auto start = Clock::now();
   estimation::PoseDifferentiator differentiator(options.differentiator);
-  CsvReader reader(in_path, std::vector<std::string>(kPoseColumns.begin(), kPoseColumns.end()));
+  CsvReader reader(in_path, input_columns(in_path));
+  const bool with_contact = reader.columns().size() == kInputValues;
+  std::unique_ptr<contact::ContactEstimator> estimator;
+  if (with_contact) estimator = std::make_unique<contact::ContactEstimator>(options.contact);
+  const std::size_t value_count = with_contact ? kOutputValues : kPoseValues;
+  const std::size_t input_count = reader.columns().size();
   std::error_code same_error;
   if (std::filesystem::equivalent(in_path, out_path, same_error))
     throw std::runtime_error(out_path + ": output would overwrite the input");
@@ -136,6 +239,12 @@ ReplayReport replay(const std::string& in_path, const std::string& out_path,
   writer->text("t");
   for (const auto name : kEstimateColumns) writer->text(name);
   for (const auto name : kEstimateColumns) writer->text(std::string(name) + "_std");
+  if (with_contact) {
+    for (const auto output : kContactOutputs)
+      for (const auto axis : kWrenchColumns) writer->text(std::string(output) + "_" + std::string(axis));
+    writer->text("saturated");
+    writer->text("offset_ready");
+  }
   writer->end_row();
 
   auto input = std::make_unique<Stage<InputBlock>>();
@@ -152,7 +261,7 @@ ReplayReport replay(const std::string& in_path, const std::string& out_path,
         block->size = 0;
         while (block->size < kRowsPerBlock) {
           InputRow& row = block->rows[block->size];
-          if (!reader.next(row.values)) break;
+          if (!reader.next(std::span<double>(row.values.data(), input_count))) break;
           row.line = reader.line_number();
           ++block->size;
         }
@@ -173,7 +282,7 @@ ReplayReport replay(const std::string& in_path, const std::string& out_path,
       for (std::size_t r = 0; r < block->size; ++r) {
         const OutputRow& row = block->rows[r];
         writer->exact(row.t);
-        for (const double v : row.values) writer->number(v);
+        for (std::size_t k = 0; k < value_count; ++k) writer->number(row.values[k]);
         writer->end_row();
       }
       output->free.push(block);
@@ -189,7 +298,11 @@ ReplayReport replay(const std::string& in_path, const std::string& out_path,
   ReplayReport report;
   report.in_path = in_path;
   report.out_path = out_path;
-  double step_time_sum = 0.0;
+  report.contact = with_contact;
+  double step_time_sum = 0.0, contact_time_sum = 0.0;
+  bool offset_ready = false, tared = false, have_first = false;
+  double t_first = 0.0;
+  WindowSpread window;
   bool have_previous = false;
   Eigen::Quaterniond q_previous = Eigen::Quaterniond::Identity();
   OutputBlock* out = nullptr;
@@ -226,10 +339,47 @@ ReplayReport replay(const std::string& in_path, const std::string& out_path,
         }
         OutputRow& out_row = out->rows[out->size];
         fill(out_row, differentiator.estimate());
-        if (!std::all_of(out_row.values.begin(), out_row.values.end(),
+        if (!std::all_of(out_row.values.begin(), out_row.values.begin() + kPoseValues,
                          [](double x) { return std::isfinite(x); })) {
           count_rejection(report.rejected, "non-finite estimate", row.line);
           continue;
+        }
+        if (with_contact) {
+          const Vector6d reading = Eigen::Map<const Vector6d>(v.data() + kPoseColumns.size());
+          const estimation::PoseDerivatives& motion = differentiator.estimate();
+          if (options.tare_offset && !options.contact.estimate_offset && !tared) {
+            estimator->set_tared_at(motion.q_base_sensor);
+            tared = true;
+          }
+          if (!have_first) t_first = sample.t, have_first = true;
+          const auto c0 = Clock::now();
+          const Status contact_status = estimator->update(sample.t, reading, motion);
+          contact_time_sum += std::chrono::duration<double>(Clock::now() - c0).count();
+          if (contact_status == Status::kNonFinite) {
+            count_rejection(report.rejected, "non-finite wrench", row.line);
+            continue;
+          }
+          const contact::ContactEstimate& e = estimator->estimate();
+          if (!offset_ready && options.contact.estimate_offset) {
+            window.add(reading - estimator->compensation().sign() * e.nc);
+            if (contact_status == Status::kNotAtRest && sample.t < t_first + kStartupGrace) {
+              window = WindowSpread{};  // the differentiator's start-up: the window restarts
+            } else if (contact_status == Status::kNotAtRest ||
+                       contact_status == Status::kSaturated) {
+              throw std::runtime_error(not_at_rest(in_path, row.line, sample.t,
+                                                   options.contact.offset_estimation, motion,
+                                                   window.std_dev(), e.saturated));
+            }
+          }
+          if (e.offset_ready && !offset_ready) {
+            offset_ready = true;
+            report.offset_known = true;
+            report.offset_time = sample.t;
+            report.offset = estimator->compensation().offset();
+          }
+          if (!e.offset_ready) ++report.rows_before_offset;
+          if (e.saturated) ++report.rows_saturated;
+          fill(out_row, e);
         }
         ++report.rows_written;
         if (++out->size == kRowsPerBlock) {
@@ -260,6 +410,8 @@ ReplayReport replay(const std::string& in_path, const std::string& out_path,
   }
   if (report.rows_read > 0) step_time_sum /= static_cast<double>(report.rows_read);
   report.step_time_mean = step_time_sum;
+  if (report.rows_written > 0)
+    report.contact_time_mean = contact_time_sum / static_cast<double>(report.rows_written);
   report.elapsed = std::chrono::duration<double>(Clock::now() - start).count();
   if (options.progress) options.progress(reader.file_size(), reader.file_size());
   return report;
@@ -286,6 +438,19 @@ void print_summary(const ReplayReport& report, std::ostream& out) {
       << report.step_time_mean * 1e6 << " us mean, " << report.step_time_max * 1e6
       << " us max\n"
       << std::setprecision(3) << "  elapsed          " << report.elapsed << " s\n";
+  if (report.contact) {
+    if (report.offset_known)
+      out << "  contact          offset known at t = " << report.offset_time << " s (";
+    else
+      out << "  contact          offset NEVER known: the log is shorter than the offset window (";
+    out << report.rows_before_offset << " rows written with zero contact outputs); "
+        << report.rows_saturated << " rows saturated; "
+        << std::setprecision(2) << report.contact_time_mean * 1e6 << " us per step\n"
+        << std::defaultfloat << std::setprecision(4) << "  offset F_o       [" << report.offset.transpose()
+        << "] N, N*m\n";
+  } else {
+    out << "  contact          no fx..tz columns: pose estimates only\n";
+  }
   out.flags(flags);
 }
 

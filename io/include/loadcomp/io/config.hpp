@@ -6,21 +6,45 @@
 
 #include <Eigen/Core>
 
+#include "loadcomp/contact/contact_estimator.hpp"
 #include "loadcomp/estimation/pose_differentiator.hpp"
+#include "loadcomp/load/inertial_parameters.hpp"
 
 namespace loadcomp::io {
+
+/// Where the F/T sensor's offset F_o (Eq. 30) comes from (`contact.offset.mode`).
+enum class OffsetMode {
+  kEstimate,  ///< estimated over the initial rest window (contact.offset_estimation)
+  kTare,      ///< the sensor was zeroed at rest at the first sample's pose (paper's F_g_init)
+  kFixed,     ///< contact.compensation.offset, as given
+};
+
+/// The default load: the paper's aluminium cylinder (1.042 kg, 11.5 cm diameter, 3.6 cm high)
+/// with its centre of mass 3.8 cm along the sensor's z (a 2 cm adapter plus half the height,
+/// as in tests/contact/free_motion_test.cpp), about the sensor origin in sensor axes.
+load::InertialParameters default_load();
+
+/// The contact estimator's defaults as a configuration gives them: default_load(), the
+/// paper's thresholds and low-pass, and a 0.5 s offset window (the core's default is 0.3 s).
+contact::ContactEstimatorParams default_contact_params();
 
 /// Everything a configuration file sets. Later blocks add their sections here.
 struct Config {
   double rate = 500.0;  ///< Hz, nominal rate of the control loop; sets differentiator.nominal_dt
+                        ///< and contact.low_pass.sample_rate
   estimation::PoseDifferentiatorParams differentiator;
-  Eigen::Vector3d gravity_base = Eigen::Vector3d(0.0, 0.0, -9.81);  ///< m/s², base frame
+  /// m/s², base frame; also contact.compensation.g_base (one source for gravity).
+  Eigen::Vector3d gravity_base = Eigen::Vector3d(0.0, 0.0, -9.81);
+  /// Keys `load`, `sensor` and `contact`. estimate_offset == (offset_mode == kEstimate).
+  contact::ContactEstimatorParams contact = default_contact_params();
+  OffsetMode offset_mode = OffsetMode::kEstimate;  ///< `contact.offset.mode`
 };
 
 /// Parses YAML text. Keys left out keep their defaults. Throws std::invalid_argument whose
 /// message names the source, the line and the key ("cfg.yaml:12: differentiator.linear.
 /// process_noise: expected 9 values, got 3") for unknown keys, wrong sizes or types, non-finite
-/// numbers, negative variances and anything the blocks' Params::validate() rejects.
+/// numbers, negative variances, a physically impossible load and anything the blocks'
+/// Params::validate() rejects.
 Config parse_config(const std::string& yaml_text, const std::string& source_name = "<string>");
 
 /// Reads and parses a file; a missing file also throws std::invalid_argument.

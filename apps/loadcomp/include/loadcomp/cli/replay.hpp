@@ -18,6 +18,19 @@
 ///    with its first line numbers, and the filters carry on. A row whose estimate came out
 ///    non-finite is skipped the same way, so the output never holds NaN.
 ///
+/// Contact estimation: when the input also has ALL of `fx, fy, fz, tx, ty, tz` (the F/T reading,
+/// N and N·m, sensor frame, in the configured reading convention), every accepted row also goes
+/// through a contact::ContactEstimator fed with the differentiator's estimate of the same row,
+/// and the output gains, after the columns above, `nc_*` (Eq. 28, the sensor's wrench on the
+/// load), `contact_*` (Eq. 30, the environment's wrench on the load), `filtered_*`,
+/// `threshold_*` (Eq. 32) and `human_*` (Eq. 33) for each of `fx fy fz tx ty tz`, then
+/// `saturated` and `offset_ready` (0 or 1). Some but not all six columns: CsvError naming the
+/// first missing one. Rows before the offset is known are written with nc_* and threshold_*
+/// computed and contact_* … human_* zero (offset_ready 0). With offset estimation
+/// (contact.estimate_offset), the first contact.offset_estimation.duration seconds must be at
+/// rest without contact: otherwise replay throws std::runtime_error saying how long the robot
+/// must rest and which threshold the row exceeded (no output file is left behind).
+///
 /// Reading and parsing, filtering, and formatting and writing run as three stages on their own
 /// threads, handing over preallocated blocks of rows: nothing is allocated per row.
 
@@ -29,8 +42,11 @@
 #include <string_view>
 #include <vector>
 
+#include "loadcomp/contact/contact_estimator.hpp"
 #include "loadcomp/estimation/pose_differentiator.hpp"
+#include "loadcomp/io/config.hpp"
 #include "loadcomp/math/status.hpp"
+#include "loadcomp/math/types.hpp"
 
 namespace loadcomp::cli {
 
@@ -41,8 +57,20 @@ inline constexpr std::array<std::string_view, 8> kPoseColumns = {"t",  "px", "py
 inline constexpr std::array<std::string_view, 12> kEstimateColumns = {
     "vx", "vy", "vz", "ax", "ay", "az", "wx", "wy", "wz", "dwx", "dwy", "dwz"};
 
+/// The optional F/T reading columns (N ×3, N·m ×3, sensor frame).
+inline constexpr std::array<std::string_view, 6> kWrenchColumns = {"fx", "fy", "fz",
+                                                                   "tx", "ty", "tz"};
+/// The contact outputs; each is written as `<name>_fx` … `<name>_tz`.
+inline constexpr std::array<std::string_view, 5> kContactOutputs = {"nc", "contact", "filtered",
+                                                                    "threshold", "human"};
+
 struct ReplayOptions {
   estimation::PoseDifferentiatorParams differentiator;  ///< the filters' tuning
+  /// Used when the input has the wrench columns (io::Config::contact).
+  contact::ContactEstimatorParams contact = io::default_contact_params();
+  /// Without contact.estimate_offset: true = the sensor was tared at the pose of the first
+  /// accepted row (io::OffsetMode::kTare), false = contact.compensation.offset (kFixed).
+  bool tare_offset = false;
   /// Called from the filtering thread after every block of rows (a few thousand) and once at
   /// the end with (input bytes done, input file size). Optional.
   std::function<void(std::uint64_t bytes_done, std::uint64_t bytes_total)> progress;
@@ -66,6 +94,13 @@ struct ReplayReport {
   double elapsed = 0.0;           ///< s, wall time of the whole replay
   double step_time_mean = 0.0;    ///< s, PoseDifferentiator::update, mean
   double step_time_max = 0.0;     ///< s, PoseDifferentiator::update, worst
+  bool contact = false;           ///< the input had the wrench columns
+  std::uint64_t rows_before_offset = 0;  ///< written with zero contact outputs
+  std::uint64_t rows_saturated = 0;      ///< written with saturated = 1 (human forced to 0)
+  bool offset_known = false;      ///< the offset became known (false: the log ended first)
+  double offset_time = 0.0;       ///< s, t of the row where the offset became known
+  Vector6d offset = Vector6d::Zero();  ///< N, N·m: F_o used (reading sign)
+  double contact_time_mean = 0.0;  ///< s, ContactEstimator::update, mean
 
   std::uint64_t rows_rejected() const noexcept;
 };
