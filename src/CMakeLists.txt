@@ -5,7 +5,8 @@ loadcomp_add_core_library(estimation
   DEPENDS loadcomp_math)
 loadcomp_add_core_library(load
   SOURCES load/inertial_parameters.cpp load/regressor.cpp load/compensation.cpp
-  DEPENDS loadcomp_math)
+          load/identification.cpp load/recursive_identification.cpp
+  DEPENDS loadcomp_math loadcomp_estimation)
 loadcomp_add_core_library(contact
   SOURCES contact/uncertainty_threshold.cpp contact/butterworth.cpp
           contact/offset_estimator.cpp contact/contact_estimator.cpp

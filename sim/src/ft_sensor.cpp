@@ -13,6 +13,7 @@ void FtSensorParams::validate() const {
   math::require_non_negative(noise_std, "noise_std");
   math::require_non_negative(resolution, "resolution");
   math::require_finite(offset, "offset");
+  math::require_finite(offset_drift, "offset_drift");
   math::require_positive(range, "range");
 }
 
@@ -29,8 +30,12 @@ Vector6d FtSensor::non_contact(const TrajectoryPoint& motion) const {
 }
 
 Vector6d FtSensor::read(const TrajectoryPoint& motion, const Vector6d& contact_sensor) {
-  const Vector6d sensor_on_load = non_contact(motion) - contact_sensor;
-  Vector6d r = load::reading_sign(params_.reading) * sensor_on_load + params_.offset;
+  return read_wrench(motion.t, non_contact(motion) - contact_sensor);
+}
+
+Vector6d FtSensor::read_wrench(double t, const Vector6d& sensor_on_load) {
+  Vector6d r = load::reading_sign(params_.reading) * sensor_on_load + params_.offset +
+               params_.offset_drift * t;
   saturated_ = false;
   for (int i = 0; i < 6; ++i) {
     r(i) += params_.noise_std(i) * normal_(rng_);

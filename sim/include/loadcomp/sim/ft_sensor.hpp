@@ -22,6 +22,8 @@ struct FtSensorParams {
   Vector6d resolution =
       (Vector6d() << 1.0 / 16, 1.0 / 16, 1.0 / 16, 1.0 / 752, 1.0 / 752, 1.0 / 752).finished();
   Vector6d offset = Vector6d::Zero();  ///< F_o added to every reading (reading sign)
+  /// N/s ×3, N·m/s ×3: slow linear drift of the offset, F_o(t) = offset + offset_drift·t.
+  Vector6d offset_drift = Vector6d::Zero();
   /// Readings are clamped to ±range. Default: ATI Mini45 (±145 N x, y, ±290 N z, ±5 N·m).
   Vector6d range = (Vector6d() << 145.0, 145.0, 290.0, 5.0, 5.0, 5.0).finished();
   std::uint64_t seed = 1;
@@ -30,7 +32,7 @@ struct FtSensorParams {
   void validate() const;
 };
 
-/// reading = clamp(quantise(s·W_sl + F_o + n), ±range), with W_sl = F_nc(true motion) − W_env
+/// reading = clamp(quantise(s·W_sl + F_o(t) + n), ±range), with W_sl = F_nc(true motion) − W_env
 /// the wrench the sensor applies to the load (Newton–Euler: W_sl + W_env = F_nc, Eq. 28),
 /// s = reading_sign(reading), n the noise. The true motion is the TrajectoryPoint's
 /// (a_s = Rᵀa_base, g_s = Rᵀg_base, ω, ω̇ in sensor axes).
@@ -44,6 +46,9 @@ class FtSensor {
   /// contact_sensor: the wrench the environment applies to the load, at the sensor origin, in
   /// sensor axes (N, N·m), see contact_at().
   Vector6d read(const TrajectoryPoint& motion, const Vector6d& contact_sensor = Vector6d::Zero());
+  /// The same from W_sl directly (the wrench the sensor applies to the load, sensor origin and
+  /// axes), e.g. the spring force of a CompliantMount, at time t (s, for the drift).
+  Vector6d read_wrench(double t, const Vector6d& sensor_on_load);
   /// The exact non-contact wrench F_nc (Eq. 28) for this motion.
   Vector6d non_contact(const TrajectoryPoint& motion) const;
   /// True when the last read() clamped a component.

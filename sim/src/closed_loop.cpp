@@ -1,0 +1,196 @@
+#include "loadcomp/sim/closed_loop.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <stdexcept>
+
+#include "loadcomp/math/quaternion.hpp"
+#include "loadcomp/math/validate.hpp"
+
+namespace loadcomp::sim {
+
+load::InertialParameters aluminium_cylinder() {
+  return load::InertialParameters::from_com_inertia(
+      1.042, Eigen::Vector3d(0.0, 0.0, 0.02 + 0.018),
+      load::InertialParameters::solid_cylinder_inertia(1.042, 0.0575, 0.036));
+}
+
+load::InertialParameters perturbed(const load::InertialParameters& load, double relative_error,
+                                   std::uint64_t seed) {
+  if (relative_error == 0.0) return load;
+  std::mt19937_64 rng(seed);
+  for (int attempt = 0; attempt < 1000; ++attempt) {
+    Vector10d phi = load.vector();
+    for (int j = 0; j < 10; ++j) phi(j) *= (rng() & 1u) ? 1.0 + relative_error : 1.0 - relative_error;
+    try {
+      return load::InertialParameters::from_vector(phi);
+    } catch (const std::invalid_argument&) {  // not physical: draw again
+    }
+  }
+  throw std::invalid_argument("parameter_error: no physical perturbation found");
+}
+
+void ClosedLoopParams::validate() const {
+  math::require_positive(rate, "rate");
+  math::require_positive(duration, "duration");
+  math::require(std::isfinite(script_delay) && script_delay >= 0.0, "script_delay",
+                "must be non-negative");
+  math::require(substeps >= 1, "substeps", "must be at least 1");
+  math::require_finite(start.p, "start.position");
+  math::require(std::abs(start.q.norm() - 1.0) < 1e-6, "start.orientation", "must be unit");
+  robot.validate();
+  sensor.validate();
+  mount.validate();
+  load.validate("load");
+  math::require(std::isfinite(parameter_error) && parameter_error >= 0.0 && parameter_error < 0.5,
+                "parameter_error", "must be in [0, 0.5)");
+  human.validate();
+  for (std::size_t i = 0; i < faults.size(); ++i) {
+    const std::string f = "faults[" + std::to_string(i) + "]";
+    math::require(std::isfinite(faults[i].start) && std::isfinite(faults[i].end) &&
+                      faults[i].end > faults[i].start,
+                  f, "needs finite start < end");
+    math::require_finite(faults[i].force_base, f + ".force");
+  }
+}
+
+control::PipelineParams ClosedLoop::controller_params(const Params& p,
+                                                      const load::InertialParameters& model) {
+  control::PipelineParams c = p.pipeline;
+  c.differentiator.nominal_dt = 1.0 / p.rate;
+  c.differentiator.flange_to_sensor = p.robot.flange_to_sensor;
+  c.contact.low_pass.sample_rate = p.rate;
+  c.contact.compensation.load = model;
+  c.contact.compensation.g_base = p.sensor.g_base;
+  c.contact.compensation.reading = p.sensor.reading;
+  c.contact.sensor_range = p.sensor.range;
+  return c;
+}
+
+ClosedLoop::ClosedLoop(const Params& params, std::shared_ptr<const Trajectory> script)
+    : params_((params.validate(), params)),
+      script_(std::move(script)),
+      model_load_(perturbed(params.load, params.parameter_error, params.parameter_seed)),
+      pipeline_(controller_params(params, model_load_)),
+      robot_(params.robot),
+      sensor_(params.sensor, params.load),
+      payload_(params.load, params.mount, params.sensor.g_base),
+      human_(params.human) {
+  if (params_.mode == LoopMode::kOpen && !script_)
+    throw std::invalid_argument("mode: open loop needs a trajectory");
+  double duration = params_.duration;
+  if (params_.mode == LoopMode::kOpen)
+    duration = std::min(duration, params_.script_delay + script_->duration());
+  steps_ = static_cast<int>(std::floor(duration * params_.rate + 1e-9)) + 1;
+  if (params_.mode == LoopMode::kOpen) {
+    robot_.set_motion(script_at(0.0));
+  } else {
+    robot_.reset(params_.start);
+  }
+  reference_ = {robot_.motion().p_base, robot_.motion().q_base};
+  payload_.reset(robot_.motion());
+  log_.reserve(static_cast<std::size_t>(steps_));
+}
+
+bool ClosedLoop::active(FaultInjection::Kind kind, double t) const noexcept {
+  for (const FaultInjection& f : params_.faults)
+    if (f.kind == kind && t >= f.start && t < f.end) return true;
+  return false;
+}
+
+Vector6d ClosedLoop::env_load(double t) const noexcept {
+  const Eigen::Quaterniond& q = payload_.q_base_load();
+  Vector6d w = human_.wrench_load(t, q);
+  for (const FaultInjection& f : params_.faults) {
+    if (f.kind != FaultInjection::kSaturation || t <= f.start || t >= f.end) continue;
+    w.head<3>() += q.conjugate() * (std::sin(M_PI * (t - f.start) / (f.end - f.start)) * f.force_base);
+  }
+  return w;
+}
+
+TrajectoryPoint ClosedLoop::script_at(double t) const {
+  TrajectoryPoint m = script_->at(std::clamp(t - params_.script_delay, 0.0, script_->duration()));
+  m.t = t;
+  return m;
+}
+
+bool ClosedLoop::step() {
+  if (k_ >= steps_) return false;
+  const double dt = 1.0 / params_.rate;
+  const double t = k_ * dt;
+
+  // 1. Measurements.
+  estimation::FlangePoseSample pose = robot_.measure(t);
+  const estimation::FlangePoseSample* pose_in = &pose;
+  if (active(FaultInjection::kPoseStale, t)) {
+    if (!pose_frozen_) frozen_pose_ = pose, pose_frozen_ = true;
+    pose_in = &frozen_pose_;
+  } else {
+    pose_frozen_ = false;
+  }
+  if (active(FaultInjection::kPoseMissing, t)) pose_in = nullptr;
+
+  control::WrenchSample wrench{t, sensor_.read_wrench(t, payload_.sensor_on_load())};
+  const control::WrenchSample* wrench_in = &wrench;
+  if (active(FaultInjection::kReadingNan, t))
+    wrench.reading_sensor.setConstant(std::numeric_limits<double>::quiet_NaN());
+  if (active(FaultInjection::kReadingStale, t)) {
+    if (!wrench_frozen_) frozen_wrench_ = wrench, wrench_frozen_ = true;
+    wrench_in = &frozen_wrench_;
+  } else {
+    wrench_frozen_ = false;
+  }
+  if (active(FaultInjection::kReadingMissing, t)) wrench_in = nullptr;
+
+  // 2. Control.
+  const control::PipelineOutput& out = pipeline_.step(t, pose_in, wrench_in);
+
+  // 3. Record.
+  StepRecord r;
+  r.t = t;
+  r.truth = robot_.motion();
+  r.truth.t = t;
+  r.estimate = pipeline_.differentiator().estimate();
+  r.contact = pipeline_.contact_estimator().estimate();
+  r.reference = out.base_sensor_ref;
+  r.reference_twist = pipeline_.admittance().reference().twist;
+  r.reference_acceleration = pipeline_.admittance().reference().acceleration;
+  r.human = payload_.load_to_sensor(env_load(t));
+  r.reading = wrench.reading_sensor;
+  r.faults = out.faults;
+  r.latched = out.latched;
+  r.ready = out.ready;
+  log_.push_back(r);
+
+  // 4. Plant to t + dt.
+  const int n = params_.substeps;
+  const double h = dt / n;
+  const Pose target = (params_.mode == LoopMode::kClosed && out.ready) ? out.base_sensor_ref : reference_;
+  const Eigen::Quaterniond q_from = reference_.q;
+  const Eigen::Quaterniond q_to = math::same_hemisphere(target.q, q_from);
+  for (int j = 1; j <= n; ++j) {
+    const double tj = t + j * h;
+    const Vector6d env = env_load(tj - h);
+    if (params_.mode == LoopMode::kClosed) {
+      const double s = static_cast<double>(j) / n;
+      const Pose r_j{reference_.p + s * (target.p - reference_.p), q_from.slerp(s, q_to)};
+      robot_.step(r_j, h);
+    } else {
+      robot_.set_motion(script_at(tj));
+    }
+    payload_.advance(robot_.motion(), env, h);
+  }
+  reference_ = {target.p, q_to};
+  ++k_;
+  return true;
+}
+
+const std::vector<StepRecord>& ClosedLoop::run() {
+  while (step()) {
+  }
+  return log_;
+}
+
+}  // namespace loadcomp::sim

@@ -1,0 +1,132 @@
+#include "loadcomp/sim/payload.hpp"
+
+#include <cmath>
+
+#include <Eigen/LU>
+
+#include "loadcomp/load/regressor.hpp"
+#include "loadcomp/math/quaternion.hpp"
+#include "loadcomp/math/validate.hpp"
+
+namespace loadcomp::sim {
+
+void CompliantMountParams::validate() const {
+  math::require_positive(frequency, "mount.frequency");
+  math::require_positive(rotational_frequency, "mount.rotational_frequency");
+  math::require(std::isfinite(damping_ratio) && damping_ratio >= 0.0, "mount.damping_ratio",
+                "must be non-negative");
+}
+
+Payload::Payload(const load::InertialParameters& load, const CompliantMountParams& mount,
+                 const Eigen::Vector3d& g_base)
+    : load_((load.validate("load"), load)), mount_((mount.validate(), mount)), g_base_(g_base) {
+  math::require_finite(g_base, "g_base");
+  // M's columns: F_nc for unit a and ω̇ with ω = 0, g = 0 (Eq. 28 is linear in them).
+  Matrix6d M;
+  for (int j = 0; j < 6; ++j) {
+    load::SensorMotion u;
+    if (j < 3) u.a_sensor(j) = 1.0; else u.domega_sensor(j - 3) = 1.0;
+    M.col(j) = load::non_contact_wrench(u, load_.vector());
+  }
+  M_inv_ = M.inverse();
+  const double m = load_.mass();
+  const Eigen::Vector3d I = load_.inertia_sensor().diagonal();
+  const double wt = 2.0 * M_PI * mount_.frequency, wr = 2.0 * M_PI * mount_.rotational_frequency;
+  for (int i = 0; i < 3; ++i) {
+    k_(i) = m * wt * wt;
+    d_(i) = 2.0 * mount_.damping_ratio * m * wt;
+    k_(3 + i) = I(i) * wr * wr;
+    d_(3 + i) = 2.0 * mount_.damping_ratio * I(i) * wr;
+  }
+}
+
+Eigen::Vector3d Payload::deflection() const {
+  return sensor_.q_base.conjugate() * (p_L_ - sensor_.p_base);
+}
+
+Eigen::Vector3d Payload::angular_deflection() const {
+  return math::rotation_vector(sensor_.q_base.conjugate() * q_L_);
+}
+
+Vector6d Payload::spring_wrench(const TrajectoryPoint& s) const {
+  const Eigen::Quaterniond q_S_inv = s.q_base.conjugate();
+  const Eigen::Vector3d dp = q_S_inv * (p_L_ - s.p_base);
+  const Eigen::Vector3d dv = q_S_inv * (v_L_ - s.v_base) - s.omega_body.cross(dp);
+  const Eigen::Quaterniond q_SL = q_S_inv * q_L_;
+  const Eigen::Vector3d dth = math::rotation_vector(q_SL);
+  const Eigen::Vector3d dw = q_SL * omega_L_ - s.omega_body;
+  Vector6d w;
+  w.head<3>() = -k_.head<3>().cwiseProduct(dp) - d_.head<3>().cwiseProduct(dv);
+  w.tail<3>() = -k_.tail<3>().cwiseProduct(dth) - d_.tail<3>().cwiseProduct(dw);
+  return w;
+}
+
+Vector6d Payload::load_to_sensor(const Vector6d& w_load) const {
+  if (!mount_.enabled) return w_load;
+  const Eigen::Quaterniond q_SL = sensor_.q_base.conjugate() * q_L_;
+  Vector6d w;
+  w.head<3>() = q_SL * w_load.head<3>();
+  w.tail<3>() = q_SL * w_load.tail<3>() + deflection().cross(w.head<3>());
+  return w;
+}
+
+void Payload::reset(const TrajectoryPoint& sensor) {
+  sensor_ = sensor;
+  env_.setZero();
+  p_L_ = sensor.p_base;
+  q_L_ = sensor.q_base;
+  v_L_ = sensor.v_base;
+  omega_L_ = sensor.omega_body;
+  if (mount_.enabled) {
+    // Static deflection: the spring holds the load against gravity, K·δ = −F_nc(rest), iterated
+    // because the gravity direction in L axes depends on δθ.
+    for (int it = 0; it < 4; ++it) {
+      load::SensorMotion rest;
+      rest.g_sensor = q_L_.conjugate() * g_base_;
+      const Vector6d w_load = load::non_contact_wrench(rest, load_.vector());  // on L, L axes
+      const Eigen::Quaterniond q_SL = sensor.q_base.conjugate() * q_L_;
+      const Vector6d w_S = (Vector6d() << q_SL * w_load.head<3>(), q_SL * w_load.tail<3>()).finished();
+      const Vector6d delta = -w_S.cwiseQuotient(k_);
+      p_L_ = sensor.p_base + sensor.q_base * delta.head<3>();
+      q_L_ = sensor.q_base * math::exp_pure(0.5 * delta.tail<3>());
+    }
+  }
+  advance(sensor, Vector6d::Zero(), 0.0);
+}
+
+void Payload::advance(const TrajectoryPoint& sensor, const Vector6d& env_load, double h) {
+  if (!mount_.enabled) {
+    sensor_ = sensor;
+    p_L_ = sensor.p_base;
+    q_L_ = sensor.q_base;
+    const Eigen::Matrix3d R = sensor.q_base.normalized().toRotationMatrix();
+    sensor_on_load_ =
+        load::non_contact_wrench(load::to_sensor_motion(R, sensor.a_base, sensor.omega_body,
+                                                        sensor.domega_body, g_base_),
+                                 load_.vector()) -
+        env_load;
+    return;
+  }
+  if (h > 0.0) {
+    // Accelerations from the state and the sensor motion at the start of the step.
+    const Vector6d spring_S = spring_wrench(sensor_);
+    const Eigen::Quaterniond q_LS = q_L_.conjugate() * sensor_.q_base;
+    Vector6d w;
+    w << q_LS * spring_S.head<3>(), q_LS * spring_S.tail<3>();
+    load::SensorMotion bias;
+    bias.omega_sensor = omega_L_;
+    bias.g_sensor = q_L_.conjugate() * g_base_;
+    w += env_load - load::non_contact_wrench(bias, load_.vector());
+    const Vector6d acc = M_inv_ * w;  // [a_L in L axes; ω̇_L]
+    v_L_ += (q_L_ * acc.head<3>()) * h;
+    p_L_ += v_L_ * h;
+    q_L_ = math::integrate(q_L_, omega_L_, acc.tail<3>(), h);
+    omega_L_ += acc.tail<3>() * h;
+  }
+  sensor_ = sensor;
+  const Vector6d f = spring_wrench(sensor_);
+  sensor_on_load_.head<3>() = f.head<3>();
+  sensor_on_load_.tail<3>() = f.tail<3>() + deflection().cross(f.head<3>());
+}
+
+}  // namespace loadcomp::sim
