@@ -363,8 +363,6 @@ load::InertialParameters default_load() {
 contact::ContactEstimatorParams default_contact_params() {
   contact::ContactEstimatorParams params;
   params.compensation.load = default_load();
-  params.offset_estimation.duration = 0.5;
-  params.offset_estimation.max_acceleration = 0.6;
   return params;
 }
 

@@ -120,7 +120,7 @@ TEST(ContactEstimator, RefusesAnOffsetWindowWhileMoving) {
   ContactEstimator touched(default_params());
   sim::TrajectoryPoint rest;
   int spread_refusals = 0;
-  for (int k = 0; k < 500; ++k) {
+  for (int k = 0; k < 1000; ++k) {  // 2 s: several windows
     rest.t = k * 0.002;
     const Vector6d w = sim::FtSensor::contact_at(
         Eigen::Vector3d(2.0 * std::sin(2 * std::numbers::pi * 2.0 * rest.t), 0, 0), Eigen::Vector3d(0, 0, 0.05));

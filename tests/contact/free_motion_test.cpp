@@ -124,14 +124,15 @@ int count_exceeding(const std::vector<Sample>& run, const std::function<Vector6d
 TEST(FreeMotion, ExactParametersLeaveAResidualNearZero) {
   Vector6d offset;
   const std::vector<Sample> r = run(cylinder(), no_contact, &offset);
-  // The offset is estimated over the first 0.3 s of rest, then the outputs start.
+  // The offset is estimated over the first rest window (0.5 s by default), then the outputs start.
   EXPECT_EQ(r[160].status, Status::kNotReady);
   int ready_at = -1;
   for (std::size_t k = 0; k < r.size() && ready_at < 0; ++k)
     if (r[k].status == Status::kInitialized) ready_at = static_cast<int>(k);
   ASSERT_GE(ready_at, 0);
-  EXPECT_NEAR(r[ready_at].t, 0.3, 0.03);
-  // Measured: |error| ≤ 0.0027 N, 1.2e-4 N·m (sensor noise σ 0.03 N / 8e-4 N·m, 150 samples).
+  EXPECT_NEAR(r[ready_at].t, contact::OffsetEstimatorParams{}.duration, 0.03);
+  // Measured: |error| ≤ 0.0027 N, 1.2e-4 N·m (sensor noise σ 0.03 N / 8e-4 N·m, the 0.3 s window
+  // this bound was measured with; the default 0.5 s window averages more samples).
   std::printf("offset error %s\n", format(offset - kTrueOffset).c_str());
   EXPECT_LT((offset - kTrueOffset).head<3>().cwiseAbs().maxCoeff(), 0.01);
   EXPECT_LT((offset - kTrueOffset).tail<3>().cwiseAbs().maxCoeff(), 4e-4);

@@ -15,9 +15,10 @@ namespace loadcomp::contact {
 /// transient included; tests/contact/free_motion_test.cpp) with an ATI Mini45-class sensor, and
 /// refuse a window inside a move of MinimumJerkTrajectory::standard().
 struct OffsetEstimatorParams {
-  double duration = 0.3;                  ///< s, length of the rest window
+  double duration = 0.5;                  ///< s, length of the rest window
   double max_speed = 0.01;                ///< m/s, ‖v̂‖ above this is motion
-  double max_acceleration = 0.3;          ///< m/s², ‖â‖ above this is motion
+  double max_acceleration = 0.6;          ///< m/s², ‖â‖ above this is motion (the filter's
+                                          ///< noise at rest reaches 0.36 m/s² with the paper's pose noise)
   double max_angular_speed = 0.03;        ///< rad/s, ‖ω̂‖
   double max_angular_acceleration = 1.0;  ///< rad/s², ‖ω̂̇‖
   /// N ×3, N·m ×3: standard deviation over the window of (reading − model) above this means
