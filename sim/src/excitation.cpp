@@ -14,18 +14,6 @@ namespace {
 
 constexpr double kMargin = 0.99;  // limits are met with 1 % to spare
 
-Scalar3 harmonics(const std::vector<ExcitationTrajectory::Term>& terms, double t) {
-  Scalar3 s;
-  for (const auto& term : terms) {
-    const double w = 2.0 * M_PI * term.frequency;
-    const double arg = w * t + term.phase;
-    s.value += term.amplitude * std::sin(arg);
-    s.d1 += term.amplitude * w * std::cos(arg);
-    s.d2 -= term.amplitude * w * w * std::sin(arg);
-  }
-  return s;
-}
-
 /// w(t): minimum-jerk fade-in over [0, T_f], 1, fade-out over [T − T_f, T].
 Scalar3 window(double t, double T, double fade) {
   if (t < fade) return MinimumJerkTrajectory::profile(t, fade);
@@ -89,15 +77,15 @@ TrajectoryPoint ExcitationTrajectory::evaluate(const Params& p, const Terms& ter
   out.t = t;
   const Scalar3 w = window(t, p.duration, p.fade);
   for (int i = 0; i < 3; ++i) {
-    const Scalar3 x = product(w, harmonics(terms[i], t));
+    const Scalar3 x = product(w, sum_of_sines(terms[i], t));
     out.p_base(i) = p.p_center(i) + x.value;
     out.v_base(i) = x.d1;
     out.a_base(i) = x.d2;
   }
   const std::vector<AxisRotation> rotations = {
-      {Eigen::Vector3d::UnitX(), product(w, harmonics(terms[3], t))},
-      {Eigen::Vector3d::UnitY(), product(w, harmonics(terms[4], t))},
-      {Eigen::Vector3d::UnitZ(), product(w, harmonics(terms[5], t))}};
+      {Eigen::Vector3d::UnitX(), product(w, sum_of_sines(terms[3], t))},
+      {Eigen::Vector3d::UnitY(), product(w, sum_of_sines(terms[4], t))},
+      {Eigen::Vector3d::UnitZ(), product(w, sum_of_sines(terms[5], t))}};
   compose_rotations(p.q_center, rotations, out);
   return out;
 }
@@ -119,7 +107,7 @@ ExcitationTrajectory::ExcitationTrajectory(const Params& params)
       pk.angular_acceleration = std::max(pk.angular_acceleration, x.domega_body.norm());
       const Scalar3 w = window(times(k), p.duration, p.fade);
       for (int j = 3; j < 6; ++j)
-        pk.angle = std::max(pk.angle, std::abs(w.value * harmonics(terms[j], times(k)).value));
+        pk.angle = std::max(pk.angle, std::abs(w.value * sum_of_sines(terms[j], times(k)).value));
     }
     return pk;
   };

@@ -23,8 +23,7 @@ void compose_rotations(const Eigen::Quaterniond& q0, const std::vector<AxisRotat
   out.domega_body = domega;
 }
 
-namespace {
-Scalar3 sum_of_sines(const std::vector<SinusoidTrajectory::Term>& terms, double t) {
+Scalar3 sum_of_sines(const std::vector<SineTerm>& terms, double t) {
   Scalar3 s;
   for (const auto& term : terms) {
     const double w = 2.0 * M_PI * term.frequency;
@@ -35,7 +34,6 @@ Scalar3 sum_of_sines(const std::vector<SinusoidTrajectory::Term>& terms, double 
   }
   return s;
 }
-}  // namespace
 
 SinusoidTrajectory SinusoidTrajectory::standard(double duration) {
   Params p;

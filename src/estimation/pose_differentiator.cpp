@@ -14,10 +14,7 @@ void PoseDifferentiatorParams::validate() const {
   math::require(max_dt >= nominal_dt, "max_dt", "must be at least nominal_dt");
   math::require_positive(quaternion_norm_tolerance, "quaternion_norm_tolerance");
   math::require(quaternion_norm_tolerance < 0.5, "quaternion_norm_tolerance", "must be below 0.5");
-  math::require_finite(flange_to_sensor.p, "flange_to_sensor.translation");
-  math::require_finite(flange_to_sensor.q.coeffs(), "flange_to_sensor.rotation");
-  math::require(std::abs(flange_to_sensor.q.norm() - 1.0) <= 1e-6, "flange_to_sensor.rotation",
-                "must be a unit quaternion (|norm - 1| <= 1e-6)");
+  math::require_pose(flange_to_sensor, "flange_to_sensor");
 }
 
 PoseDifferentiator::PoseDifferentiator(const Params& params)

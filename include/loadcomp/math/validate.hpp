@@ -8,6 +8,8 @@
 
 #include <Eigen/Core>
 
+#include "loadcomp/math/types.hpp"
+
 namespace loadcomp::math {
 
 inline void require(bool condition, const std::string& field, const std::string& what) {
@@ -38,6 +40,14 @@ template <typename Derived>
 void require_positive(const Eigen::MatrixBase<Derived>& value, const std::string& field) {
   require_finite(value, field);
   require((value.array() > 0.0).all(), field, "must be positive");
+}
+
+/// A rigid transform: finite `<field>.translation`, unit `<field>.rotation` (|‖q‖ − 1| ≤ 1e-6).
+inline void require_pose(const Pose& pose, const std::string& field) {
+  require_finite(pose.p, field + ".translation");
+  require_finite(pose.q.coeffs(), field + ".rotation");
+  require(std::abs(pose.q.norm() - 1.0) <= 1e-6, field + ".rotation",
+          "must be a unit quaternion (|norm - 1| <= 1e-6)");
 }
 
 }  // namespace loadcomp::math

@@ -68,9 +68,7 @@ struct ExcitationReport {
 class ExcitationTrajectory final : public Trajectory {
  public:
   using Params = ExcitationParams;
-  struct Term {
-    double amplitude, frequency, phase;  ///< m or rad, Hz, rad
-  };
+  using Term = SineTerm;
   static constexpr int kCoordinates = 6;  ///< x, y, z, θ_x, θ_y, θ_z
   using Terms = std::array<std::vector<Term>, kCoordinates>;
 

@@ -32,6 +32,13 @@ struct Scalar3 {
   double value = 0.0, d1 = 0.0, d2 = 0.0;
 };
 
+/// One sinusoid A·sin(2π f t + φ).
+struct SineTerm {
+  double amplitude, frequency, phase;  ///< m or rad, Hz, rad
+};
+/// Σ_k A_k·sin(2π f_k t + φ_k) with its first two time derivatives.
+Scalar3 sum_of_sines(const std::vector<SineTerm>& terms, double t);
+
 /// An orientation made of successive rotations about fixed axes, R(t) = R₀·Π_i Rot(u_i, θ_i(t)):
 /// its instantaneous axis changes whenever two or more θ_i move. Body-frame rates follow from
 ///   ω = Sᵀu_i·θ̇_i + ω_S,   ω̇ = −ω_S × (Sᵀu_i)·θ̇_i + Sᵀu_i·θ̈_i + ω̇_S,
@@ -47,9 +54,7 @@ void compose_rotations(const Eigen::Quaterniond& q0, const std::vector<AxisRotat
 ///   x_j(t) = c_j + Σ_k A_jk·sin(2π f_jk t + φ_jk).
 class SinusoidTrajectory final : public Trajectory {
  public:
-  struct Term {
-    double amplitude, frequency, phase;  ///< m or rad, Hz, rad
-  };
+  using Term = SineTerm;
   struct Params {
     Eigen::Vector3d p_center = Eigen::Vector3d(0.5, 0.0, 0.4);  ///< m
     std::vector<Term> position[3];                             ///< per base axis
