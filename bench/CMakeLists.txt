@@ -1,4 +1,5 @@
-# Per-step latency of the differentiators, of the KDL baseline and of a BFL peer of the linear KF.
+# Per-step latency of the differentiators, of the pipeline and its blocks, of the KDL baseline
+# and of a BFL peer of the linear KF.
 find_package(benchmark REQUIRED)
 find_package(PkgConfig REQUIRED)
 # orocos-bfl.pc ends its Cflags with a dangling -I; pkg_check_modules drops it.
@@ -6,7 +7,8 @@ pkg_check_modules(BFL REQUIRED IMPORTED_TARGET orocos-bfl)
 
 # differentiator_bench.cpp provides main(): it checks the BFL peer against LinearKalmanFilter
 # before any benchmark runs.
-add_executable(loadcomp_bench differentiator_bench.cpp)
+# pipeline_bench.cpp: the contact estimator, the admittance controller and the whole pipeline.
+add_executable(loadcomp_bench differentiator_bench.cpp pipeline_bench.cpp)
 target_link_libraries(loadcomp_bench PRIVATE loadcomp::loadcomp loadcomp::baseline loadcomp::sim
                       PkgConfig::BFL benchmark::benchmark loadcomp_warnings)
 # replay_bench.cpp belongs to the command-line tool's engineer; the EXISTS guard keeps configure

@@ -99,3 +99,38 @@ contact:
   f_min: [0.4, 0.4, 0.4, 0.1, 0.1, 0.1]
   # ΔΘ = confidence·σ for the Kalman estimates in Eq. 31 (2 → 95 %, the paper's); > 0.
   confidence: 2.0
+
+# Admittance controller (paper Sec. II, Eq. 1: Λ_d·V̇ + D_d·V = F_c), in the compliance frame:
+# translation of the sensor origin in base axes, rotation about the sensor origin in
+# `angular_axes`. Rows/columns and vectors in the order [x y z (linear), x y z (angular)].
+admittance:
+  # Λ_d: 6 diagonal values (kg ×3, kg·m² ×3), each > 0, or 6 rows of 6 (a full matrix,
+  # symmetric positive definite). The default feels like a light object whatever the payload.
+  inertia: [10.0, 10.0, 10.0, 0.5, 0.5, 0.5]
+  # D_d: the same forms (N·s/m ×3, N·m·s/rad ×3). Λ/D = 0.25 s on every axis.
+  damping: [40.0, 40.0, 40.0, 2.0, 2.0, 2.0]
+  # Axes of torque, ω and the angular rows: base (τ rotated to base axes) | sensor (body axes).
+  angular_axes: base
+  # Norm limits on the commanded motion; > 0, .inf disables.
+  max_linear_speed: 0.25           # m/s (ISO 10218-1 collaborative reduced speed)
+  max_angular_speed: 0.5           # rad/s
+  max_linear_acceleration: 1.0     # m/s², also the rate of a fault stop and of wall braking
+  max_angular_acceleration: 2.0    # rad/s², also the rate of a fault stop
+  # [v_x v_y v_z ω_x ω_y ω_z] in the compliance frame; a false axis never moves.
+  axis_enabled: [true, true, true, true, true, true]
+  # |norm - 1| of a pose or measured orientation above this rejects it; > 0.
+  quaternion_norm_tolerance: 1.0e-3
+  # m, box in base axes the reference position of the sensor origin never leaves; -.inf / .inf
+  # leave an axis unbounded (the default). Set it for the cell. min <= max on every axis.
+  workspace:
+    min: [-.inf, -.inf, -.inf]
+    max: [.inf, .inf, .inf]
+
+# The real-time pipeline (differentiator → contact estimator → admittance, with fault handling).
+pipeline:
+  # s, a pose or F/T reading whose timestamp is older than this at a step is stale (a fault
+  # that stops the motion); > 0.
+  max_input_age: 0.02
+  # s, after a fault: faults clear and the human input zero (inside the dead-zone) this long
+  # before motion resumes; >= 0.
+  resume_delay: 0.2

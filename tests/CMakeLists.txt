@@ -39,12 +39,21 @@ loadcomp_add_test(free_motion_test contact/free_motion_test.cpp LIBS loadcomp::s
 if(TARGET loadcomp_cli)
   loadcomp_add_test(csv_test apps/csv_test.cpp LIBS loadcomp_cli)
   loadcomp_add_test(replay_test apps/replay_test.cpp LIBS loadcomp_cli loadcomp::sim)
+  loadcomp_add_test(identify_test apps/identify_test.cpp LIBS loadcomp_cli loadcomp::sim)
   add_test(NAME loadcomp_cli_end_to_end
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/apps/cli_test.sh $<TARGET_FILE:loadcomp_app>
                    ${CMAKE_CURRENT_BINARY_DIR}/cli_test)
   add_test(NAME loadcomp_demo
-           COMMAND loadcomp_app demo --out-dir ${CMAKE_CURRENT_BINARY_DIR}/demo_report)
+           COMMAND loadcomp_app demo --quick --out-dir ${CMAKE_CURRENT_BINARY_DIR}/demo_report)
   set_tests_properties(loadcomp_cli_end_to_end loadcomp_demo PROPERTIES TIMEOUT 120)
+  set_tests_properties(loadcomp_demo PROPERTIES FIXTURES_SETUP demo_report)
+  # Checks the folder loadcomp_demo wrote (report.md, CSVs, figures of merit).
+  add_executable(demo_test apps/demo_test.cpp)
+  target_link_libraries(demo_test PRIVATE loadcomp_cli GTest::gtest_main loadcomp_warnings)
+  target_compile_definitions(demo_test PRIVATE
+                             LOADCOMP_DEMO_REPORT_DIR="${CMAKE_CURRENT_BINARY_DIR}/demo_report")
+  add_test(NAME loadcomp_demo_report COMMAND demo_test)
+  set_tests_properties(loadcomp_demo_report PROPERTIES FIXTURES_REQUIRED demo_report TIMEOUT 60)
 endif()
 loadcomp_add_test(contact_estimator_test contact/contact_estimator_test.cpp LIBS loadcomp::sim)
 loadcomp_add_test(remez_test baseline/remez_test.cpp LIBS loadcomp::baseline)
@@ -57,3 +66,10 @@ loadcomp_add_test(robot_test sim/robot_test.cpp LIBS loadcomp::sim)
 loadcomp_add_test(payload_test sim/payload_test.cpp LIBS loadcomp::sim)
 loadcomp_add_test(scenario_test sim/scenario_test.cpp LIBS loadcomp::sim)
 target_compile_definitions(scenario_test PRIVATE LOADCOMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# `loadcomp rt-check`: exit code and report format (not timing values).
+if(TARGET loadcomp_app)
+  add_test(NAME loadcomp_rt_check
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/apps/rt_check_test.sh $<TARGET_FILE:loadcomp_app>
+                   ${CMAKE_CURRENT_BINARY_DIR}/rt_check_test)
+  set_tests_properties(loadcomp_rt_check PROPERTIES TIMEOUT 120)
+endif()

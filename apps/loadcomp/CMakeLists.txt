@@ -5,10 +5,17 @@
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 
-add_library(loadcomp_cli STATIC src/csv.cpp src/replay.cpp src/generate.cpp src/demo.cpp)
+add_library(loadcomp_cli STATIC src/csv.cpp src/replay.cpp src/generate.cpp src/demo.cpp
+            src/report.cpp src/report_experiments.cpp)
 target_include_directories(loadcomp_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(loadcomp_cli PUBLIC loadcomp::loadcomp loadcomp::io
-                      PRIVATE loadcomp::sim Threads::Threads loadcomp_warnings)
+                      PRIVATE loadcomp::sim loadcomp::baseline Threads::Threads loadcomp_warnings)
+# excite and identify (payload identification, issue 5); identify.hpp exposes sim::ExcitationParams.
+target_sources(loadcomp_cli PRIVATE src/identify.cpp)
+target_link_libraries(loadcomp_cli PUBLIC loadcomp::sim)
+
+# rt-check: the pipeline in a periodic real-time loop, fed by the simulator.
+target_sources(loadcomp_cli PRIVATE src/rt_check.cpp)
 
 add_executable(loadcomp_app src/main.cpp)
 set_target_properties(loadcomp_app PROPERTIES OUTPUT_NAME loadcomp)

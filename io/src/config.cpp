@@ -14,13 +14,20 @@
 #include <utility>
 #include <vector>
 
+#include <Eigen/Cholesky>
 #include <yaml-cpp/yaml.h>
 
 namespace loadcomp::io {
 namespace {
 
-/// What a number read from the file must satisfy besides being finite.
-enum class Bound { kAny, kNonNegative, kPositive };
+/// What a number read from the file must satisfy: finite, unless the bound says otherwise.
+enum class Bound {
+  kAny,
+  kNonNegative,
+  kPositive,
+  kPositiveOrInfinite,  ///< > 0, `.inf` allowed (a limit that `.inf` disables)
+  kNotNaN,              ///< any number, `.inf` and `-.inf` included (an unbounded side)
+};
 
 /// |‖q‖ − 1| above this rejects a rotation; below it the rotation is normalised.
 constexpr double kUnitQuaternionTolerance = 1e-6;
@@ -119,6 +126,70 @@ class Section {
     return true;
   }
 
+  /// Reads a sequence of exactly N booleans (true/false) if the key is present.
+  template <std::size_t N>
+  bool read(std::string_view key, std::array<bool, N>& value) {
+    const Entry* entry = consume(key);
+    if (entry == nullptr) return false;
+    const std::string name = dotted(key);
+    if (!entry->value.IsSequence() || entry->value.size() != N)
+      fail_at(entry->key, name, "expected a sequence of " + std::to_string(N) +
+                                    " booleans, got " + describe(entry->value));
+    for (std::size_t i = 0; i < N; ++i) {
+      const YAML::Node element = entry->value[i];
+      bool b = false;
+      if (!element.IsScalar() || !YAML::convert<bool>::decode(element, b))
+        fail_at(element.IsNull() ? entry->key : element, name + "[" + std::to_string(i) + "]",
+                "expected true or false, got " + describe(element));
+      value[i] = b;
+    }
+    return true;
+  }
+
+  /// Reads a symmetric positive definite 6×6 matrix if the key is present: either its
+  /// diagonal (6 positive numbers) or its 6 rows of 6 numbers. Returns whether it was present.
+  bool read_spd(std::string_view key, Matrix6d& value) {
+    const Entry* entry = consume(key);
+    if (entry == nullptr) return false;
+    const std::string name = dotted(key);
+    const YAML::Node& rows = entry->value;
+    if (!rows.IsSequence() || rows.size() != 6)
+      fail_at(entry->key, name, "expected 6 diagonal values or 6 rows of 6, got " +
+                                    (rows.IsSequence() ? std::to_string(rows.size()) + " values"
+                                                       : describe(rows)));
+    if (!rows[0].IsSequence()) {
+      Vector6d diagonal;
+      for (int i = 0; i < 6; ++i) {
+        const YAML::Node element = rows[static_cast<std::size_t>(i)];
+        diagonal(i) = number(element, element.IsNull() ? entry->key : element,
+                             name + "[" + std::to_string(i) + "]", Bound::kPositive);
+      }
+      value = diagonal.asDiagonal();
+      return true;
+    }
+    Matrix6d m;
+    for (int i = 0; i < 6; ++i) {
+      const YAML::Node row = rows[static_cast<std::size_t>(i)];
+      const std::string row_name = name + "[" + std::to_string(i) + "]";
+      if (!row.IsSequence() || row.size() != 6)
+        fail_at(row.IsNull() ? entry->key : row, row_name,
+                "expected a row of 6 numbers, got " + describe(row));
+      for (int j = 0; j < 6; ++j) {
+        const YAML::Node element = row[static_cast<std::size_t>(j)];
+        m(i, j) = number(element, element.IsNull() ? row : element,
+                         row_name + "[" + std::to_string(j) + "]", Bound::kAny);
+      }
+    }
+    // The tests of AdmittanceControllerParams::validate(), here with the line.
+    const double scale = m.cwiseAbs().maxCoeff();
+    if ((m - m.transpose()).cwiseAbs().maxCoeff() > 1e-12 * scale)
+      fail_at(entry->key, name, "must be symmetric");
+    if (Eigen::LLT<Matrix6d>(0.5 * (m + m.transpose())).info() != Eigen::Success)
+      fail_at(entry->key, name, "must be positive definite");
+    value = m;
+    return true;
+  }
+
   /// Reads the nested map under key, if present, with read_body(Section&), then rejects the
   /// nested keys read_body did not read. Returns whether the key was present.
   template <typename ReadBody>
@@ -183,11 +254,16 @@ class Section {
     double value = 0.0;
     if (!node.IsScalar() || !YAML::convert<double>::decode(node, value))
       fail_at(at, name, "expected a number, got " + describe(node));
-    if (!std::isfinite(value)) fail_at(at, name, "must be finite, got " + node.Scalar());
+    if (std::isnan(value)) fail_at(at, name, "must be finite, got " + node.Scalar());
+    if (std::isinf(value) && bound != Bound::kNotNaN &&
+        !(bound == Bound::kPositiveOrInfinite && value > 0.0))
+      fail_at(at, name, "must be finite, got " + node.Scalar());
     if (bound == Bound::kNonNegative && value < 0.0)
       fail_at(at, name, "must be non-negative, got " + node.Scalar());
     if (bound == Bound::kPositive && value <= 0.0)
       fail_at(at, name, "must be positive, got " + node.Scalar());
+    if (bound == Bound::kPositiveOrInfinite && value <= 0.0)
+      fail_at(at, name, "must be positive (or .inf for no limit), got " + node.Scalar());
     return value;
   }
 
@@ -333,6 +409,39 @@ void read_contact(Section& section, Config& config) {
   section.read("confidence", p.threshold.confidence, Bound::kPositive);
 }
 
+constexpr std::array<std::pair<std::string_view, control::AngularAxes>, 2> kAngularAxes = {{
+    {"base", control::AngularAxes::kBase},
+    {"sensor", control::AngularAxes::kSensor},
+}};
+
+void read_admittance(Section& section, control::AdmittanceControllerParams& p) {
+  section.read_spd("inertia", p.inertia);
+  section.read_spd("damping", p.damping);
+  section.read("angular_axes", p.angular_axes, kAngularAxes);
+  section.read("max_linear_speed", p.max_linear_speed, Bound::kPositiveOrInfinite);
+  section.read("max_angular_speed", p.max_angular_speed, Bound::kPositiveOrInfinite);
+  section.read("max_linear_acceleration", p.max_linear_acceleration, Bound::kPositiveOrInfinite);
+  section.read("max_angular_acceleration", p.max_angular_acceleration,
+               Bound::kPositiveOrInfinite);
+  section.read("axis_enabled", p.axis_enabled);
+  section.read("quaternion_norm_tolerance", p.quaternion_norm_tolerance, Bound::kPositive);
+  section.section("workspace", [&p](Section& workspace) {
+    const bool has_min = workspace.read("min", p.workspace_min, Bound::kNotNaN);
+    const bool has_max = workspace.read("max", p.workspace_max, Bound::kNotNaN);
+    if (has_min && (p.workspace_min.array() == control::kNoLimit).any())
+      workspace.fail("min", "must be below .inf on every axis");
+    if (has_max && (p.workspace_max.array() == -control::kNoLimit).any())
+      workspace.fail("max", "must be above -.inf on every axis");
+    if ((has_min || has_max) && !(p.workspace_min.array() <= p.workspace_max.array()).all())
+      workspace.fail(has_max ? "max" : "min", "must have min <= max on every axis");
+  });
+}
+
+void read_pipeline(Section& section, Config& config) {
+  section.read("max_input_age", config.max_input_age, Bound::kPositive);
+  section.read("resume_delay", config.resume_delay, Bound::kNonNegative);
+}
+
 void read_config(Section& root, Config& config) {
   root.read("rate", config.rate, Bound::kPositive);
   root.read("gravity", config.gravity_base, Bound::kAny);
@@ -345,6 +454,9 @@ void read_config(Section& root, Config& config) {
   root.section("load", [&config](Section& section) { read_load(section, config.contact); });
   root.section("sensor", [&config](Section& section) { read_sensor(section, config.contact); });
   root.section("contact", [&config](Section& section) { read_contact(section, config); });
+  root.section("admittance",
+               [&config](Section& section) { read_admittance(section, config.admittance); });
+  root.section("pipeline", [&config](Section& section) { read_pipeline(section, config); });
   config.differentiator.nominal_dt = 1.0 / config.rate;
   config.contact.compensation.g_base = config.gravity_base;
   config.contact.low_pass.sample_rate = config.rate;
@@ -363,6 +475,16 @@ load::InertialParameters default_load() {
 contact::ContactEstimatorParams default_contact_params() {
   contact::ContactEstimatorParams params;
   params.compensation.load = default_load();
+  return params;
+}
+
+control::PipelineParams Config::pipeline_params() const {
+  control::PipelineParams params;
+  params.differentiator = differentiator;
+  params.contact = contact;
+  params.admittance = admittance;
+  params.max_input_age = max_input_age;
+  params.resume_delay = resume_delay;
   return params;
 }
 
@@ -390,6 +512,16 @@ Config parse_config(const std::string& yaml_text, const std::string& source_name
     config.contact.validate();
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(source_name + ": contact." + e.what());
+  }
+  try {
+    config.admittance.validate();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(source_name + ": admittance." + e.what());
+  }
+  try {
+    config.pipeline_params().validate();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(source_name + ": pipeline." + e.what());
   }
   return config;
 }

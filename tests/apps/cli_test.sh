@@ -2,8 +2,9 @@
 # End-to-end test of the loadcomp executable: cli_test.sh <path to loadcomp> <scratch dir>.
 # generate -> replay succeeds (with the contact columns); a malformed log exits 2 naming its
 # line; a missing column, or some but not all wrench columns, exits 2 naming it; a log that moves
-# during the offset window exits 1 saying so, unless the configuration tares the sensor; bad
-# options fail.
+# during the offset window exits 1 saying so, unless the configuration tares the sensor;
+# excite -> generate --trajectory excitation -> identify round trip, a log without rotation
+# exits 3; bad options fail.
 set -u
 loadcomp=$1
 dir=$2
@@ -66,7 +67,26 @@ printf 'differentiator:\n  bogus: 1\n' >"$dir/bad.yaml"
 rc=$?
 [ $rc -eq 1 ] || fail "invalid configuration exited $rc, expected 1"
 
-# Unreadable input and invalid options fail.
+# Identification round trip: excite -> generate (the same trajectory, simulated) -> identify
+# writes a load section that a configuration accepts; without rotation identify exits 3.
+"$loadcomp" excite --seconds 12 --out "$dir/traj.csv" >"$dir/excite.out" || fail "excite exited $?"
+[ "$(wc -l <"$dir/traj.csv")" -eq 6002 ] || fail "expected 6002 trajectory lines"
+head -n 1 "$dir/traj.csv" | grep -q "^t,px,py,pz,qw,qx,qy,qz,vx," || fail "excite header: $(head -n 1 "$dir/traj.csv")"
+grep -q "condition number" "$dir/excite.out" || fail "excite summary: $(cat "$dir/excite.out")"
+"$loadcomp" generate --trajectory excitation --seconds 13 --rest 1 --out "$dir/ident.csv" 2>/dev/null ||
+  fail "generate --trajectory excitation exited $?"
+"$loadcomp" identify --in "$dir/ident.csv" --out "$dir/load.yaml" >"$dir/identify.out" 2>&1 ||
+  fail "identify exited $?: $(cat "$dir/identify.out")"
+grep -q "^  mass: 1.04" "$dir/load.yaml" || fail "identified mass: $(cat "$dir/load.yaml")"
+"$loadcomp" replay --config "$dir/load.yaml" --in "$dir/log.csv" --out "$dir/out_ident.csv" 2>/dev/null ||
+  fail "replay with the identified load exited $?"
+awk -F, -v OFS=, 'NR > 1 { $5 = 0; $6 = 1; $7 = 0; $8 = 0 } 1' "$dir/ident.csv" >"$dir/no_rotation.csv"
+"$loadcomp" identify --in "$dir/no_rotation.csv" --out "$dir/no_rotation.yaml" >"$dir/no_rotation.out" 2>&1
+rc=$?
+[ $rc -eq 3 ] || fail "a log without rotation exited $rc, expected 3"
+grep -q "BADLY CONDITIONED" "$dir/no_rotation.out" || fail "unclear refusal: $(cat "$dir/no_rotation.out")"
+[ -e "$dir/no_rotation.yaml" ] && fail "a load written for a badly conditioned log"
+
 "$loadcomp" replay --in "$dir/absent.csv" --out "$dir/x.csv" 2>/dev/null && fail "absent input accepted"
 "$loadcomp" generate --rate 0 --out "$dir/x.csv" 2>/dev/null && fail "rate 0 accepted"
 "$loadcomp" generate --trajectory circle --out "$dir/x.csv" 2>/dev/null && fail "bad trajectory accepted"

@@ -1,5 +1,6 @@
 #include "loadcomp/io/config.hpp"
 
+#include <array>
 #include <cstdio>
 #include <fstream>
 #include <ostream>
@@ -53,6 +54,21 @@ void expect_same(const Config& actual, const Config& expected) {
   EXPECT_EQ(c.estimate_offset, d.estimate_offset);
   EXPECT_EQ(c.sensor_range, d.sensor_range);
   EXPECT_EQ(actual.offset_mode, expected.offset_mode);
+  const control::AdmittanceControllerParams& aa = actual.admittance;
+  const control::AdmittanceControllerParams& ae = expected.admittance;
+  EXPECT_EQ(aa.inertia, ae.inertia);
+  EXPECT_EQ(aa.damping, ae.damping);
+  EXPECT_EQ(aa.angular_axes, ae.angular_axes);
+  EXPECT_EQ(aa.max_linear_speed, ae.max_linear_speed);
+  EXPECT_EQ(aa.max_angular_speed, ae.max_angular_speed);
+  EXPECT_EQ(aa.max_linear_acceleration, ae.max_linear_acceleration);
+  EXPECT_EQ(aa.max_angular_acceleration, ae.max_angular_acceleration);
+  EXPECT_EQ(aa.axis_enabled, ae.axis_enabled);
+  EXPECT_EQ(aa.workspace_min, ae.workspace_min);
+  EXPECT_EQ(aa.workspace_max, ae.workspace_max);
+  EXPECT_EQ(aa.quaternion_norm_tolerance, ae.quaternion_norm_tolerance);
+  EXPECT_EQ(actual.max_input_age, expected.max_input_age);
+  EXPECT_EQ(actual.resume_delay, expected.resume_delay);
 }
 
 /// The message of the std::invalid_argument that parsing yaml throws, or "" if it does not.
@@ -180,6 +196,64 @@ contact:
   EXPECT_EQ(c.threshold.f_min(0), 1.0);
   EXPECT_EQ(c.threshold.confidence, 3.0);
   EXPECT_EQ(parse_config("contact: {offset: {mode: tare}}").offset_mode, OffsetMode::kTare);
+}
+
+TEST(Config, ReadsTheAdmittanceAndPipelineKeys) {
+  const Config config = parse_config(R"(
+admittance:
+  inertia: [5, 6, 7, 0.1, 0.2, 0.3]
+  damping:
+    - [20, 1, 0, 0, 0, 0]
+    - [1, 20, 0, 0, 0, 0]
+    - [0, 0, 20, 0, 0, 0]
+    - [0, 0, 0, 1, 0, 0]
+    - [0, 0, 0, 0, 1, 0]
+    - [0, 0, 0, 0, 0, 1]
+  angular_axes: sensor
+  max_linear_speed: 0.1
+  max_angular_speed: .inf
+  max_linear_acceleration: 0.5
+  max_angular_acceleration: 1.5
+  axis_enabled: [true, true, false, false, false, true]
+  quaternion_norm_tolerance: 1e-2
+  workspace: {min: [0.2, -0.5, -.inf], max: [0.8, 0.5, 1.0]}
+pipeline:
+  max_input_age: 0.01
+  resume_delay: 0
+)");
+  const control::AdmittanceControllerParams& a = config.admittance;
+  EXPECT_EQ(a.inertia, (Vector6d() << 5, 6, 7, 0.1, 0.2, 0.3).finished().asDiagonal().toDenseMatrix());
+  EXPECT_EQ(a.damping(0, 1), 1.0);
+  EXPECT_EQ(a.damping(1, 0), 1.0);
+  EXPECT_EQ(a.damping(5, 5), 1.0);
+  EXPECT_EQ(a.angular_axes, control::AngularAxes::kSensor);
+  EXPECT_EQ(a.max_linear_speed, 0.1);
+  EXPECT_EQ(a.max_angular_speed, control::kNoLimit);
+  EXPECT_EQ(a.max_linear_acceleration, 0.5);
+  EXPECT_EQ(a.max_angular_acceleration, 1.5);
+  EXPECT_EQ(a.axis_enabled, (std::array<bool, 6>{true, true, false, false, false, true}));
+  EXPECT_EQ(a.quaternion_norm_tolerance, 1e-2);
+  EXPECT_EQ(a.workspace_min, Eigen::Vector3d(0.2, -0.5, -control::kNoLimit));
+  EXPECT_EQ(a.workspace_max, Eigen::Vector3d(0.8, 0.5, 1.0));
+  EXPECT_EQ(config.max_input_age, 0.01);
+  EXPECT_EQ(config.resume_delay, 0.0);
+  // The pipeline is assembled from the sections, each value from its one source.
+  const control::PipelineParams p = config.pipeline_params();
+  EXPECT_EQ(p.max_input_age, 0.01);
+  EXPECT_EQ(p.admittance.damping, a.damping);
+  EXPECT_EQ(p.differentiator.nominal_dt, config.differentiator.nominal_dt);
+  EXPECT_EQ(p.contact.low_pass.sample_rate, config.rate);
+  EXPECT_NO_THROW(control::Pipeline{p});
+}
+
+TEST(Config, DefaultPipelineIsTheCoresDefault) {
+  const control::PipelineParams p = Config{}.pipeline_params();
+  const control::PipelineParams core;
+  EXPECT_EQ(p.max_input_age, core.max_input_age);
+  EXPECT_EQ(p.resume_delay, core.resume_delay);
+  EXPECT_EQ(p.admittance.inertia, core.admittance.inertia);
+  EXPECT_EQ(p.admittance.damping, core.admittance.damping);
+  EXPECT_NO_THROW(p.validate());
 }
 
 TEST(Config, InertiaAboutTheCentreOfMassIsMovedToTheSensorOrigin) {
@@ -356,6 +430,62 @@ INSTANTIATE_TEST_SUITE_P(
                   "cfg.yaml:2: contact.f_min[5]: must be non-negative"},
         Rejection{"contact:\n  confidence: 0\n", "cfg.yaml:2: contact.confidence: must be positive"},
         Rejection{"contact:\n  threshold: 1\n", "cfg.yaml:2: contact.threshold: unknown key"},
+        // The admittance controller.
+        Rejection{"admittance:\n  inertia: [10, 10, 10, 0.5, 0.5]\n",
+                  "cfg.yaml:2: admittance.inertia: expected 6 diagonal values or 6 rows of 6, "
+                  "got 5 values"},
+        Rejection{"admittance:\n  inertia: [10, 10, 10, 0.5, 0.5, -0.5]\n",
+                  "cfg.yaml:2: admittance.inertia[5]: must be positive"},
+        Rejection{"admittance:\n  damping: 40\n",
+                  "cfg.yaml:2: admittance.damping: expected 6 diagonal values or 6 rows of 6, "
+                  "got '40'"},
+        Rejection{"admittance:\n  damping:\n    - [40, 0, 0, 0, 0, 0]\n"
+                  "    - [0, 40, 0, 0, 0]\n    - [0, 0, 40, 0, 0, 0]\n"
+                  "    - [0, 0, 0, 2, 0, 0]\n    - [0, 0, 0, 0, 2, 0]\n    - [0, 0, 0, 0, 0, 2]\n",
+                  "cfg.yaml:4: admittance.damping[1]: expected a row of 6 numbers"},
+        Rejection{"admittance:\n  damping:\n    - [40, 1, 0, 0, 0, 0]\n"
+                  "    - [0, 40, 0, 0, 0, 0]\n    - [0, 0, 40, 0, 0, 0]\n"
+                  "    - [0, 0, 0, 2, 0, 0]\n    - [0, 0, 0, 0, 2, 0]\n    - [0, 0, 0, 0, 0, 2]\n",
+                  "cfg.yaml:2: admittance.damping: must be symmetric"},
+        Rejection{"\nadmittance:\n  inertia:\n    - [10, 20, 0, 0, 0, 0]\n"
+                  "    - [20, 10, 0, 0, 0, 0]\n    - [0, 0, 10, 0, 0, 0]\n"
+                  "    - [0, 0, 0, 1, 0, 0]\n    - [0, 0, 0, 0, 1, 0]\n    - [0, 0, 0, 0, 0, 1]\n",
+                  "cfg.yaml:3: admittance.inertia: must be positive definite"},
+        Rejection{"admittance:\n  damping: [[1, 0, 0, 0, 0, x], [], [], [], [], []]\n",
+                  "cfg.yaml:2: admittance.damping[0][5]: expected a number, got 'x'"},
+        Rejection{"admittance:\n  angular_axes: tool\n",
+                  "cfg.yaml:2: admittance.angular_axes: expected one of base, sensor, got 'tool'"},
+        Rejection{"admittance:\n  max_linear_speed: -0.25\n",
+                  "cfg.yaml:2: admittance.max_linear_speed: must be positive (or .inf for no "
+                  "limit), got -0.25"},
+        Rejection{"admittance:\n  max_angular_speed: 0\n",
+                  "cfg.yaml:2: admittance.max_angular_speed: must be positive"},
+        Rejection{"admittance:\n  max_linear_acceleration: -.inf\n",
+                  "cfg.yaml:2: admittance.max_linear_acceleration: must be finite"},
+        Rejection{"admittance:\n  max_angular_acceleration: .nan\n",
+                  "cfg.yaml:2: admittance.max_angular_acceleration: must be finite"},
+        Rejection{"admittance:\n  axis_enabled: [true, true, true, true, true]\n",
+                  "cfg.yaml:2: admittance.axis_enabled: expected a sequence of 6 booleans"},
+        Rejection{"admittance:\n  axis_enabled: [true, true, true, true, true, 2]\n",
+                  "cfg.yaml:2: admittance.axis_enabled[5]: expected true or false, got '2'"},
+        Rejection{"admittance:\n  workspace:\n    min: [0, 0, 0]\n    max: [1, -1, 1]\n",
+                  "cfg.yaml:4: admittance.workspace.max: must have min <= max on every axis"},
+        Rejection{"admittance:\n  workspace:\n    min: [0, .inf, 0]\n",
+                  "cfg.yaml:3: admittance.workspace.min: must be below .inf on every axis"},
+        Rejection{"admittance:\n  workspace:\n    max: [0, 0, .nan]\n",
+                  "cfg.yaml:3: admittance.workspace.max[2]: must be finite"},
+        Rejection{"admittance:\n  workspace:\n    low: [0, 0, 0]\n",
+                  "cfg.yaml:3: admittance.workspace.low: unknown key (expected one of: min, max)"},
+        Rejection{"admittance:\n  stiffness: [1, 1, 1, 1, 1, 1]\n",
+                  "cfg.yaml:2: admittance.stiffness: unknown key"},
+        // The pipeline.
+        Rejection{"pipeline:\n  max_input_age: 0\n",
+                  "cfg.yaml:2: pipeline.max_input_age: must be positive"},
+        Rejection{"pipeline:\n  resume_delay: -0.1\n",
+                  "cfg.yaml:2: pipeline.resume_delay: must be non-negative"},
+        Rejection{"pipeline:\n  rate: 500\n",
+                  "cfg.yaml:2: pipeline.rate: unknown key (expected one of: max_input_age, "
+                  "resume_delay)"},
         // What the blocks' validate() rejects, wrapped with the source.
         Rejection{"rate: 4\ndifferentiator:\n  max_dt: 1\n",
                   "cfg.yaml: contact.low_pass.cutoff: must be below half the sample rate"},

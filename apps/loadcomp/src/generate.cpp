@@ -8,6 +8,7 @@
 
 #include "loadcomp/cli/csv.hpp"
 #include "loadcomp/math/validate.hpp"
+#include "loadcomp/sim/excitation.hpp"
 #include "loadcomp/sim/ft_sensor.hpp"
 #include "loadcomp/sim/pose_noise.hpp"
 #include "loadcomp/sim/trajectory.hpp"
@@ -17,11 +18,13 @@ namespace loadcomp::cli {
 TrajectoryKind parse_trajectory_kind(std::string_view name) {
   if (name == "sinusoid") return TrajectoryKind::kSinusoid;
   if (name == "minjerk") return TrajectoryKind::kMinimumJerk;
-  throw std::invalid_argument("trajectory: expected sinusoid or minjerk, got '" +
+  if (name == "excitation") return TrajectoryKind::kExcitation;
+  throw std::invalid_argument("trajectory: expected sinusoid, minjerk or excitation, got '" +
                               std::string(name) + "'");
 }
 
 std::string_view to_string(TrajectoryKind kind) noexcept {
+  if (kind == TrajectoryKind::kExcitation) return "excitation";
   return kind == TrajectoryKind::kSinusoid ? "sinusoid" : "minjerk";
 }
 
@@ -39,6 +42,8 @@ void GenerateOptions::validate() const {
                 "must be a unit quaternion");
   math::require_finite(rest, "rest");
   math::require(rest >= 0.0, "rest", "must be non-negative");
+  math::require(trajectory != TrajectoryKind::kExcitation || seconds - rest > 4.0, "seconds",
+                "must exceed rest + 4 s with the excitation trajectory (two 2 s fades)");
   load.validate("load");
   math::require_finite(g_base, "g_base");
   math::require_positive(ft_range, "ft_range");
@@ -131,7 +136,13 @@ std::uint64_t generate_log(const GenerateOptions& options, const std::string& ou
   const auto rows = static_cast<std::uint64_t>(std::llround(options.seconds * options.rate));
   std::unique_ptr<sim::SinusoidTrajectory> sinusoid;
   std::unique_ptr<RepeatedMinimumJerk> minjerk;
-  if (options.trajectory == TrajectoryKind::kSinusoid)
+  std::unique_ptr<sim::ExcitationTrajectory> excitation;
+  if (options.trajectory == TrajectoryKind::kExcitation) {
+    sim::ExcitationParams params;
+    params.duration = options.seconds - options.rest;
+    params.g_base = options.g_base;
+    excitation = std::make_unique<sim::ExcitationTrajectory>(params);
+  } else if (options.trajectory == TrajectoryKind::kSinusoid)
     sinusoid = std::make_unique<sim::SinusoidTrajectory>(
         sim::SinusoidTrajectory::standard(options.seconds));
   else
@@ -162,9 +173,13 @@ std::uint64_t generate_log(const GenerateOptions& options, const std::string& ou
 
   for (std::uint64_t i = 0; i < rows; ++i) {
     const double t = static_cast<double>(i) / options.rate;
-    const TimeWarp w = warp(t, options.rest);
+    const TimeWarp w = excitation ? TimeWarp{std::max(0.0, t - options.rest), 1.0, 0.0}
+                                  : warp(t, options.rest);
     const sim::TrajectoryPoint s =
-        warped(sinusoid ? sinusoid->at(w.tau) : minjerk->at(w.tau), t, w);
+        warped(excitation ? excitation->at(w.tau)
+               : sinusoid ? sinusoid->at(w.tau)
+                          : minjerk->at(w.tau),
+               t, w);
     const Vector6d contact = push(options, t);
     const Vector6d reading = sensor.read(s, contact);
     const Eigen::Quaterniond q_base_flange = s.q_base * q_sensor_flange;

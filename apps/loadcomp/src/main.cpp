@@ -1,13 +1,17 @@
 /// @file The loadcomp command-line tool.
 ///
 ///   loadcomp replay   [--config FILE] --in LOG.csv --out OUT.csv
-///   loadcomp generate [--trajectory sinusoid|minjerk] [--seconds S] [--rate HZ] [--rest S]
-///                     [--ft-exact] [--push-every S] ... --out LOG.csv
-///   loadcomp demo     [--config FILE] [--in LOG.csv] [--out-dir DIR]
+///   loadcomp generate [--trajectory sinusoid|minjerk|excitation] [--seconds S] [--rate HZ]
+///                     [--rest S] [--ft-exact] [--push-every S] ... --out LOG.csv
+///   loadcomp demo     [--config FILE] [--in LOG.csv] [--out-dir DIR] [--quick]
+///   loadcomp excite   [--config FILE] [--seconds 24] [--rate HZ] [limits...] --out TRAJ.csv
+///   loadcomp identify [--config FILE] --in LOG.csv --out LOAD.yaml
+///   loadcomp rt-check [--config FILE] [--rate 500] [--seconds 10] [--priority 80]
 ///
 /// Exit codes: 0 success; 1 failure (file not readable or writable, invalid configuration or
 /// option, demo outside its bounds); 2 malformed input (missing column, bad row: the message
-/// names the file, line and column). CLI11 usage errors keep CLI11's codes.
+/// names the file, line and column); 3 identify: the log does not determine the load (badly
+/// conditioned, not excited, too few samples). CLI11 usage errors keep CLI11's codes.
 
 #include <unistd.h>
 
@@ -15,13 +19,17 @@
 #include <exception>
 #include <iostream>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
 #include "loadcomp/cli/csv.hpp"
 #include "loadcomp/cli/demo.hpp"
 #include "loadcomp/cli/generate.hpp"
+#include "loadcomp/cli/identify.hpp"
 #include "loadcomp/cli/replay.hpp"
+#include "loadcomp/cli/report.hpp"
+#include "loadcomp/cli/rt_check.hpp"
 #include "loadcomp/io/config.hpp"
 
 #ifndef LOADCOMP_SOURCE_DIR
@@ -34,6 +42,7 @@ using namespace loadcomp;
 
 constexpr int kExitFailure = 1;
 constexpr int kExitMalformed = 2;
+constexpr int kExitBadData = 3;  ///< identify: the log does not determine the load
 
 io::Config config_from(const std::string& path) {
   return path.empty() ? io::Config{} : io::load_config(path);
@@ -73,8 +82,8 @@ int main(int argc, char** argv) {
   std::string trajectory = "minjerk", gen_config_path, gen_out;
   auto* generate_cmd =
       app.add_subcommand("generate", "Write a noisy example log with its truth columns");
-  generate_cmd->add_option("--trajectory", trajectory, "sinusoid or minjerk")
-      ->check(CLI::IsMember({"sinusoid", "minjerk"}))
+  generate_cmd->add_option("--trajectory", trajectory, "sinusoid, minjerk or excitation")
+      ->check(CLI::IsMember({"sinusoid", "minjerk", "excitation"}))
       ->capture_default_str();
   generate_cmd->add_option("--seconds", gen.seconds, "length, s")->capture_default_str();
   generate_cmd->add_option("--rate", gen.rate, "sample rate, Hz")->capture_default_str();
@@ -105,17 +114,110 @@ int main(int argc, char** argv) {
   cli::DemoOptions demo;
   demo.in_path = std::string(LOADCOMP_SOURCE_DIR) + "/data/example_log.csv";
   std::string demo_config_path;
+  cli::ReportOptions report;
+  report.plot_script = std::string(LOADCOMP_SOURCE_DIR) + "/tools/plot_report.py";
   auto* demo_cmd = app.add_subcommand(
-      "demo", "Replay the bundled example log and compare the estimates with its truth");
+      "demo", "Run the paper's experiments in simulation and write a report (report.md, CSVs, "
+              "figures); includes the replay of the bundled example log");
   demo_cmd->add_option("--in", demo.in_path, "log with truth columns")->capture_default_str();
-  demo_cmd->add_option("--out-dir", demo.out_dir, "where replay.csv and summary.txt go")
+  demo_cmd->add_option("--out-dir", report.out_dir, "the report folder (report.md, CSVs, PNGs)")
       ->capture_default_str();
+  demo_cmd->add_flag("--quick", report.quick, "shorter scenarios (for tests)");
   demo_cmd->add_option("--config", demo_config_path, "YAML configuration (default: built-in)")
+      ->check(CLI::ExistingFile);
+
+  cli::ExciteOptions excite;
+  std::string excite_config_path, excite_out;
+  double excite_rate = 0.0;
+  std::vector<double> excite_workspace, excite_center, excite_rotation;
+  auto* excite_cmd = app.add_subcommand(
+      "excite", "Write an exciting trajectory (flange poses) for payload identification");
+  excite_cmd->add_option("--config", excite_config_path,
+                         "YAML configuration: flange_to_sensor, gravity, rate (default: built-in)")
+      ->check(CLI::ExistingFile);
+  excite_cmd->add_option("--out", excite_out, "output CSV: t, flange pose, v, a, w, dw")
+      ->required();
+  excite_cmd->add_option("--seconds", excite.excitation.duration, "length, s")
+      ->capture_default_str();
+  excite_cmd->add_option("--rate", excite_rate,
+                         "rows per second, Hz (default: the configuration's rate)");
+  excite_cmd->add_option("--max-speed", excite.excitation.max_speed, "m/s, sensor origin")
+      ->capture_default_str();
+  excite_cmd->add_option("--max-acceleration", excite.excitation.max_acceleration, "m/s^2")
+      ->capture_default_str();
+  excite_cmd->add_option("--max-angular-speed", excite.excitation.max_angular_speed, "rad/s")
+      ->capture_default_str();
+  excite_cmd->add_option("--max-angular-acceleration", excite.excitation.max_angular_acceleration,
+                         "rad/s^2")
+      ->capture_default_str();
+  excite_cmd->add_option("--max-angle", excite.excitation.max_angle,
+                         "rad, rotation about each base axis from the centre orientation")
+      ->capture_default_str();
+  excite_cmd->add_option("--workspace", excite_workspace,
+                         "m, half extent per base axis of the sensor origin's box "
+                         "(default 0.2 0.2 0.15)")
+      ->expected(3);
+  excite_cmd->add_option("--center", excite_center,
+                         "m, sensor origin at start and end, base frame (default 0.5 0 0.4)")
+      ->expected(3);
+  excite_cmd->add_option("--center-rotation", excite_rotation,
+                         "sensor orientation at start and end, qw qx qy qz "
+                         "(default 0 1 0 0: z down)")
+      ->expected(4);
+  excite_cmd->add_option("--seed", excite.excitation.seed, "of the random candidates")
+      ->capture_default_str();
+  excite_cmd->add_option("--candidates", excite.excitation.candidates,
+                         "candidates tried; the best conditioned is kept")
+      ->capture_default_str();
+
+  cli::IdentifyOptions ident;
+  std::string ident_config_path, ident_in, ident_out;
+  auto* identify_cmd = app.add_subcommand(
+      "identify", "Fit the load's mass, centre of mass and inertia to a log of an excitation");
+  identify_cmd->add_option("--config", ident_config_path,
+                           "YAML configuration: differentiator, flange_to_sensor, gravity, sensor "
+                           "(default: built-in)")
+      ->check(CLI::ExistingFile);
+  identify_cmd->add_option("--in", ident_in,
+                           "log CSV: t, px, py, pz, qw, qx, qy, qz, fx, fy, fz, tx, ty, tz "
+                           "(by name)")
+      ->required();
+  identify_cmd->add_option("--out", ident_out, "the `load` section to paste into the configuration")
+      ->required();
+  identify_cmd->add_option("--sigma-factor", ident.sigma_factor,
+                           "uncertainty.absolute written as this many sigma")
+      ->capture_default_str();
+  identify_cmd->add_option("--max-condition", ident.identification.max_condition_number,
+                           "refuse a log whose column-scaled condition number is above this")
+      ->capture_default_str();
+  identify_cmd->add_option("--min-angular-acceleration",
+                           ident.identification.min_angular_acceleration_rms,
+                           "rad/s^2, refuse a log whose RMS |domega| is below this")
+      ->capture_default_str();
+
+  cli::RtCheckOptions rt;
+  std::string rt_config_path;
+  auto* rt_cmd = app.add_subcommand(
+      "rt-check", "Run the pipeline in a periodic real-time loop on a simulated robot and sensor; "
+                  "report cycle time, wake-up jitter and overruns");
+  rt_cmd->add_option("--rate", rt.rate, "loop rate, Hz")->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  rt_cmd->add_option("--seconds", rt.seconds, "length of the loop, s")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  rt_cmd->add_option("--priority", rt.priority, "SCHED_FIFO priority asked for")
+      ->check(CLI::Range(1, 99))->capture_default_str();
+  rt_cmd->add_option("--config", rt_config_path, "YAML configuration (default: built-in)")
       ->check(CLI::ExistingFile);
 
   CLI11_PARSE(app, argc, argv);
 
   try {
+    if (*rt_cmd) {
+      rt.pipeline = config_from(rt_config_path).pipeline_params();
+      const cli::RtCheckReport report = cli::run_rt_check(rt);
+      cli::print_rt_check_report(report, std::cout);
+      return report.ready ? 0 : kExitFailure;
+    }
     if (*replay_cmd) {
       cli::ReplayOptions options;
       const io::Config config = config_from(config_path);
@@ -147,10 +249,49 @@ int main(int argc, char** argv) {
       demo.differentiator = config.differentiator;
       demo.contact = config.contact;
       demo.tare_offset = config.offset_mode == io::OffsetMode::kTare;
-      const cli::DemoResult result = cli::run_demo(demo, std::cout);
+      report.replay = demo;
+      const cli::ReportResult result = cli::run_report(report, std::cout);
       std::cout << "\n";
-      cli::print_demo_summary(result, demo, std::cout);
+      cli::print_report_summary(result, std::cout);
       return result.passed() ? 0 : kExitFailure;
+    }
+    if (*excite_cmd) {
+      const io::Config config = config_from(excite_config_path);
+      excite.flange_to_sensor = config.differentiator.flange_to_sensor;
+      excite.excitation.g_base = config.gravity_base;
+      excite.rate = excite_rate > 0.0 ? excite_rate : config.rate;
+      if (!excite_workspace.empty())
+        excite.excitation.workspace_half_extent =
+            Eigen::Vector3d(excite_workspace[0], excite_workspace[1], excite_workspace[2]);
+      if (!excite_center.empty())
+        excite.excitation.p_center =
+            Eigen::Vector3d(excite_center[0], excite_center[1], excite_center[2]);
+      if (!excite_rotation.empty())
+        excite.excitation.q_center = Eigen::Quaterniond(excite_rotation[0], excite_rotation[1],
+                                                        excite_rotation[2], excite_rotation[3]);
+      const cli::ExciteReport result = cli::write_excitation(excite, excite_out);
+      cli::print_excitation_summary(result, excite, std::cout);
+      std::cout << "excite: " << result.rows << " rows -> " << excite_out << "\n";
+      return 0;
+    }
+    if (*identify_cmd) {
+      const io::Config config = config_from(ident_config_path);
+      ident.differentiator = config.differentiator;
+      ident.identification.reading = config.contact.compensation.reading;
+      ident.g_base = config.gravity_base;
+      ident.sensor_range = config.contact.sensor_range;
+      const cli::IdentifyReport result = cli::identify(ident_in, ident);
+      cli::print_identification_summary(result, ident, std::cout);
+      if (!result.ok()) {
+        std::cerr << "loadcomp identify: " << ident_in << ": "
+                  << load::to_string(result.result.status) << " (condition number "
+                  << result.result.condition_number << "); nothing written to " << ident_out
+                  << "\n";
+        return kExitBadData;
+      }
+      cli::write_load_yaml(result, ident, ident_out);
+      std::cout << "identify: the load section -> " << ident_out << "\n";
+      return 0;
     }
   } catch (const cli::CsvError& e) {
     std::cerr << "loadcomp: malformed input: " << e.what() << "\n";

@@ -7,6 +7,8 @@
 #include <Eigen/Core>
 
 #include "loadcomp/contact/contact_estimator.hpp"
+#include "loadcomp/control/admittance_controller.hpp"
+#include "loadcomp/control/pipeline.hpp"
 #include "loadcomp/estimation/pose_differentiator.hpp"
 #include "loadcomp/load/inertial_parameters.hpp"
 
@@ -38,12 +40,23 @@ struct Config {
   /// Keys `load`, `sensor` and `contact`. estimate_offset == (offset_mode == kEstimate).
   contact::ContactEstimatorParams contact = default_contact_params();
   OffsetMode offset_mode = OffsetMode::kEstimate;  ///< `contact.offset.mode`
+  /// Key `admittance`: Λ_d, D_d, compliance axes, limits, axis locks, workspace box.
+  control::AdmittanceControllerParams admittance;
+  /// s, `pipeline.max_input_age`: a pose or reading older than this at a step is stale.
+  double max_input_age = control::PipelineParams{}.max_input_age;
+  /// s, `pipeline.resume_delay`: faults clear and human input zero this long before resuming.
+  double resume_delay = control::PipelineParams{}.resume_delay;
+
+  /// The pipeline of these sections (differentiator, contact, admittance, pipeline); each
+  /// value has its one source above.
+  control::PipelineParams pipeline_params() const;
 };
 
 /// Parses YAML text. Keys left out keep their defaults. Throws std::invalid_argument whose
 /// message names the source, the line and the key ("cfg.yaml:12: differentiator.linear.
 /// process_noise: expected 9 values, got 3") for unknown keys, wrong sizes or types, non-finite
-/// numbers, negative variances, a physically impossible load and anything the blocks'
+/// numbers, negative variances or limits, a physically impossible load, a non-SPD admittance
+/// matrix and anything the blocks'
 /// Params::validate() rejects.
 Config parse_config(const std::string& yaml_text, const std::string& source_name = "<string>");
 

@@ -1,5 +1,6 @@
 #pragma once
-/// @file The demo: replay a log that carries its truth (loadcomp generate) and score it.
+/// @file The replay section of `loadcomp demo` (report.hpp runs the rest): replay a log that
+/// carries its truth (loadcomp generate) and score it.
 
 #include <array>
 #include <cstdint>

@@ -44,9 +44,12 @@ namespace loadcomp::cli {
 /// s, the smooth start after the rest (see above).
 inline constexpr double kStartRamp = 1.0;
 
-enum class TrajectoryKind { kSinusoid, kMinimumJerk };
+/// kExcitation: sim::ExcitationTrajectory with its default parameters (the sensor frame's
+/// motion of `loadcomp excite`), lasting seconds − rest and simply delayed by the rest (it
+/// starts at rest and smoothly by itself, so no time warp).
+enum class TrajectoryKind { kSinusoid, kMinimumJerk, kExcitation };
 
-/// "sinusoid" / "minjerk"; throws std::invalid_argument for anything else.
+/// "sinusoid" / "minjerk" / "excitation"; throws std::invalid_argument for anything else.
 TrajectoryKind parse_trajectory_kind(std::string_view name);
 std::string_view to_string(TrajectoryKind kind) noexcept;
 

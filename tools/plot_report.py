@@ -1,0 +1,262 @@
+#!/usr/bin/env python3
+"""Draws the figures of `loadcomp demo`'s report from the CSVs it wrote.
+
+    /usr/bin/python3 tools/plot_report.py REPORT_DIR
+
+Reads estimator_comparison.csv, free_motion.csv, thresholds.csv and hand_guiding.csv in
+REPORT_DIR and writes the PNGs that report.md embeds (see docs/demo.md). The numbers are
+computed by the C++ demo; this script only plots. Exit codes: 0 drawn, 2 usage or missing CSV,
+3 matplotlib or numpy not installed (the demo then reports the figures as skipped).
+"""
+
+import os
+import sys
+
+try:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+except ImportError as e:  # the demo still writes report.md without figures
+    print(f"plot_report.py: {e}", file=sys.stderr)
+    sys.exit(3)
+
+AXES3 = ("x", "y", "z")
+WRENCH = ("fx", "fy", "fz", "tx", "ty", "tz")
+COLORS = ("tab:red", "tab:green", "tab:blue")
+DPI = 110
+
+
+def load(folder, name):
+    """The CSV as a dict of columns (numpy arrays), by header name."""
+    path = os.path.join(folder, name)
+    with open(path) as f:
+        header = f.readline().strip().split(",")
+    data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+    return {h: data[:, i] for i, h in enumerate(header)}
+
+
+def save(fig, folder, name):
+    fig.savefig(os.path.join(folder, name), dpi=DPI)
+    plt.close(fig)
+    print(f"  {name}")
+
+
+def zoom_window(t, length=2.0):
+    """A window of `length` s in the middle of the run."""
+    mid = 0.5 * (t[0] + t[-1]) + 1.0
+    return mid, mid + length
+
+
+def fig3(d, out):
+    t = d["t"]
+    z0, z1 = zoom_window(t)
+    moving = t >= 1.5  # the script starts at 1 s (its truth jumps there)
+    fig, ax = plt.subplots(3, 2, figsize=(12, 8), sharex="col",
+                           gridspec_kw={"width_ratios": [2.2, 1]})
+    for i, a in enumerate(AXES3):
+        g = ax[i, 0]
+        g.plot(t[moving], d[f"diff_w{a}"][moving], color="tab:orange", lw=0.6, label="KDL diff()")
+        g.plot(t[moving], d[f"kf_w{a}"][moving], color="tab:blue", lw=1.2, label="Kalman filter")
+        g.plot(t[moving], d[f"true_w{a}"][moving], color="black", lw=1.0, ls="--", label="truth")
+        g.axvspan(z0, z1, color="0.9", zorder=0)
+        g.set_ylabel(f"ω{a} (rad/s)")
+        g.grid(alpha=0.3)
+        # The curves overlap at this scale: the right column shows the errors.
+        g = ax[i, 1]
+        m = (t >= z0) & (t <= z1)
+        g.plot(t[m], d[f"diff_w{a}"][m] - d[f"true_w{a}"][m], color="tab:orange", lw=0.6, label="diff() − truth")
+        g.plot(t[m], d[f"kf_w{a}"][m] - d[f"true_w{a}"][m], color="tab:blue", lw=1.2, label="Kalman filter − truth")
+        g.axhline(0, color="black", lw=0.6)
+        g.set_ylabel(f"ω{a} error (rad/s)")
+        g.grid(alpha=0.3)
+    ax[0, 0].set_title("Estimates and truth (grey: the window on the right)")
+    ax[0, 1].set_title(f"Errors, {z0:.0f}–{z1:.0f} s")
+    ax[0, 0].legend(loc="upper right", ncol=3, fontsize=8)
+    ax[0, 1].legend(loc="upper right", fontsize=8)
+    ax[2, 0].set_xlabel("time (s)")
+    ax[2, 1].set_xlabel("time (s)")
+    fig.suptitle("Fig. 3 — angular velocity of the sensor frame (sensor axes): Kalman filter vs KDL diff()")
+    fig.tight_layout()
+    save(fig, out, "fig3_angular_velocity.png")
+
+
+def fig4(d, out):
+    t = d["t"]
+    z0, z1 = zoom_window(t)
+    truth = d["true_dwx"]
+    scored = t > t[0] + 2.5
+    lim = 1.6 * np.max(np.abs(truth[scored])) + 0.5
+    fig, ax = plt.subplots(2, 1, figsize=(12, 7.5))
+    for g, m, title in ((ax[0], scored, "Full run"),
+                        (ax[1], (t >= z0) & (t <= z1), f"Zoom {z0:.0f}–{z1:.0f} s: the FIR's delay")):
+        g.plot(t[m], d["diff_dwx"][m], color="0.6", lw=0.5, alpha=0.7, label="diff() twice (clipped)")
+        g.plot(t[m], d["fir_dwx"][m], color="tab:green", lw=1.3, label="diff() + Parks–McClellan FIR 20 Hz")
+        g.plot(t[m], d["kf_dwx"][m], color="tab:blue", lw=1.3, label="Kalman filter (EKF)")
+        g.plot(t[m], truth[m], color="black", lw=1.0, ls="--", label="truth")
+        g.set_ylim(-lim, lim)
+        g.set_ylabel("ω̇x (rad/s²)")
+        g.set_xlabel("time (s)")
+        g.set_title(title)
+        g.grid(alpha=0.3)
+    ax[0].legend(loc="upper right", ncol=4, fontsize=8)
+    fig.suptitle("Fig. 4 — angular acceleration, x axis (sensor axes)")
+    fig.tight_layout()
+    save(fig, out, "fig4_angular_acceleration.png")
+
+
+def fig6(d, out):
+    t = d["t"]
+    fig, ax = plt.subplots(3, 2, figsize=(12, 8.5), sharex=True,
+                           gridspec_kw={"height_ratios": [0.7, 1, 1]})
+    gs = ax[0, 0].get_gridspec()
+    for g in ax[0, :]:
+        g.remove()
+    top = fig.add_subplot(gs[0, :])
+    top.plot(t, d["speed"], color="tab:purple", label="speed (m/s)")
+    top.plot(t, d["acceleration"], color="tab:gray", label="acceleration (m/s²)")
+    top.set_ylabel("m/s, m/s²")
+    top.set_title("True motion of the load")
+    top.legend(loc="upper right", fontsize=8)
+    top.grid(alpha=0.3)
+    for row, (names, unit) in enumerate(((WRENCH[:3], "N"), (WRENCH[3:], "N·m")), start=1):
+        for col, (prefix, title) in enumerate((("measured_", "measured (offset removed)"),
+                                               ("contact_", "estimated contact (Eq. 30, raw)"))):
+            g = ax[row, col]
+            for i, n in enumerate(names):
+                g.plot(t, d[prefix + n], color=COLORS[i], lw=0.8, label=n)
+            g.set_ylabel(f"{'force' if unit == 'N' else 'torque'} ({unit})")
+            g.set_title(f"{'Forces' if unit == 'N' else 'Torques'}: {title}")
+            g.grid(alpha=0.3)
+            g.legend(loc="upper right", ncol=3, fontsize=8)
+        # Same scale left and right, so that the residual reads as small as it is.
+        lo = min(ax[row, 0].get_ylim()[0], ax[row, 1].get_ylim()[0])
+        hi = max(ax[row, 0].get_ylim()[1], ax[row, 1].get_ylim()[1])
+        ax[row, 0].set_ylim(lo, hi)
+        ax[row, 1].set_ylim(lo, hi)
+    ax[2, 0].set_xlabel("time (s)")
+    ax[2, 1].set_xlabel("time (s)")
+    fig.suptitle("Fig. 6 — free motion, no contact: measured wrench vs estimated contact wrench (sensor axes)")
+    fig.tight_layout()
+    save(fig, out, "fig6_free_motion.png")
+
+
+def identification_fig(d, out):
+    t = d["t"]
+    fig, ax = plt.subplots(3, 1, figsize=(12, 7.5), sharex=True)
+    for i, n in enumerate(WRENCH[:3]):
+        g = ax[i]
+        g.plot(t, d["model1_" + n], color="tab:orange", lw=0.8, label="true Φ ± 2 %")
+        g.plot(t, d["contact_" + n], color="black", lw=0.8, label="true Φ")
+        g.plot(t, d["model0_" + n], color="tab:green", lw=0.8, ls="--", label="identified Φ (on top of true Φ)")
+        g.set_ylabel(f"{n} residual (N)")
+        g.grid(alpha=0.3)
+    ax[0].legend(loc="upper right", ncol=3, fontsize=8)
+    ax[2].set_xlabel("time (s)")
+    fig.suptitle("Free-motion contact residual (raw Eq. 30, should be 0) with three sets of load parameters")
+    fig.tight_layout()
+    save(fig, out, "identification_free_motion.png")
+
+
+def fig7(d, out):
+    t = d["t"]
+    fig, ax = plt.subplots(6, 1, figsize=(12, 12), sharex=True)
+    for i, n in enumerate(WRENCH):
+        g = ax[i]
+        th, fm, c = d["threshold_" + n], d["fmin_" + n], d["contact_" + n]
+        g.fill_between(t, -th, th, color="tab:green", alpha=0.2, lw=0, label="adaptive ±F_th (Eq. 32)")
+        g.plot(t, fm, color="tab:red", ls="--", lw=1.0, label="fixed ±F_min")
+        g.plot(t, -fm, color="tab:red", ls="--", lw=1.0)
+        g.plot(t, c, color="tab:blue", lw=0.7, label="raw contact estimate")
+        over = np.abs(c) > fm
+        if over.any():
+            g.plot(t[over], c[over], ".", color="tab:red", ms=2, label="above F_min (false positive)")
+        unit = "N" if i < 3 else "N·m"
+        g.set_ylabel(f"{n} ({unit})")
+        g.grid(alpha=0.3)
+        lim = 1.15 * max(np.max(th), np.max(np.abs(c)), np.max(fm))
+        g.set_ylim(-lim, lim)
+    handles, labels = ax[0].get_legend_handles_labels()
+    ax[0].legend(handles, labels, loc="upper right", ncol=4, fontsize=8)
+    ax[-1].set_xlabel("time (s)")
+    fig.suptitle("Fig. 7 — free motion with 2 % load-parameter errors: raw contact estimate vs thresholds (no contact)")
+    fig.tight_layout()
+    save(fig, out, "fig7_thresholds.png")
+
+
+def fig8(d, out):
+    t = d["t"]
+    fig, ax = plt.subplots(2, 1, figsize=(12, 7.5), sharex=True)
+    for row, names, unit in ((0, WRENCH[:3], "N"), (1, WRENCH[3:], "N·m")):
+        g = ax[row]
+        for i, n in enumerate(names):
+            g.plot(t, d["raw_" + n], color=COLORS[i], lw=0.7, alpha=0.9, label=f"{n} raw")
+        for i, n in enumerate(names):
+            g.plot(t, d["filtered_" + n], color="black", lw=1.2, label="filtered" if i == 0 else None)
+        g.set_ylabel(f"{'force' if unit == 'N' else 'torque'} ({unit})")
+        g.grid(alpha=0.3)
+        g.legend(loc="upper left", ncol=4, fontsize=8)
+    ax[0].annotate("impacts: 40 N, 15 ms\n(filtered: a few N)", xy=(12.0, -38), xytext=(9.0, -30),
+                   fontsize=9, arrowprops={"arrowstyle": "->", "color": "0.3"})
+    ax[1].set_xlabel("time (s)")
+    ax[0].set_title("Contact force at the sensor (sensor axes): pushes 1–10 s, impacts at 12 s and 14 s")
+    fig.suptitle("Fig. 8 — hand guiding: contact estimate not filtered (coloured) and filtered (black)")
+    fig.tight_layout()
+    save(fig, out, "fig8_hand_guiding.png")
+
+
+def trajectory_fig(d, out):
+    t = d["t"]
+    fig, ax = plt.subplots(3, 1, figsize=(12, 9), sharex=True, gridspec_kw={"height_ratios": [1.3, 0.7, 1]})
+    for i, a in enumerate(AXES3):
+        ax[0].plot(t, 1e3 * d[f"ref_p{a}"], color=COLORS[i], lw=1.3, label=f"reference {a}")
+        ax[0].plot(t, 1e3 * d[f"robot_p{a}"], color=COLORS[i], lw=0.8, ls=":", label=f"robot {a}")
+    ax[0].set_ylabel("position − start (mm)")
+    ax[0].set_title("Admittance reference of the sensor origin (base axes) and the robot tracking it")
+    ax[0].legend(loc="upper left", ncol=3, fontsize=8)
+    ax[1].plot(t, 1e3 * d["ref_speed"], color="tab:purple")
+    ax[1].axhline(250, color="tab:red", ls="--", lw=0.8, label="speed limit 250 mm/s")
+    ax[1].set_ylabel("reference speed (mm/s)")
+    ax[1].legend(loc="upper right", fontsize=8)
+    for i, a in enumerate(AXES3):
+        ax[2].plot(t, d[f"true_force_base_{a}"], color=COLORS[i], lw=1.0, label=f"true human force {a}")
+        ax[2].plot(t, d[f"human_force_base_{a}"], color=COLORS[i], lw=1.0, ls="--",
+                   label=f"admittance input {a}")
+    ax[2].set_ylabel("force (N, base axes)")
+    ax[2].set_xlabel("time (s)")
+    ax[2].set_ylim(-15, 15)
+    ax[2].set_title("True force of the human on the load (impacts clipped at ±15 N) and the controller's input")
+    ax[2].legend(loc="upper right", ncol=3, fontsize=8)
+    for g in ax:
+        g.grid(alpha=0.3)
+    fig.suptitle("Hand guiding in closed loop: the trajectory the admittance controller produced")
+    fig.tight_layout()
+    save(fig, out, "admittance_trajectory.png")
+
+
+def main(argv):
+    if len(argv) != 2:
+        print(__doc__, file=sys.stderr)
+        return 2
+    folder = argv[1]
+    try:
+        ec = load(folder, "estimator_comparison.csv")
+        fm = load(folder, "free_motion.csv")
+        th = load(folder, "thresholds.csv")
+        hg = load(folder, "hand_guiding.csv")
+    except OSError as e:
+        print(f"plot_report.py: {e}", file=sys.stderr)
+        return 2
+    fig3(ec, folder)
+    fig4(ec, folder)
+    fig6(fm, folder)
+    identification_fig(fm, folder)
+    fig7(th, folder)
+    fig8(hg, folder)
+    trajectory_fig(hg, folder)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))
