@@ -1,6 +1,7 @@
 #include "loadcomp/control/admittance_controller.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cstddef>
 #include <cmath>
 #include <string>
@@ -206,10 +207,13 @@ Status AdmittanceController::step(const Vector6d& wrench_sensor,
   }
 
   // Braking envelope toward the walls: after this step's trapezoid ½(v0 + v1)·Δt, braking at
-  // a_max from v1 (v1²/2a, exact for the trapezoid of a linear ramp) must still fit in d:
-  //   v1 ≤ ½(−aΔt + √((aΔt)² + 8ad − 4a·v0·Δt)),  v0, v1 toward the wall, d from the start.
-  const double a = P.max_linear_acceleration;
+  // a from v1 (v1²/2a, exact for the trapezoid of a linear ramp) must still fit in d:
+  //   v1 ≤ ½(−aΔt + √((aΔt)² + 8ad − 4a·v0·Δt)),  v0, v1 toward the wall, d from the start,
+  // with a = a_max/√3 per axis, so that braking toward three walls at once stays within a_max.
+  const double a = P.max_linear_acceleration / std::sqrt(3.0);
+  // Caps V's linear components at the envelope; returns which axes it cut.
   const auto brake_at_walls = [&](Vector6d& V) noexcept {
+    std::array<bool, 3> cut = {false, false, false};
     for (int i = 0; i < 3; ++i) {
       double& v = V(kLinear + i);
       const bool up = v > 0.0;
@@ -225,8 +229,10 @@ Status AdmittanceController::step(const Vector6d& wrench_sensor,
       if (std::abs(v) > cap) {
         v = std::copysign(cap, v);
         r.at_workspace_limit = true;
+        cut[i] = true;
       }
     }
+    return cut;
   };
 
   if (r.stopping) {
@@ -240,8 +246,21 @@ Status AdmittanceController::step(const Vector6d& wrench_sensor,
     r.speed_limited |= limit_norm<kAngular>(V1, P.max_angular_speed);
     r.acceleration_limited = limit_change<kLinear>(V1, V0, P.max_linear_acceleration * dt);
     r.acceleration_limited |= limit_change<kAngular>(V1, V0, P.max_angular_acceleration * dt);
-    // The walls win: the norm limit above may have shared the braking with other axes.
-    brake_at_walls(V1);
+    // The walls win: the norm limit above may have shared the braking with other axes. The
+    // braked axes keep their change; the others share what is left of a_max·Δt.
+    const std::array<bool, 3> cut = brake_at_walls(V1);
+    if (cut[0] || cut[1] || cut[2]) {
+      Eigen::Vector3d braked = Eigen::Vector3d::Zero(), free = Eigen::Vector3d::Zero();
+      const Eigen::Vector3d change = (V1 - V0).segment<3>(kLinear);
+      for (int i = 0; i < 3; ++i) (cut[i] ? braked : free)(i) = change(i);
+      const double budget2 = std::pow(P.max_linear_acceleration * dt, 2) - braked.squaredNorm();
+      const double free_norm = free.norm();
+      if (free_norm > 0.0 && free_norm * free_norm > budget2) {
+        free *= budget2 > 0.0 ? std::sqrt(budget2) / free_norm : 0.0;
+        V1.segment<3>(kLinear) = V0.segment<3>(kLinear) + braked + free;
+        r.acceleration_limited = true;
+      }
+    }
     limited = r.speed_limited || r.acceleration_limited || r.at_workspace_limit;
   }
   if (limited) integral = 0.5 * (V0 + V1) * dt;

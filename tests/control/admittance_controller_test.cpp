@@ -319,10 +319,10 @@ TEST(AdmittanceController, WorkspaceBoxHolds) {
     worst_acceleration = std::max(worst_acceleration, (r.twist - V0).head<3>().norm() / 0.002);
   }
   EXPECT_GT(at_wall, 1000);
-  // Near walls the braking adds to the norm-limited change (documented: below ~√3·a_max).
-  std::printf("worst linear acceleration with walls: %.3f m/s^2 (limit %.1f)\n",
+  // Braking toward the walls shares the acceleration limit with the rest of the motion.
+  std::printf("worst linear acceleration with walls: %.12f m/s^2 (limit %.1f)\n",
               worst_acceleration, p.max_linear_acceleration);
-  EXPECT_LT(worst_acceleration, 1.75 * p.max_linear_acceleration);
+  EXPECT_LE(worst_acceleration, p.max_linear_acceleration * (1.0 + 1e-9));
 }
 
 TEST(AdmittanceController, OutsideTheBoxOnlyMovesBackIn) {

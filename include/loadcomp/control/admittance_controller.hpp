@@ -83,17 +83,17 @@ struct AdmittanceReference {
 ///
 /// Commanded motion, in this order: model step; locked axes zeroed; braking envelope (the
 /// velocity toward a workspace wall is capped so that, after this step, braking at
-/// max_linear_acceleration still stops before the wall); norm speed limits (linear and angular
-/// separately); norm acceleration limits on V[k+1] − V[k]; the braking envelope again (the
-/// walls win). With stop() in force the model is skipped and V decelerates straight to zero at
+/// max_linear_acceleration/√3 per axis — a_max in norm toward three walls at once — still stops
+/// before the wall); norm speed limits (linear and angular separately); norm acceleration limits
+/// on V[k+1] − V[k]; the braking envelope again (the walls win: the braked axes keep their
+/// change and the other axes share what is left of a_max·Δt). With stop() in force the model is skipped and V decelerates straight to zero at
 /// the acceleration limits (then the envelope).
 /// Pose: when no limit acted, p += ∫v and θ = ∫ω are the exact integrals above; otherwise the
 /// trapezoid ½(V[k] + V[k+1])·Δt. Then q ← exp_pure(½θ) ⊗ q (kBase) or q ⊗ exp_pure(½θ)
 /// (kSensor), exact when ω keeps its direction over the step, normalised. The position is then
 /// clamped to the box (a position already outside on an axis may only move back in) and the
-/// velocity component into a wall it touches is zeroed. Away from the walls every step obeys
-/// the limits; near a wall the braking on each wall axis (≤ a_max·Δt per axis) adds to the
-/// norm-limited change, so the linear acceleration there stays below about √3·a_max.
+/// velocity component into a wall it touches is zeroed. Every step obeys the limits (tested
+/// with random pushes into a box: worst linear acceleration equal to a_max to 1e-9).
 ///
 /// From rest with zero input the pose is bitwise constant. update() before the first reset()
 /// returns kNotReady. A non-finite wrench or orientation (kNonFinite), a non-unit orientation
