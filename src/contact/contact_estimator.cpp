@@ -58,6 +58,8 @@ Status ContactEstimator::update(double t, const Vector6d& reading_sensor,
                                 const estimation::PoseDerivatives& motion) noexcept {
   if (!std::isfinite(t) || !reading_sensor.allFinite() || !finite(motion))
     return Status::kNonFinite;
+  if (std::abs(motion.q_base_sensor.norm() - 1.0) > kQuaternionNormTolerance)
+    return Status::kBadQuaternion;
   if (started_ && !(t > t_last_)) return Status::kTimeNotIncreasing;
   started_ = true;
   t_last_ = t;

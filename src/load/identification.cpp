@@ -34,8 +34,8 @@ void IdentificationParams::validate() const {
                 "must be non-negative");
   math::require_positive(min_mass, "identification.min_mass");
   math::require_finite(consistency_margin, "identification.consistency_margin");
-  math::require(consistency_margin >= 0.0 && consistency_margin < 1.0 / 3.0,
-                "identification.consistency_margin", "must be in [0, 1/3)");
+  math::require(consistency_margin > 0.0 && consistency_margin < 1.0 / 3.0,
+                "identification.consistency_margin", "must be in (0, 1/3)");
 }
 
 std::string to_string(IdentificationStatus s) {
@@ -54,12 +54,17 @@ std::string to_string(IdentificationStatus s) {
 ConsistentParameters make_consistent(const Vector10d& phi, double min_mass, double margin) {
   ConsistentParameters out;
   std::ostringstream why;
-  double m = phi(InertialParameters::kMass);
+  const double m_fit = phi(InertialParameters::kMass);
+  double m = m_fit;
   if (!(m >= min_mass)) {
     why << "mass " << m << " kg below " << min_mass << " kg; ";
     m = min_mass;
   }
-  const Eigen::Vector3d c = phi.segment<3>(InertialParameters::kFirstMoment) / m;
+  // The centre of mass from the fitted mass when it is positive (clamping m must not scale c
+  // up), at the sensor origin otherwise.
+  const Eigen::Vector3d c = m_fit > 0.0
+                                ? Eigen::Vector3d(phi.segment<3>(InertialParameters::kFirstMoment) / m_fit)
+                                : Eigen::Vector3d::Zero();
   const Eigen::Matrix3d parallel =
       m * (c.squaredNorm() * Eigen::Matrix3d::Identity() - c * c.transpose());
   const Eigen::Matrix3d I_c = InertialParameters::inertia_matrix(phi) - parallel;

@@ -141,11 +141,11 @@ TEST(FreeMotion, ExactParametersLeaveAResidualNearZero) {
   const Stats filt = error_stats(r, [](const Sample& x) { return x.est.filtered; });
   print("raw contact, exact params", raw);
   print("filtered contact, exact params", filt);
-  // Measured over 4.66 s of motion (seeded):
-  //   raw      rms 0.136 0.132 0.149 N, 0.0050 0.0050 0.0011 N·m;
-  //            peak 0.72 0.45 0.59 N, 0.018 0.025 0.0036 N·m (at the moves' jerk peaks, from the
+  // Measured over 4.46 s of motion (seeded, 0.5 s offset window):
+  //   raw      rms 0.137 0.133 0.151 N, 0.0050 0.0051 0.0011 N·m;
+  //            peak 0.71 0.45 0.59 N, 0.018 0.025 0.0036 N·m (at the moves' jerk peaks, from the
   //            Kalman filter's acceleration lag);
-  //   filtered rms 0.090 0.082 0.106 N, peak 0.25 0.21 0.24 N, 0.009 N·m.
+  //   filtered rms 0.090 0.084 0.108 N, peak 0.24 0.21 0.24 N, 0.009 N·m.
   EXPECT_LT(raw.rms.head<3>().maxCoeff(), 0.17);
   EXPECT_LT(raw.rms.tail<3>().maxCoeff(), 0.006);
   EXPECT_LT(raw.peak.head<3>().maxCoeff(), 0.8);
@@ -169,7 +169,7 @@ TEST(FreeMotion, AdaptiveThresholdAvoidsFalseDetectionsWithTwoPercentErrors) {
   for (const Sample& x : r) human += x.est.human.cwiseAbs().maxCoeff() > 0.0;
   std::printf("false detections: adaptive %d fixed %d, human nonzero %d\n", adaptive, fixed, human);
   // Measured: raw rms 0.19 0.18 0.29 N, peak 0.71 0.62 0.85 N; F_th ≈ 1.0 N (mostly the 2σ of
-  // the Kalman acceleration); samples with |F_c| > F_th: 0 adaptive, 485 of 2330 with F_min alone.
+  // the Kalman acceleration); samples with |F_c| > F_th: 0 adaptive, 500 of 2231 with F_min alone.
   EXPECT_EQ(adaptive, 0);
   EXPECT_GT(fixed, 100);
   EXPECT_EQ(human, 0);

@@ -1,5 +1,6 @@
 #include "loadcomp/estimation/quaternion_ekf.hpp"
 
+#include <cstdio>
 #include <random>
 
 #include <Eigen/Eigenvalues>
@@ -105,6 +106,49 @@ TEST(QuaternionEkf, StateStaysUnitAndCovarianceSymmetricPositiveDefinite) {
       ASSERT_GT(Eigen::SelfAdjointEigenSolver<Matrix10d>(P).eigenvalues().minCoeff(), 0.0) << k;
     }
   }
+}
+
+TEST(QuaternionEkf, UpdateEqualsTheLiteralEkfEquations) {
+  // The block-structured update against Eq. 15–19 written out with F of Eq. 24 and C of Eq. 27.
+  const QuaternionEkfParams params;
+  QuaternionEkf ekf(params, 0.002);
+  const auto trajectory = sim::SinusoidTrajectory::standard(4.0);
+  sim::PoseNoise noise(0.0, 1e-5, 13);
+  ekf.initialize(trajectory.at(0.0).q_base);
+  Vector10d x = ekf.state();
+  Matrix10d P = ekf.covariance();
+  Eigen::Matrix<double, 4, 10> C = Eigen::Matrix<double, 4, 10>::Zero();
+  C.leftCols<4>().setIdentity();
+  const Eigen::Matrix4d R = params.measurement_noise.asDiagonal();
+  std::mt19937_64 rng(24);
+  std::uniform_real_distribution<double> jitter(0.001, 0.004);
+  double t = 0.0, worst_x = 0.0, worst_P = 0.0;
+  for (int k = 0; k < 1500; ++k) {
+    const double dt = jitter(rng);
+    t += dt;
+    const Eigen::Quaterniond q = noise.orientation(trajectory.at(t).q_base);
+    ekf.update(q, dt);
+    const Matrix10d F = QuaternionEkf::transition_jacobian(x, dt);
+    const Vector10d x_pred = QuaternionEkf::predict_state(x, dt);
+    const Matrix10d P_pred =
+        F * P * F.transpose() + Matrix10d((dt / 0.002 * params.process_noise).asDiagonal());
+    const Eigen::Matrix<double, 10, 4> K =
+        P_pred * C.transpose() * (C * P_pred * C.transpose() + R).inverse();
+    const Eigen::Vector4d y = math::wxyz(math::same_hemisphere(q, math::from_wxyz(x_pred.head<4>())));
+    x = x_pred + K * (y - C * x_pred);
+    x.head<4>().normalize();
+    const Matrix10d I_KC = Matrix10d::Identity() - K * C;
+    P = I_KC * P_pred * I_KC.transpose() + K * R * K.transpose();
+    worst_x = std::max(worst_x, (x - ekf.state()).cwiseAbs().maxCoeff());
+    // Each difference relative to √(P_ii·P_jj), the scale of its entry.
+    const Vector10d sd = P.diagonal().cwiseSqrt();
+    worst_P = std::max(worst_P, ((P - ekf.covariance()).cwiseAbs().array() /
+                                 (sd * sd.transpose()).array()).maxCoeff());
+  }
+  // Measured: x within 2.3e-11, P within 7.7e-13 of its entries' scale.
+  EXPECT_LT(worst_x, 1e-9);
+  EXPECT_LT(worst_P, 1e-10);
+  std::printf("literal EKF: worst |dx| %.2e, worst relative |dP| %.2e\n", worst_x, worst_P);
 }
 
 TEST(QuaternionEkfParams, RejectsInvalidValues) {

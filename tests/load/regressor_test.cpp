@@ -123,5 +123,14 @@ TEST(Regressor, DoesNotAllocate) {
   EXPECT_TRUE(F.allFinite() && J.allFinite());
 }
 
+TEST(ToSensorMotion, RotatesBaseVectorsIntoSensorAxes) {
+  // R_base_sensor = Rot(z, 90°): the sensor's x axis is the base's y axis, its y the base's −x.
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const SensorMotion m = to_sensor_motion(R, Eigen::Vector3d(1.0, 0.0, 0.0), Eigen::Vector3d::Zero(),
+                                          Eigen::Vector3d::Zero(), Eigen::Vector3d(0.0, 2.0, -9.81));
+  EXPECT_LT((m.a_sensor - Eigen::Vector3d(0.0, -1.0, 0.0)).norm(), 1e-15);
+  EXPECT_LT((m.g_sensor - Eigen::Vector3d(2.0, 0.0, -9.81)).norm(), 1e-15);
+}
+
 }  // namespace
 }  // namespace loadcomp::load

@@ -6,7 +6,9 @@
 
 namespace loadcomp::test {
 
-/// Allocations made between construction and count(); Eigen's malloc guard is also closed.
+/// Allocations made between construction and count() (operator new in all its forms, including
+/// the aligned ones, and malloc, calloc, realloc). Eigen's malloc guard is also closed,
+/// which asserts in builds without NDEBUG.
 class AllocationCounter {
  public:
   AllocationCounter();

@@ -63,12 +63,16 @@ struct ContactEstimate {
 /// unknown; nc and threshold are computed, the other outputs zero); kSaturated: some |F_s^i| ≥
 /// sensor_range^i — the sample is used as is (state advances, `saturated` is set) but the true
 /// wrench is unknown, so `human` is forced to zero for that sample; treat it as a fault (note
-/// loadcomp::accepted() is false for it). kNonFinite and kTimeNotIncreasing leave the state and
-/// the last estimate untouched.
+/// loadcomp::accepted() is false for it). kNonFinite, kBadQuaternion (|‖q̂‖ − 1| above
+/// kQuaternionNormTolerance) and kTimeNotIncreasing leave the state and the last estimate
+/// untouched.
 /// update() is real-time safe: no allocation, no exceptions.
 class ContactEstimator {
  public:
   using Params = ContactEstimatorParams;
+  /// The estimated orientation comes from a filter that keeps it unit; anything further off is
+  /// a caller's error.
+  static constexpr double kQuaternionNormTolerance = 1e-6;
 
   /// Validates params; throws std::invalid_argument naming the field.
   explicit ContactEstimator(const Params& params);

@@ -22,7 +22,7 @@ struct OffsetEstimatorParams {
   double max_angular_speed = 0.03;        ///< rad/s, ‖ω̂‖
   double max_angular_acceleration = 1.0;  ///< rad/s², ‖ω̂̇‖
   /// N ×3, N·m ×3: standard deviation over the window of (reading − model) above this means
-  /// something moved or touched the load (sensor noise is ~0.05 N, ~1e-3 N·m).
+  /// something moved or touched the load (an ATI Mini45's noise is σ ≈ 0.03 N, 8e-4 N·m).
   Vector6d max_residual_std = (Vector6d() << 0.25, 0.25, 0.25, 0.01, 0.01, 0.01).finished();
 
   /// Throws std::invalid_argument naming the offending field.

@@ -45,6 +45,7 @@ class LinearKalmanFilter {
   /// Starts from a measured position, with zero velocity and acceleration.
   void initialize(const Eigen::Vector3d& position) noexcept;
   /// Prediction over dt > 0 s, then correction with the measured position (Eq. 15–19).
+  /// Precondition (checked by PoseDifferentiator, not here): finite input, dt > 0.
   void update(const Eigen::Vector3d& position, double dt) noexcept;
 
   Eigen::Vector3d position() const noexcept { return column(kPosition); }

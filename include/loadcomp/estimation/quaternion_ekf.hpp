@@ -46,6 +46,7 @@ class QuaternionEkf {
   /// Starts from a measured orientation, with zero ω and ω̇.
   void initialize(const Eigen::Quaterniond& q_measured) noexcept;
   /// Prediction over dt > 0 s, then correction with a unit quaternion (either sign).
+  /// Precondition (checked by PoseDifferentiator, not here): finite input, dt > 0, ‖q‖ ≈ 1.
   void update(const Eigen::Quaterniond& q_measured, double dt) noexcept;
 
   /// f of Eq. 23/26.

@@ -131,7 +131,8 @@ struct ConsistentParameters {
 /// Physical consistency with a margin ε: m ≥ min_mass, and the second moments of the mass
 /// about the principal axes of I_c, s_i = ½tr(I_c) − λ_i (λ_i = s_j + s_k), are each
 /// ≥ ε·Σs. That is I_c positive definite and the triangle inequalities λ_j + λ_k − λ_i = 2s_i ≥ 0
-/// with a margin. Outside the set: m is clamped, c = h/m is kept, the s_i are clamped at
+/// with a margin. Outside the set: m is clamped, c = h/m of the fitted m is kept (the sensor
+/// origin when the fitted m ≤ 0), the s_i are clamped at
 /// ε·Σs⁺ in I_c's eigenbasis and I_c rebuilt (a clamp, not a metric projection).
 ConsistentParameters make_consistent(const Vector10d& phi, double min_mass, double margin);
 

@@ -10,7 +10,8 @@
 
 namespace loadcomp::math {
 
-/// Below this ‖v‖ (rad), exp_pure and its Jacobian use their Taylor series (Eq. 4's ε).
+/// Below this ‖v‖ (rad) exp_pure and its Jacobian use their Taylor series (the paper's ε after
+/// Eq. 4); below this ‖q_v‖ log_unit does.
 inline constexpr double kSmallAngle = 1e-4;
 
 /// Exponential of the pure quaternion [0, v] (Eq. 4–5):

@@ -27,7 +27,7 @@ enum class OffsetMode {
 load::InertialParameters default_load();
 
 /// The contact estimator's defaults as a configuration gives them: default_load(), the
-/// paper's thresholds and low-pass, and a 0.5 s offset window (the core's default is 0.3 s).
+/// paper's thresholds, low-pass and offset window.
 contact::ContactEstimatorParams default_contact_params();
 
 /// Everything a configuration file sets. Later blocks add their sections here.
