@@ -74,6 +74,26 @@ TEST(DemoReport, FiguresOfMeritAreWithinTheirBounds) {
   CsvReader reader(p.string(), {"value", "ok"});
   std::vector<double> row(2);
   while (reader.next(row)) EXPECT_EQ(row[1], 1.0) << "line " << reader.line_number();
+  // The verdict again, from value, limit and bound, independently of the report's own `ok`.
+  std::ifstream in(p);
+  std::string line;
+  std::getline(in, line);
+  ASSERT_EQ(line, "id,value,limit,bound,ok");
+  int checked = 0;
+  while (std::getline(in, line)) {
+    std::stringstream fields(line);
+    std::string id, value, limit, bound;
+    std::getline(fields, id, ',');
+    std::getline(fields, value, ',');
+    std::getline(fields, limit, ',');
+    std::getline(fields, bound, ',');
+    ASSERT_TRUE(bound == "at_most" || bound == "at_least" || bound == "none") << id << ": " << bound;
+    if (bound == "none") continue;  // reported only
+    const double v = std::stod(value), l = std::stod(limit);
+    EXPECT_TRUE(bound == "at_most" ? v <= l : v >= l) << id << " = " << v << ", " << bound << " " << l;
+    ++checked;
+  }
+  EXPECT_GT(checked, 20);
 }
 
 TEST(DemoReport, ReportHasEverySectionAndItsFigures) {
