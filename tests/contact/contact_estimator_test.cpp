@@ -141,6 +141,7 @@ TEST(ContactEstimator, SaturationNonFiniteAndTime) {
   sim::FtSensor sensor(sp, cylinder());
   ASSERT_EQ(est.update(0.0, sensor.read(rest), exact(rest)), Status::kOk);
   const ContactEstimate before = est.estimate();
+  ContactEstimator twin = est;  // sees none of the bad samples below
 
   Vector6d bad = sensor.read(rest);
   bad(3) = std::numeric_limits<double>::quiet_NaN();
@@ -149,8 +150,20 @@ TEST(ContactEstimator, SaturationNonFiniteAndTime) {
   d.a_base_sensor_std(1) = std::numeric_limits<double>::infinity();
   EXPECT_EQ(est.update(0.002, sensor.read(rest), d), Status::kNonFinite);
   EXPECT_EQ(est.update(0.0, sensor.read(rest), exact(rest)), Status::kTimeNotIncreasing);
+  estimation::PoseDerivatives not_unit = exact(rest);
+  not_unit.q_base_sensor.coeffs() *= 1.01;
+  EXPECT_EQ(est.update(0.002, sensor.read(rest), not_unit), Status::kBadQuaternion);
   EXPECT_EQ(est.estimate().t, before.t);
   EXPECT_EQ(est.estimate().filtered, before.filtered);
+  // The next good sample gives bit for bit what it gives to an estimator that saw no bad one.
+  const Vector6d pushed = sensor.read(
+      rest, sim::FtSensor::contact_at(Eigen::Vector3d(3.0, 0, 0), Eigen::Vector3d::Zero()));
+  ASSERT_EQ(est.update(0.001, pushed, exact(rest)), Status::kOk);
+  ASSERT_EQ(twin.update(0.001, pushed, exact(rest)), Status::kOk);
+  EXPECT_EQ(est.estimate().contact, twin.estimate().contact);
+  EXPECT_EQ(est.estimate().filtered, twin.estimate().filtered);
+  EXPECT_EQ(est.estimate().threshold, twin.estimate().threshold);
+  EXPECT_EQ(est.estimate().human, twin.estimate().human);
 
   // Pushing 150 N along −x: the sensor holds +150 N on x, beyond its ±145 N range.
   const Vector6d hard = sim::FtSensor::contact_at(Eigen::Vector3d(-150.0, 0, 0), Eigen::Vector3d::Zero());
