@@ -65,9 +65,8 @@ ConsistentParameters make_consistent(const Vector10d& phi, double min_mass, doub
   const Eigen::Vector3d c = m_fit > 0.0
                                 ? Eigen::Vector3d(phi.segment<3>(InertialParameters::kFirstMoment) / m_fit)
                                 : Eigen::Vector3d::Zero();
-  const Eigen::Matrix3d parallel =
-      m * (c.squaredNorm() * Eigen::Matrix3d::Identity() - c * c.transpose());
-  const Eigen::Matrix3d I_c = InertialParameters::inertia_matrix(phi) - parallel;
+  const Eigen::Matrix3d I_c =
+      InertialParameters::inertia_matrix(phi) - InertialParameters::parallel_axis(m, c);
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(I_c);
   const Eigen::Vector3d lambda = eig.eigenvalues();
   // Second moments along the principal axes: s_i = ½tr − λ_i, and λ_i = Σs − s_i.

@@ -11,10 +11,6 @@
 namespace loadcomp::load {
 namespace {
 
-Eigen::Matrix3d parallel_axis(double mass, const Eigen::Vector3d& c) {
-  return mass * (c.squaredNorm() * Eigen::Matrix3d::Identity() - c * c.transpose());
-}
-
 Vector10d make_phi(double mass, const Eigen::Vector3d& com, const Eigen::Matrix3d& I_s) {
   Vector10d phi;
   phi << mass, mass * com, I_s(0, 0), I_s(0, 1), I_s(0, 2), I_s(1, 1), I_s(1, 2), I_s(2, 2);
@@ -93,6 +89,10 @@ Eigen::Matrix3d InertialParameters::solid_cylinder_inertia(double mass, double r
   math::require_positive(height, "height");
   const double transverse = mass * (3.0 * radius * radius + height * height) / 12.0;
   return Eigen::Vector3d(transverse, transverse, 0.5 * mass * radius * radius).asDiagonal();
+}
+
+Eigen::Matrix3d InertialParameters::parallel_axis(double mass, const Eigen::Vector3d& c) noexcept {
+  return mass * (c.squaredNorm() * Eigen::Matrix3d::Identity() - c * c.transpose());
 }
 
 }  // namespace loadcomp::load

@@ -51,6 +51,8 @@ class InertialParameters {
   const Vector10d& vector() const noexcept { return phi_; }
 
   /// The symmetric tensor of Φ's last six entries.
+  /// m(‖c‖²·1 − c·cᵀ): I_sensor = I_com + parallel_axis(m, c) (Steiner).
+  static Eigen::Matrix3d parallel_axis(double mass, const Eigen::Vector3d& c) noexcept;
   static Eigen::Matrix3d inertia_matrix(const Vector10d& phi) noexcept;
 
  private:
