@@ -29,18 +29,13 @@ void LinearKalmanFilter::initialize(const Eigen::Vector3d& position) noexcept {
 }
 
 void LinearKalmanFilter::update(const Eigen::Vector3d& position, double dt) noexcept {
-  Eigen::Matrix3d A;
-  A << 1.0, dt, 0.5 * dt * dt,
-       0.0, 1.0, dt,
-       0.0, 0.0, 1.0;                                                        // Eq. 21
+  const Eigen::Matrix3d A = transition(dt);                                 // Eq. 21
   const double q_scale = dt / nominal_dt_;
   for (int i = 0; i < 3; ++i) {
     Axis& axis = axes_[i];
     const Eigen::Vector3d x_pred = A * axis.x;                               // Eq. 15
     Eigen::Matrix3d P_pred = A * axis.P * A.transpose();                     // Eq. 16
-    P_pred.diagonal() += q_scale * Eigen::Vector3d(params_.process_noise(i),
-                                                   params_.process_noise(3 + i),
-                                                   params_.process_noise(6 + i));
+    P_pred.diagonal() += q_scale * axis_process_noise(i);
     const double R = params_.measurement_noise(i);
     const double S = P_pred(0, 0) + R;
     const Eigen::Vector3d K = P_pred.col(0) / S;                             // Eq. 17
@@ -51,6 +46,19 @@ void LinearKalmanFilter::update(const Eigen::Vector3d& position, double dt) noex
     axis.P = I_KC * P_pred * I_KC.transpose() + R * K * K.transpose();
     axis.P = 0.5 * (axis.P + axis.P.transpose()).eval();
   }
+}
+
+Eigen::Matrix3d LinearKalmanFilter::transition(double dt) noexcept {
+  Eigen::Matrix3d A;
+  A << 1.0, dt, 0.5 * dt * dt,
+       0.0, 1.0, dt,
+       0.0, 0.0, 1.0;
+  return A;
+}
+
+Eigen::Vector3d LinearKalmanFilter::axis_process_noise(int axis) const noexcept {
+  return Eigen::Vector3d(params_.process_noise(axis), params_.process_noise(3 + axis),
+                         params_.process_noise(6 + axis));
 }
 
 Eigen::Vector3d LinearKalmanFilter::column(int i) const noexcept {

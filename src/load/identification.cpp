@@ -305,12 +305,9 @@ PoseDerivativeTrack smooth_pose_derivatives(const std::vector<estimation::Flange
     f.t = poses[k].t;
     f.restart = s == Status::kInitialized;
     const LinearKalmanFilter& lin = diff.linear_filter();
-    const Eigen::Matrix<double, 9, 9> P9 = lin.covariance();
-    const Eigen::Vector3d p = lin.position(), v = lin.velocity(), a = lin.acceleration();
     for (int axis = 0; axis < 3; ++axis) {
-      f.xl[axis] << p(axis), v(axis), a(axis);
-      for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 3; ++c) f.Pl[axis](r, c) = P9(3 * r + axis, 3 * c + axis);
+      f.xl[axis] = lin.axis_state(axis);
+      f.Pl[axis] = lin.axis_covariance(axis);
     }
     f.xa = diff.angular_filter().state();
     f.Pa = diff.angular_filter().covariance();
@@ -319,7 +316,7 @@ PoseDerivativeTrack smooth_pose_derivatives(const std::vector<estimation::Flange
   if (fwd.empty()) return track;
 
   const double dt_nom = params.nominal_dt;
-  const auto& ql = params.linear.process_noise;
+  const LinearKalmanFilter& lin = diff.linear_filter();
   const Vector10d& qa = params.angular.process_noise;
   // Backward pass, in place: fwd[i] becomes the smoothed step.
   for (std::size_t i = fwd.size() - 1; i-- > 0;) {
@@ -328,11 +325,10 @@ PoseDerivativeTrack smooth_pose_derivatives(const std::vector<estimation::Flange
     if (s_next.restart) continue;  // segment boundary: the last step of a segment stays filtered
     const double dt = s_next.t - f.t;
     const double q_scale = dt / dt_nom;
-    Eigen::Matrix3d A;
-    A << 1.0, dt, 0.5 * dt * dt, 0.0, 1.0, dt, 0.0, 0.0, 1.0;
+    const Eigen::Matrix3d A = LinearKalmanFilter::transition(dt);
     for (int axis = 0; axis < 3; ++axis) {
       Eigen::Matrix3d P_pred = A * f.Pl[axis] * A.transpose();
-      P_pred.diagonal() += q_scale * Eigen::Vector3d(ql(axis), ql(3 + axis), ql(6 + axis));
+      P_pred.diagonal() += q_scale * lin.axis_process_noise(axis);
       const Eigen::Matrix3d G = P_pred.ldlt().solve(A * f.Pl[axis]).transpose();
       f.xl[axis] += G * (s_next.xl[axis] - A * f.xl[axis]);
       f.Pl[axis] += G * (s_next.Pl[axis] - P_pred) * G.transpose();

@@ -58,6 +58,12 @@ class LinearKalmanFilter {
 
   /// The 9-state covariance, order [p v a] (the cross-axis blocks are zero).
   Eigen::Matrix<double, 9, 9> covariance() const noexcept;
+  /// One axis (0, 1, 2): its state [p, v, a], covariance and diag(Q) per nominal step.
+  const Eigen::Vector3d& axis_state(int axis) const noexcept { return axes_[axis].x; }
+  const Eigen::Matrix3d& axis_covariance(int axis) const noexcept { return axes_[axis].P; }
+  Eigen::Vector3d axis_process_noise(int axis) const noexcept;
+  /// A of Eq. 21 for one axis: [1 Δt ½Δt²; 0 1 Δt; 0 0 1].
+  static Eigen::Matrix3d transition(double dt) noexcept;
   const Params& params() const noexcept { return params_; }
 
  private:
