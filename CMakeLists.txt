@@ -24,19 +24,25 @@ add_library(loadcomp_warnings INTERFACE)
 target_compile_options(loadcomp_warnings INTERFACE -Wall -Wextra -Wpedantic
                        $<$<BOOL:${LOADCOMP_WERROR}>:-Werror>)
 
-# loadcomp_add_core_library(<area> SOURCES ...): one core target per area, Eigen only,
-# exported as loadcomp::<area>.
+# loadcomp_add_core_library(<area> [INTERFACE] SOURCES ... DEPENDS ...): one core target per
+# area, Eigen only, exported as loadcomp::<area>.
 function(loadcomp_add_core_library area)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS" ${ARGN})
-  add_library(loadcomp_${area} ${ARG_SOURCES})
+  cmake_parse_arguments(ARG "INTERFACE" "" "SOURCES;DEPENDS" ${ARGN})
+  if(ARG_INTERFACE)
+    add_library(loadcomp_${area} INTERFACE)
+    set(scope INTERFACE)
+  else()
+    add_library(loadcomp_${area} ${ARG_SOURCES})
+    set_target_properties(loadcomp_${area} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+    target_link_libraries(loadcomp_${area} PRIVATE $<BUILD_INTERFACE:loadcomp_warnings>)
+    set(scope PUBLIC)
+  endif()
   add_library(loadcomp::${area} ALIAS loadcomp_${area})
-  set_target_properties(loadcomp_${area} PROPERTIES EXPORT_NAME ${area}
-                        POSITION_INDEPENDENT_CODE ON)
-  target_include_directories(loadcomp_${area} PUBLIC
+  set_target_properties(loadcomp_${area} PROPERTIES EXPORT_NAME ${area})
+  target_include_directories(loadcomp_${area} ${scope}
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-  target_link_libraries(loadcomp_${area} PUBLIC Eigen3::Eigen ${ARG_DEPENDS}
-                        PRIVATE $<BUILD_INTERFACE:loadcomp_warnings>)
+  target_link_libraries(loadcomp_${area} ${scope} Eigen3::Eigen ${ARG_DEPENDS})
   set_property(GLOBAL APPEND PROPERTY LOADCOMP_CORE_TARGETS loadcomp_${area})
 endfunction()
 
@@ -50,7 +56,8 @@ add_library(loadcomp::loadcomp ALIAS loadcomp)
 target_link_libraries(loadcomp INTERFACE ${core_targets})
 
 # Leaf targets: adapters at the edges.
-add_subdirectory(io)        # YAML configuration, CSV logs
+add_subdirectory(io)              # YAML configuration, CSV logs
+add_subdirectory(identification)  # offline payload identification and its excitation
 add_subdirectory(sim)       # test trajectories and the simulator
 add_subdirectory(baseline)  # the paper's KDL numerical-differentiation baseline
 if(LOADCOMP_BUILD_APPS)
@@ -58,8 +65,8 @@ if(LOADCOMP_BUILD_APPS)
 endif()
 
 # Install and export the core and the configuration loader.
-install(DIRECTORY include/ io/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(TARGETS loadcomp ${core_targets} loadcomp_io EXPORT loadcompTargets
+install(DIRECTORY include/ io/include/ identification/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS loadcomp ${core_targets} loadcomp_io loadcomp_identification EXPORT loadcompTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(EXPORT loadcompTargets NAMESPACE loadcomp::

@@ -25,7 +25,7 @@
 #include "loadcomp/estimation/pose_differentiator.hpp"
 #include "loadcomp/estimation/quaternion_ekf.hpp"
 #include "loadcomp/sim/pose_noise.hpp"
-#include "loadcomp/sim/trajectory.hpp"
+#include "loadcomp/trajectory/trajectory.hpp"
 
 namespace {
 
@@ -38,7 +38,7 @@ constexpr double kDt = 0.002;  // s, 500 Hz (the paper's rate)
 /// 10 s of noisy sensor poses at 500 Hz.
 const std::vector<FlangePoseSample>& stream() {
   static const std::vector<FlangePoseSample> samples = [] {
-    const auto traj = loadcomp::sim::SinusoidTrajectory::standard(10.0);
+    const auto traj = loadcomp::trajectory::SinusoidTrajectory::standard(10.0);
     loadcomp::sim::PoseNoise noise(10e-6, 1e-5, 42);
     std::vector<FlangePoseSample> s;
     for (int k = 0; k < static_cast<int>(traj.duration() / kDt); ++k) {

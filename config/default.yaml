@@ -13,12 +13,11 @@ gravity: [0.0, 0.0, -9.81]
 # The F/T sensor frame in the robot flange frame (fixed, from the mounting drawing).
 flange_to_sensor:
   translation: [0.0, 0.0, 0.0]    # m, p_flange_sensor, flange axes
-  rotation: [1.0, 0.0, 0.0, 0.0]  # q_flange_sensor, (w, x, y, z), unit (|norm - 1| <= 1e-6)
+  rotation: [1.0, 0.0, 0.0, 0.0]  # q_flange_sensor, (w, x, y, z), unit (|norm - 1| <= 1e-3, normalised)
 
 # Pose differentiator: velocities and accelerations of the sensor frame (paper Sec. III).
 differentiator:
   max_dt: 0.5                        # s, a longer gap between samples restarts the filters; >= 1/rate
-  quaternion_norm_tolerance: 1.0e-3  # |norm - 1| of a reported flange quaternion above this rejects the sample; in (0, 0.5)
 
   # Linear Kalman filter on p_base_sensor (Eq. 14-22), state [p, v, a] in base axes.
   linear:
@@ -118,8 +117,6 @@ admittance:
   max_angular_acceleration: 2.0    # rad/s², also the rate of a fault stop
   # [v_x v_y v_z ω_x ω_y ω_z] in the compliance frame; a false axis never moves.
   axis_enabled: [true, true, true, true, true, true]
-  # |norm - 1| of a pose or measured orientation above this rejects it; > 0.
-  quaternion_norm_tolerance: 1.0e-3
   # m, box in base axes the reference position of the sensor origin never leaves; -.inf / .inf
   # leave an axis unbounded (the default). Set it for the cell. min <= max on every axis.
   workspace:

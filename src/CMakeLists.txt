@@ -1,16 +1,21 @@
-loadcomp_add_core_library(math SOURCES math/quaternion.cpp)
+# The core: pure Eigen, one target per area, each depending only on the areas below it.
+#   core (header-only: types, statuses, validation) ← math ← trajectory
+#   math ← estimation;  math ← load ← contact;  estimation, contact ← control
+loadcomp_add_core_library(core INTERFACE)
+loadcomp_add_core_library(math SOURCES math/quaternion.cpp DEPENDS loadcomp_core)
+loadcomp_add_core_library(trajectory SOURCES trajectory/trajectory.cpp DEPENDS loadcomp_math)
 loadcomp_add_core_library(estimation
   SOURCES estimation/linear_kalman_filter.cpp estimation/quaternion_ekf.cpp
-          estimation/pose_differentiator.cpp
+          estimation/pose_differentiator.cpp estimation/smoother.cpp
   DEPENDS loadcomp_math)
 loadcomp_add_core_library(load
   SOURCES load/inertial_parameters.cpp load/regressor.cpp load/compensation.cpp
-          load/identification.cpp load/recursive_identification.cpp
-  DEPENDS loadcomp_math loadcomp_estimation)
+          load/recursive_identification.cpp
+  DEPENDS loadcomp_math)
 loadcomp_add_core_library(contact
   SOURCES contact/uncertainty_threshold.cpp contact/butterworth.cpp
           contact/offset_estimator.cpp contact/contact_estimator.cpp
-  DEPENDS loadcomp_load loadcomp_estimation)
+  DEPENDS loadcomp_load)
 loadcomp_add_core_library(control
   SOURCES control/admittance_controller.cpp control/pipeline.cpp
   DEPENDS loadcomp_contact loadcomp_estimation)

@@ -10,9 +10,9 @@ add_library(loadcomp_cli STATIC src/csv.cpp src/replay.cpp src/generate.cpp src/
 target_include_directories(loadcomp_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(loadcomp_cli PUBLIC loadcomp::loadcomp loadcomp::io
                       PRIVATE loadcomp::sim loadcomp::baseline Threads::Threads loadcomp_warnings)
-# excite and identify (payload identification, issue 5); identify.hpp exposes sim::ExcitationParams.
+# excite and identify (payload identification); identify.hpp exposes identification::ExcitationParams.
 target_sources(loadcomp_cli PRIVATE src/identify.cpp)
-target_link_libraries(loadcomp_cli PUBLIC loadcomp::sim)
+target_link_libraries(loadcomp_cli PUBLIC loadcomp::sim loadcomp::identification)
 
 # rt-check: the pipeline in a periodic real-time loop, fed by the simulator.
 target_sources(loadcomp_cli PRIVATE src/rt_check.cpp)

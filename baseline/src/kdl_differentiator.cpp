@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "loadcomp/math/validate.hpp"
+#include "loadcomp/core/validate.hpp"
 
 namespace loadcomp::baseline {
 namespace {
@@ -17,14 +17,12 @@ Eigen::Vector3d to_eigen(const KDL::Vector& v) { return Eigen::Vector3d(v.x(), v
 }  // namespace
 
 void KdlDifferentiatorParams::validate() const {
-  math::require_positive(max_dt, "max_dt");
-  math::require_positive(quaternion_norm_tolerance, "quaternion_norm_tolerance");
-  math::require(quaternion_norm_tolerance < 0.5, "quaternion_norm_tolerance", "must be below 0.5");
-  math::require_pose(flange_to_sensor, "flange_to_sensor");
+  require_positive(max_dt, "max_dt");
+  require_pose(flange_to_sensor, "flange_to_sensor");
 }
 
 KdlDifferentiator::KdlDifferentiator(const Params& params)
-    : params_((params.validate(), params)) {
+    : params_(validated(params)) {
   params_.flange_to_sensor.q.normalize();
   F_flange_sensor_ = to_kdl(params_.flange_to_sensor.q, params_.flange_to_sensor.p);
 }
@@ -33,7 +31,7 @@ Status KdlDifferentiator::update(const estimation::FlangePoseSample& sample) noe
   if (!std::isfinite(sample.t) || !sample.p_base_flange.allFinite() ||
       !sample.q_base_flange.coeffs().allFinite())
     return Status::kNonFinite;
-  if (std::abs(sample.q_base_flange.norm() - 1.0) > params_.quaternion_norm_tolerance)
+  if (std::abs(sample.q_base_flange.norm() - 1.0) > kQuaternionNormTolerance)
     return Status::kBadQuaternion;
   if (initialized() && !(sample.t > t_last_)) return Status::kTimeNotIncreasing;
 

@@ -6,7 +6,7 @@
 #include <numbers>
 #include <string>
 
-#include "loadcomp/math/validate.hpp"
+#include "loadcomp/core/validate.hpp"
 
 namespace loadcomp::baseline {
 namespace {
@@ -154,34 +154,34 @@ bool converged(const std::vector<int>& ext, const std::vector<double>& E) {
 }  // namespace
 
 void RemezParams::validate() const {
-  math::require(numtaps >= 3, "numtaps", "must be at least 3");
-  math::require_positive(sample_rate, "sample_rate");
-  math::require(grid_density >= 1, "grid_density", "must be at least 1");
-  math::require(max_iterations >= 1, "max_iterations", "must be at least 1");
-  math::require(!desired.empty(), "desired", "must hold one gain per band (at least one band)");
-  math::require(bands.size() == 2 * desired.size(), "bands",
+  require(numtaps >= 3, "numtaps", "must be at least 3");
+  require_positive(sample_rate, "sample_rate");
+  require(grid_density >= 1, "grid_density", "must be at least 1");
+  require(max_iterations >= 1, "max_iterations", "must be at least 1");
+  require(!desired.empty(), "desired", "must hold one gain per band (at least one band)");
+  require(bands.size() == 2 * desired.size(), "bands",
                 "must hold two edges per band (" + std::to_string(2 * desired.size()) +
                     " for " + std::to_string(desired.size()) + " desired gains)");
-  math::require(weights.size() == desired.size(), "weights", "must hold one weight per band");
-  for (double d : desired) math::require_finite(d, "desired");
-  for (double w : weights) math::require_positive(w, "weights");
-  for (double b : bands) math::require_finite(b, "bands");
-  math::require(bands.front() >= 0.0, "bands", "must start at or above 0 Hz");
-  math::require(bands.back() <= 0.5 * sample_rate, "bands", "must end at or below sample_rate/2");
+  require(weights.size() == desired.size(), "weights", "must hold one weight per band");
+  for (double d : desired) require_finite(d, "desired");
+  for (double w : weights) require_positive(w, "weights");
+  for (double b : bands) require_finite(b, "bands");
+  require(bands.front() >= 0.0, "bands", "must start at or above 0 Hz");
+  require(bands.back() <= 0.5 * sample_rate, "bands", "must end at or below sample_rate/2");
   for (std::size_t i = 0; i + 1 < bands.size(); ++i) {
     // A band is [low, high] with low < high; successive bands may touch but not overlap.
     if (i % 2 == 0)
-      math::require(bands[i] < bands[i + 1], "bands", "each band needs low edge < high edge");
+      require(bands[i] < bands[i + 1], "bands", "each band needs low edge < high edge");
     else
-      math::require(bands[i] <= bands[i + 1], "bands", "must be increasing (bands overlap)");
+      require(bands[i] <= bands[i + 1], "bands", "must be increasing (bands overlap)");
   }
   const int r = numtaps % 2 == 1 ? (numtaps + 1) / 2 : numtaps / 2;
   for (std::size_t k = 0; k < desired.size(); ++k)
-    math::require(band_grid_points((bands[2 * k + 1] - bands[2 * k]) / sample_rate, r,
+    require(band_grid_points((bands[2 * k + 1] - bands[2 * k]) / sample_rate, r,
                                    grid_density) >= 1,
                   "bands", "band " + std::to_string(k) + " is too narrow for the grid");
   if (numtaps % 2 == 0 && bands.back() == 0.5 * sample_rate)
-    math::require(desired.back() == 0.0, "desired",
+    require(desired.back() == 0.0, "desired",
                   "an even numtaps (type II) filter has zero gain at sample_rate/2");
 }
 
@@ -195,7 +195,7 @@ RemezDesign design_remez(const RemezParams& params) {
   for (double& e : edges) e /= params.sample_rate;
   Grid grid = dense_grid(edges, params.desired, params.weights, r, params.grid_density);
   const int g = static_cast<int>(grid.f.size());
-  math::require(g >= r + 1, "bands", "the grid holds fewer points than the r+1 extremals");
+  require(g >= r + 1, "bands", "the grid holds fewer points than the r+1 extremals");
 
   // Type II: A = cos(πf)·P, fit P to D/cos(πf) with weight W·cos(πf).
   if (!odd) {
@@ -214,12 +214,12 @@ RemezDesign design_remez(const RemezParams& params) {
   for (; iteration < params.max_iterations; ++iteration) {
     const Interpolant P = interpolate(ext, grid);
     for (int i = 0; i < g; ++i) E[i] = grid.W[i] * (grid.D[i] - P(grid.f[i]));
-    math::require(search_extremals(E, ext), "bands",
+    require(search_extremals(E, ext), "bands",
                   "the exchange found too few or too many extrema at iteration " +
                       std::to_string(iteration) + "; try reducing the transition band width");
     if (converged(ext, E)) break;
   }
-  math::require(iteration < params.max_iterations, "max_iterations",
+  require(iteration < params.max_iterations, "max_iterations",
                 "no convergence after " + std::to_string(params.max_iterations) +
                     " iterations; try reducing the transition band width");
 

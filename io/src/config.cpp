@@ -29,9 +29,6 @@ enum class Bound {
   kNotNaN,              ///< any number, `.inf` and `-.inf` included (an unbounded side)
 };
 
-/// |‖q‖ − 1| above this rejects a rotation; below it the rotation is normalised.
-constexpr double kUnitQuaternionTolerance = 1e-6;
-
 /// "source:line" with the 1-based line of mark, or "source" alone when the mark is unknown.
 std::string location(const std::string& source, const YAML::Mark& mark) {
   return mark.is_null() ? source : source + ":" + std::to_string(mark.line + 1);
@@ -285,9 +282,10 @@ void read_flange_to_sensor(Section& section, Pose& flange_to_sensor) {
   Eigen::Vector4d wxyz(q.w(), q.x(), q.y(), q.z());
   if (section.read("rotation", wxyz, Bound::kAny)) {
     const double norm = wxyz.norm();
-    if (std::abs(norm - 1.0) > kUnitQuaternionTolerance) {
+    if (std::abs(norm - 1.0) > kQuaternionNormTolerance) {
       std::ostringstream what;
-      what << "must be a unit quaternion (w, x, y, z), its norm is " << norm;
+      what << "must be a unit quaternion (w, x, y, z) within |norm - 1| <= "
+           << kQuaternionNormTolerance << ", its norm is " << norm;
       section.fail("rotation", what.str());
     }
     flange_to_sensor.q = Eigen::Quaterniond(wxyz(0), wxyz(1), wxyz(2), wxyz(3)).normalized();
@@ -296,7 +294,6 @@ void read_flange_to_sensor(Section& section, Pose& flange_to_sensor) {
 
 void read_differentiator(Section& section, estimation::PoseDifferentiatorParams& params) {
   section.read("max_dt", params.max_dt, Bound::kPositive);
-  section.read("quaternion_norm_tolerance", params.quaternion_norm_tolerance, Bound::kPositive);
   section.section("linear", [&p = params.linear](Section& linear) {
     linear.read("process_noise", p.process_noise, Bound::kNonNegative);
     linear.read("measurement_noise", p.measurement_noise, Bound::kPositive);
@@ -424,7 +421,6 @@ void read_admittance(Section& section, control::AdmittanceControllerParams& p) {
   section.read("max_angular_acceleration", p.max_angular_acceleration,
                Bound::kPositiveOrInfinite);
   section.read("axis_enabled", p.axis_enabled);
-  section.read("quaternion_norm_tolerance", p.quaternion_norm_tolerance, Bound::kPositive);
   section.section("workspace", [&p](Section& workspace) {
     const bool has_min = workspace.read("min", p.workspace_min, Bound::kNotNaN);
     const bool has_max = workspace.read("max", p.workspace_max, Bound::kNotNaN);

@@ -7,7 +7,7 @@
 #include <stdexcept>
 
 #include "loadcomp/math/quaternion.hpp"
-#include "loadcomp/math/validate.hpp"
+#include "loadcomp/core/validate.hpp"
 
 namespace loadcomp::sim {
 
@@ -33,26 +33,26 @@ load::InertialParameters perturbed(const load::InertialParameters& load, double 
 }
 
 void ClosedLoopParams::validate() const {
-  math::require_positive(rate, "rate");
-  math::require_positive(duration, "duration");
-  math::require(std::isfinite(script_delay) && script_delay >= 0.0, "script_delay",
+  require_positive(rate, "rate");
+  require_positive(duration, "duration");
+  require(std::isfinite(script_delay) && script_delay >= 0.0, "script_delay",
                 "must be non-negative");
-  math::require(substeps >= 1, "substeps", "must be at least 1");
-  math::require_finite(start.p, "start.position");
-  math::require(std::abs(start.q.norm() - 1.0) < 1e-6, "start.orientation", "must be unit");
+  require(substeps >= 1, "substeps", "must be at least 1");
+  require_finite(start.p, "start.position");
+  require_unit(start.q, "start.orientation");
   robot.validate();
   sensor.validate();
   mount.validate();
   load.validate("load");
-  math::require(std::isfinite(parameter_error) && parameter_error >= 0.0 && parameter_error < 0.5,
+  require(std::isfinite(parameter_error) && parameter_error >= 0.0 && parameter_error < 0.5,
                 "parameter_error", "must be in [0, 0.5)");
   human.validate();
   for (std::size_t i = 0; i < faults.size(); ++i) {
     const std::string f = "faults[" + std::to_string(i) + "]";
-    math::require(std::isfinite(faults[i].start) && std::isfinite(faults[i].end) &&
+    require(std::isfinite(faults[i].start) && std::isfinite(faults[i].end) &&
                       faults[i].end > faults[i].start,
                   f, "needs finite start < end");
-    math::require_finite(faults[i].force_base, f + ".force");
+    require_finite(faults[i].force_base, f + ".force");
   }
 }
 
@@ -69,8 +69,8 @@ control::PipelineParams ClosedLoop::controller_params(const Params& p,
   return c;
 }
 
-ClosedLoop::ClosedLoop(const Params& params, std::shared_ptr<const Trajectory> script)
-    : params_((params.validate(), params)),
+ClosedLoop::ClosedLoop(const Params& params, std::shared_ptr<const trajectory::Trajectory> script)
+    : params_(validated(params)),
       script_(std::move(script)),
       model_load_(perturbed(params.load, params.parameter_error, params.parameter_seed)),
       pipeline_(controller_params(params, model_load_)),
@@ -110,8 +110,8 @@ Vector6d ClosedLoop::env_load(double t) const noexcept {
   return w;
 }
 
-TrajectoryPoint ClosedLoop::script_at(double t) const {
-  TrajectoryPoint m = script_->at(std::clamp(t - params_.script_delay, 0.0, script_->duration()));
+trajectory::TrajectoryPoint ClosedLoop::script_at(double t) const {
+  trajectory::TrajectoryPoint m = script_->at(std::clamp(t - params_.script_delay, 0.0, script_->duration()));
   m.t = t;
   return m;
 }

@@ -4,24 +4,24 @@
 #include <cmath>
 
 #include "loadcomp/load/regressor.hpp"
-#include "loadcomp/math/validate.hpp"
+#include "loadcomp/core/validate.hpp"
 
 namespace loadcomp::sim {
 
 void FtSensorParams::validate() const {
-  math::require_finite(g_base, "g_base");
-  math::require_non_negative(noise_std, "noise_std");
-  math::require_non_negative(resolution, "resolution");
-  math::require_finite(offset, "offset");
-  math::require_finite(offset_drift, "offset_drift");
-  math::require_positive(range, "range");
+  require_finite(g_base, "g_base");
+  require_non_negative(noise_std, "noise_std");
+  require_non_negative(resolution, "resolution");
+  require_finite(offset, "offset");
+  require_finite(offset_drift, "offset_drift");
+  require_positive(range, "range");
 }
 
 FtSensor::FtSensor(const Params& params, const load::InertialParameters& load)
-    : params_((params.validate(), params)), load_((load.validate("load"), load)),
+    : params_(validated(params)), load_(validated(load, "load")),
       rng_(params.seed) {}
 
-Vector6d FtSensor::non_contact(const TrajectoryPoint& motion) const {
+Vector6d FtSensor::non_contact(const trajectory::TrajectoryPoint& motion) const {
   const Eigen::Matrix3d R = motion.q_base.normalized().toRotationMatrix();
   return load::non_contact_wrench(
       load::to_sensor_motion(R, motion.a_base, motion.omega_body, motion.domega_body,
@@ -29,7 +29,7 @@ Vector6d FtSensor::non_contact(const TrajectoryPoint& motion) const {
       load_.vector());
 }
 
-Vector6d FtSensor::read(const TrajectoryPoint& motion, const Vector6d& contact_sensor) {
+Vector6d FtSensor::read(const trajectory::TrajectoryPoint& motion, const Vector6d& contact_sensor) {
   return read_wrench(motion.t, non_contact(motion) - contact_sensor);
 }
 

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <string>
 
-#include "loadcomp/math/validate.hpp"
+#include "loadcomp/core/validate.hpp"
 
 namespace loadcomp::sim {
 
@@ -12,20 +12,20 @@ void HumanParams::validate() const {
   for (std::size_t i = 0; i < pushes.size(); ++i) {
     const Push& p = pushes[i];
     const std::string f = "pushes[" + std::to_string(i) + "].";
-    math::require_finite(p.start, f + "start");
-    math::require_positive(p.ramp, f + "ramp");
-    math::require(std::isfinite(p.duration) && p.duration >= 2.0 * p.ramp, f + "duration",
+    require_finite(p.start, f + "start");
+    require_positive(p.ramp, f + "ramp");
+    require(std::isfinite(p.duration) && p.duration >= 2.0 * p.ramp, f + "duration",
                   "must be at least 2·ramp");
-    math::require_finite(p.force_base, f + "force");
-    math::require_finite(p.point_load, f + "point");
+    require_finite(p.force_base, f + "force");
+    require_finite(p.point_load, f + "point");
   }
   for (std::size_t i = 0; i < impacts.size(); ++i) {
     const Impact& p = impacts[i];
     const std::string f = "impacts[" + std::to_string(i) + "].";
-    math::require_finite(p.time, f + "time");
-    math::require_positive(p.duration, f + "duration");
-    math::require_finite(p.force_base, f + "force");
-    math::require_finite(p.point_load, f + "point");
+    require_finite(p.time, f + "time");
+    require_positive(p.duration, f + "duration");
+    require_finite(p.force_base, f + "force");
+    require_finite(p.point_load, f + "point");
   }
 }
 

@@ -6,21 +6,21 @@
 
 #include "loadcomp/load/regressor.hpp"
 #include "loadcomp/math/quaternion.hpp"
-#include "loadcomp/math/validate.hpp"
+#include "loadcomp/core/validate.hpp"
 
 namespace loadcomp::sim {
 
 void CompliantMountParams::validate() const {
-  math::require_positive(frequency, "mount.frequency");
-  math::require_positive(rotational_frequency, "mount.rotational_frequency");
-  math::require(std::isfinite(damping_ratio) && damping_ratio >= 0.0, "mount.damping_ratio",
+  require_positive(frequency, "mount.frequency");
+  require_positive(rotational_frequency, "mount.rotational_frequency");
+  require(std::isfinite(damping_ratio) && damping_ratio >= 0.0, "mount.damping_ratio",
                 "must be non-negative");
 }
 
 Payload::Payload(const load::InertialParameters& load, const CompliantMountParams& mount,
                  const Eigen::Vector3d& g_base)
-    : load_((load.validate("load"), load)), mount_((mount.validate(), mount)), g_base_(g_base) {
-  math::require_finite(g_base, "g_base");
+    : load_(validated(load, "load")), mount_(validated(mount)), g_base_(g_base) {
+  require_finite(g_base, "g_base");
   // M's columns: F_nc for unit a and ω̇ with ω = 0, g = 0 (Eq. 28 is linear in them).
   Matrix6d M;
   for (int j = 0; j < 6; ++j) {
@@ -48,7 +48,7 @@ Eigen::Vector3d Payload::angular_deflection() const {
   return math::rotation_vector(sensor_.q_base.conjugate() * q_L_);
 }
 
-Vector6d Payload::spring_wrench(const TrajectoryPoint& s) const {
+Vector6d Payload::spring_wrench(const trajectory::TrajectoryPoint& s) const {
   const Eigen::Quaterniond q_S_inv = s.q_base.conjugate();
   const Eigen::Vector3d dp = q_S_inv * (p_L_ - s.p_base);
   const Eigen::Vector3d dv = q_S_inv * (v_L_ - s.v_base) - s.omega_body.cross(dp);
@@ -70,7 +70,7 @@ Vector6d Payload::load_to_sensor(const Vector6d& w_load) const {
   return w;
 }
 
-void Payload::reset(const TrajectoryPoint& sensor) {
+void Payload::reset(const trajectory::TrajectoryPoint& sensor) {
   sensor_ = sensor;
   env_.setZero();
   p_L_ = sensor.p_base;
@@ -94,7 +94,7 @@ void Payload::reset(const TrajectoryPoint& sensor) {
   advance(sensor, Vector6d::Zero(), 0.0);
 }
 
-void Payload::advance(const TrajectoryPoint& sensor, const Vector6d& env_load, double h) {
+void Payload::advance(const trajectory::TrajectoryPoint& sensor, const Vector6d& env_load, double h) {
   if (!mount_.enabled) {
     sensor_ = sensor;
     p_L_ = sensor.p_base;

@@ -3,40 +3,38 @@
 #include <cmath>
 
 #include "loadcomp/math/quaternion.hpp"
-#include "loadcomp/math/validate.hpp"
+#include "loadcomp/core/validate.hpp"
 
 namespace loadcomp::sim {
 
 void RobotParams::validate() const {
-  math::require_positive(bandwidth, "bandwidth");
-  math::require_finite(flange_to_sensor.p, "flange_to_sensor.translation");
-  math::require(std::abs(flange_to_sensor.q.norm() - 1.0) < 1e-6, "flange_to_sensor.rotation",
-                "must be a unit quaternion");
-  math::require(std::isfinite(position_noise) && position_noise >= 0.0, "position_noise",
+  require_positive(bandwidth, "bandwidth");
+  require_pose(flange_to_sensor, "flange_to_sensor");
+  require(std::isfinite(position_noise) && position_noise >= 0.0, "position_noise",
                 "must be non-negative");
-  math::require(std::isfinite(rotation_noise) && rotation_noise >= 0.0, "rotation_noise",
+  require(std::isfinite(rotation_noise) && rotation_noise >= 0.0, "rotation_noise",
                 "must be non-negative");
-  math::require(std::isfinite(position_resolution) && position_resolution >= 0.0,
+  require(std::isfinite(position_resolution) && position_resolution >= 0.0,
                 "position_resolution", "must be non-negative");
-  math::require(std::isfinite(quaternion_resolution) && quaternion_resolution >= 0.0,
+  require(std::isfinite(quaternion_resolution) && quaternion_resolution >= 0.0,
                 "quaternion_resolution", "must be non-negative");
 }
 
 Robot::Robot(const Params& params)
-    : params_((params.validate(), params)),
+    : params_(validated(params)),
       lambda_(2.0 * M_PI * params.bandwidth),
       rng_(params.seed) {
   reset(Pose{});
 }
 
 void Robot::reset(const Pose& base_sensor) {
-  motion_ = TrajectoryPoint{};
+  motion_ = trajectory::TrajectoryPoint{};
   motion_.p_base = base_sensor.p;
   motion_.q_base = base_sensor.q.normalized();
   ref_ = {motion_.p_base, motion_.q_base};
 }
 
-void Robot::set_motion(const TrajectoryPoint& base_sensor) {
+void Robot::set_motion(const trajectory::TrajectoryPoint& base_sensor) {
   motion_ = base_sensor;
   ref_ = {motion_.p_base, motion_.q_base};
 }

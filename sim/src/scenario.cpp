@@ -78,7 +78,8 @@ class Section {
   bool read(std::string_view key, Eigen::Quaterniond& q) {
     Eigen::Vector4d c;
     if (!read(key, c)) return false;
-    if (std::abs(c.norm() - 1.0) > 1e-6) fail(take_mark(key), dotted(key), "must be a unit quaternion [w, x, y, z]");
+    if (std::abs(c.norm() - 1.0) > kQuaternionNormTolerance)
+      fail(take_mark(key), dotted(key), "must be a unit quaternion [w, x, y, z] (|norm - 1| <= 1e-3)");
     q = Eigen::Quaterniond(c(0), c(1), c(2), c(3)).normalized();
     return true;
   }
@@ -190,23 +191,23 @@ void read_pose(Section& s, Pose& pose) {
   s.read("rotation", pose.q);
 }
 
-std::shared_ptr<const Trajectory> read_trajectory(Section& s) {
+std::shared_ptr<const trajectory::Trajectory> read_trajectory(Section& s) {
   TrajectoryKind kind = TrajectoryKind::kStandardMinimumJerk;
   s.read("type", kind, kTrajectories);
   double duration = 10.0;
   s.read("duration", duration, Bound::kPositive);
   if (kind == TrajectoryKind::kStandardSinusoid)
-    return std::make_shared<SinusoidTrajectory>(SinusoidTrajectory::standard(duration));
+    return std::make_shared<trajectory::SinusoidTrajectory>(trajectory::SinusoidTrajectory::standard(duration));
   if (kind == TrajectoryKind::kStandardMinimumJerk)
-    return std::make_shared<MinimumJerkTrajectory>(MinimumJerkTrajectory::standard());
-  MinimumJerkTrajectory::Params p;
+    return std::make_shared<trajectory::MinimumJerkTrajectory>(trajectory::MinimumJerkTrajectory::standard());
+  trajectory::MinimumJerkTrajectory::Params p;
   Pose start{p.p_start, p.q_start};
   s.section("start", [&](Section& x) { read_pose(x, start); });
   p.p_start = start.p;
   p.q_start = start.q;
   s.read("rest", p.rest, Bound::kNonNegative);
   s.list("moves", [&](Section& m) {
-    MinimumJerkTrajectory::Move move{Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitX(), 0.0,
+    trajectory::MinimumJerkTrajectory::Move move{Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitX(), 0.0,
                                      Eigen::Vector3d::UnitZ(), 0.0, 1.0};
     m.read("translation", move.dp);
     m.read("axis_a", move.axis_a);
@@ -216,7 +217,7 @@ std::shared_ptr<const Trajectory> read_trajectory(Section& s) {
     m.read("duration", move.duration, Bound::kPositive);
     p.moves.push_back(move);
   });
-  return std::make_shared<MinimumJerkTrajectory>(std::move(p));
+  return std::make_shared<trajectory::MinimumJerkTrajectory>(std::move(p));
 }
 
 Scenario parse(const YAML::Node& root, const std::string& source) {

@@ -6,7 +6,7 @@
 #include <limits>
 #include <numbers>
 
-#include "loadcomp/math/validate.hpp"
+#include "loadcomp/core/validate.hpp"
 
 namespace loadcomp::contact {
 namespace {
@@ -84,16 +84,16 @@ Roots cplxreal(const Roots& in) {
 }  // namespace
 
 void ButterworthParams::validate() const {
-  math::require(order >= 1 && order <= ButterworthDesign::kMaxOrder, "low_pass.order",
+  require(order >= 1 && order <= ButterworthDesign::kMaxOrder, "low_pass.order",
                 "must be between 1 and " + std::to_string(ButterworthDesign::kMaxOrder));
-  math::require_positive(sample_rate, "low_pass.sample_rate");
-  math::require_positive(cutoff, "low_pass.cutoff");
-  math::require(cutoff < 0.5 * sample_rate, "low_pass.cutoff",
+  require_positive(sample_rate, "low_pass.sample_rate");
+  require_positive(cutoff, "low_pass.cutoff");
+  require(cutoff < 0.5 * sample_rate, "low_pass.cutoff",
                 "must be below half the sample rate");
 }
 
 ButterworthDesign::ButterworthDesign(const ButterworthParams& params)
-    : params_((params.validate(), params)) {
+    : params_(validated(params)) {
   const int N = params_.order;
   const double fs2 = 4.0;  // 2·f_s' with scipy's normalised f_s' = 2
   const double Wn = 2.0 * params_.cutoff / params_.sample_rate;

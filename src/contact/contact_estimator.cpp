@@ -3,31 +3,19 @@
 #include <cmath>
 
 #include "loadcomp/contact/dead_zone.hpp"
-#include "loadcomp/math/validate.hpp"
+#include "loadcomp/core/validate.hpp"
 
 namespace loadcomp::contact {
-namespace {
-
-bool finite(const estimation::PoseDerivatives& m) noexcept {
-  return std::isfinite(m.t) && m.q_base_sensor.coeffs().allFinite() &&
-         m.v_base_sensor.allFinite() && m.a_base_sensor.allFinite() &&
-         m.omega_sensor.allFinite() && m.domega_sensor.allFinite() &&
-         m.a_base_sensor_std.allFinite() && m.omega_sensor_std.allFinite() &&
-         m.domega_sensor_std.allFinite();
-}
-
-}  // namespace
-
 void ContactEstimatorParams::validate() const {
   compensation.validate();
   threshold.validate();
   low_pass.validate();
   offset_estimation.validate();
-  math::require_positive(sensor_range, "sensor_range");
+  require_positive(sensor_range, "sensor_range");
 }
 
 ContactEstimator::ContactEstimator(const Params& params)
-    : params_((params.validate(), params)),
+    : params_(validated(params)),
       compensation_(params.compensation),
       threshold_(params.threshold, params.compensation.load),
       low_pass_(params.low_pass),
@@ -55,8 +43,8 @@ void ContactEstimator::set_tared_at(const Eigen::Quaterniond& q_base_sensor_init
 }
 
 Status ContactEstimator::update(double t, const Vector6d& reading_sensor,
-                                const estimation::PoseDerivatives& motion) noexcept {
-  if (!std::isfinite(t) || !reading_sensor.allFinite() || !finite(motion))
+                                const MotionEstimate& motion) noexcept {
+  if (!std::isfinite(t) || !reading_sensor.allFinite() || !motion.all_finite())
     return Status::kNonFinite;
   if (std::abs(motion.q_base_sensor.norm() - 1.0) > kQuaternionNormTolerance)
     return Status::kBadQuaternion;
@@ -69,8 +57,9 @@ Status ContactEstimator::update(double t, const Vector6d& reading_sensor,
   e.saturated = (reading_sensor.cwiseAbs().array() >= params_.sensor_range.array()).any();
 
   const Eigen::Matrix3d R_base_sensor = motion.q_base_sensor.normalized().toRotationMatrix();
-  const load::SensorMotion m = compensation_.sensor_motion(
-      R_base_sensor, motion.a_base_sensor, motion.omega_sensor, motion.domega_sensor);
+  const load::SensorMotion m =
+      load::to_sensor_motion(R_base_sensor, motion.a_base_sensor, motion.omega_sensor,
+                             motion.domega_sensor, params_.compensation.g_base);
   e.nc = compensation_.non_contact(m);
   e.threshold = threshold_.threshold(m, R_base_sensor, motion.a_base_sensor_std,
                                      motion.omega_sensor_std, motion.domega_sensor_std);

@@ -1,20 +1,20 @@
 #include "loadcomp/contact/uncertainty_threshold.hpp"
 
-#include "loadcomp/math/validate.hpp"
+#include "loadcomp/core/validate.hpp"
 
 namespace loadcomp::contact {
 
 void UncertaintyThresholdParams::validate() const {
-  math::require_non_negative(f_min, "threshold.f_min");
-  math::require_positive(confidence, "threshold.confidence");
-  math::require_finite(load_relative, "threshold.load_relative");
-  math::require(load_relative >= 0.0, "threshold.load_relative", "must be non-negative");
-  math::require_non_negative(load_absolute, "threshold.load_absolute");
+  require_non_negative(f_min, "threshold.f_min");
+  require_positive(confidence, "threshold.confidence");
+  require_finite(load_relative, "threshold.load_relative");
+  require(load_relative >= 0.0, "threshold.load_relative", "must be non-negative");
+  require_non_negative(load_absolute, "threshold.load_absolute");
 }
 
 UncertaintyThreshold::UncertaintyThreshold(const Params& params,
                                            const load::InertialParameters& load)
-    : params_((params.validate(), params)), phi_((load.validate("load"), load.vector())) {
+    : params_(validated(params)), phi_(validated(load, "load").vector()) {
   delta_phi_ = params_.load_relative * phi_.cwiseAbs() + params_.load_absolute;
 }
 

@@ -10,23 +10,23 @@
 #include <Eigen/Eigenvalues>
 
 #include "loadcomp/math/quaternion.hpp"
-#include "loadcomp/math/validate.hpp"
+#include "loadcomp/core/validate.hpp"
 
 namespace loadcomp::control {
 namespace {
 
 void require_spd(const Matrix6d& A, const std::string& field) {
-  math::require_finite(A, field);
+  require_finite(A, field);
   const double scale = A.cwiseAbs().maxCoeff();
-  math::require((A - A.transpose()).cwiseAbs().maxCoeff() <= 1e-12 * scale, field,
+  require((A - A.transpose()).cwiseAbs().maxCoeff() <= 1e-12 * scale, field,
                 "must be symmetric");
   const Eigen::LLT<Matrix6d> llt(0.5 * (A + A.transpose()));
-  math::require(llt.info() == Eigen::Success, field, "must be positive definite");
+  require(llt.info() == Eigen::Success, field, "must be positive definite");
 }
 
 /// > 0, +inf allowed (no limit).
 void require_limit(double value, const std::string& field) {
-  math::require(value > 0.0, field, "must be positive (or +inf for no limit)");
+  require(value > 0.0, field, "must be positive (or +inf for no limit)");
 }
 
 /// Below this λ·Δt, φ and ψ come from their Taylor series (ψ's closed form cancels).
@@ -92,23 +92,20 @@ void AdmittanceControllerParams::validate() const {
   require_limit(max_angular_speed, "max_angular_speed");
   require_limit(max_linear_acceleration, "max_linear_acceleration");
   require_limit(max_angular_acceleration, "max_angular_acceleration");
-  math::require(angular_axes == AngularAxes::kBase || angular_axes == AngularAxes::kSensor,
+  require(angular_axes == AngularAxes::kBase || angular_axes == AngularAxes::kSensor,
                 "angular_axes", "must be kBase or kSensor");
-  math::require(!workspace_min.hasNaN(), "workspace_min", "must not be NaN");
-  math::require(!workspace_max.hasNaN(), "workspace_max", "must not be NaN");
-  math::require((workspace_min.array() < kNoLimit).all(), "workspace_min",
+  require(!workspace_min.hasNaN(), "workspace_min", "must not be NaN");
+  require(!workspace_max.hasNaN(), "workspace_max", "must not be NaN");
+  require((workspace_min.array() < kNoLimit).all(), "workspace_min",
                 "must be below +inf");
-  math::require((workspace_max.array() > -kNoLimit).all(), "workspace_max",
+  require((workspace_max.array() > -kNoLimit).all(), "workspace_max",
                 "must be above -inf");
-  math::require((workspace_min.array() <= workspace_max.array()).all(), "workspace_max",
+  require((workspace_min.array() <= workspace_max.array()).all(), "workspace_max",
                 "must be >= workspace_min on every axis");
-  math::require_positive(quaternion_norm_tolerance, "quaternion_norm_tolerance");
-  math::require(quaternion_norm_tolerance < 0.5, "quaternion_norm_tolerance",
-                "must be below 0.5");
 }
 
 AdmittanceController::AdmittanceController(const Params& params)
-    : params_((params.validate(), params)) {
+    : params_(validated(params)) {
   // Locked axes: their rows and columns become identity, so the free axes keep exactly the
   // constrained model (Λ_ff, D_ff) and the locked ones decouple; V and F are masked there.
   Matrix6d L = 0.5 * (params_.inertia + params_.inertia.transpose());
@@ -131,21 +128,21 @@ AdmittanceController::AdmittanceController(const Params& params)
   } else {
     const Eigen::GeneralizedSelfAdjointEigenSolver<Matrix6d> es(
         D, L, Eigen::ComputeEigenvectors | Eigen::Ax_lBx);
-    math::require(es.info() == Eigen::Success, "damping",
+    require(es.info() == Eigen::Success, "damping",
                   "generalized eigen-decomposition with inertia failed");
     rates_ = es.eigenvalues();
     modes_ = es.eigenvectors();  // MᵀΛM = 1
     to_modal_ = modes_.transpose() * L;
     input_ = modes_.transpose();
   }
-  math::require(rates_.allFinite() && (rates_.array() > 0.0).all(), "damping",
+  require(rates_.allFinite() && (rates_.array() > 0.0).all(), "damping",
                 "inertia^-1 * damping must have positive finite eigenvalues");
 }
 
 Status AdmittanceController::reset(const Pose& base_sensor) noexcept {
   if (!base_sensor.p.allFinite() || !base_sensor.q.coeffs().allFinite())
     return Status::kNonFinite;
-  if (std::abs(base_sensor.q.norm() - 1.0) > params_.quaternion_norm_tolerance)
+  if (std::abs(base_sensor.q.norm() - 1.0) > kQuaternionNormTolerance)
     return Status::kBadQuaternion;
   reference_ = AdmittanceReference{};
   reference_.p_base_ref = base_sensor.p;
@@ -164,7 +161,7 @@ Status AdmittanceController::update(const Vector6d& wrench_sensor,
   if (!ready_) return Status::kNotReady;
   if (reference_.stopping) return step(wrench_sensor, reference_.q_base_ref, dt);
   if (!q_base_sensor.coeffs().allFinite()) return Status::kNonFinite;
-  if (std::abs(q_base_sensor.norm() - 1.0) > params_.quaternion_norm_tolerance)
+  if (std::abs(q_base_sensor.norm() - 1.0) > kQuaternionNormTolerance)
     return Status::kBadQuaternion;
   return step(wrench_sensor, q_base_sensor.normalized(), dt);
 }

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "loadcomp/math/validate.hpp"
+#include "loadcomp/core/validate.hpp"
 
 namespace loadcomp::control {
 
@@ -10,15 +10,15 @@ void PipelineParams::validate() const {
   differentiator.validate();
   contact.validate();
   admittance.validate();
-  math::require_positive(max_input_age, "max_input_age");
-  math::require_finite(resume_delay, "resume_delay");
-  math::require(resume_delay >= 0.0, "resume_delay", "must be non-negative");
-  math::require(std::abs(contact.low_pass.sample_rate * differentiator.nominal_dt - 1.0) < 1e-9,
+  require_positive(max_input_age, "max_input_age");
+  require_finite(resume_delay, "resume_delay");
+  require(resume_delay >= 0.0, "resume_delay", "must be non-negative");
+  require(std::abs(contact.low_pass.sample_rate * differentiator.nominal_dt - 1.0) < 1e-9,
                 "contact.low_pass.sample_rate", "must equal the loop rate 1/differentiator.nominal_dt");
 }
 
 Pipeline::Pipeline(const Params& params)
-    : params_((params.validate(), params)),
+    : params_(validated(params)),
       differentiator_(params.differentiator),
       contact_(params.contact),
       admittance_(params.admittance) {}

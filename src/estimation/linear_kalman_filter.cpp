@@ -1,20 +1,20 @@
 #include "loadcomp/estimation/linear_kalman_filter.hpp"
 
-#include "loadcomp/math/validate.hpp"
+#include "loadcomp/core/validate.hpp"
 
 namespace loadcomp::estimation {
 
 void LinearKalmanFilterParams::validate() const {
-  math::require_non_negative(process_noise, "linear.process_noise");
-  math::require_positive(measurement_noise, "linear.measurement_noise");
-  math::require_positive(initial_velocity_std, "linear.initial_velocity_std");
-  math::require_positive(initial_acceleration_std, "linear.initial_acceleration_std");
+  require_non_negative(process_noise, "linear.process_noise");
+  require_positive(measurement_noise, "linear.measurement_noise");
+  require_positive(initial_velocity_std, "linear.initial_velocity_std");
+  require_positive(initial_acceleration_std, "linear.initial_acceleration_std");
 }
 
 LinearKalmanFilter::LinearKalmanFilter(const Params& params, double nominal_dt)
     : params_(params), nominal_dt_(nominal_dt) {
   params_.validate();
-  math::require_positive(nominal_dt, "nominal_dt");
+  require_positive(nominal_dt, "nominal_dt");
 }
 
 void LinearKalmanFilter::initialize(const Eigen::Vector3d& position) noexcept {

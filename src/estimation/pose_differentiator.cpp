@@ -2,23 +2,21 @@
 
 #include <cmath>
 
-#include "loadcomp/math/validate.hpp"
+#include "loadcomp/core/validate.hpp"
 
 namespace loadcomp::estimation {
 
 void PoseDifferentiatorParams::validate() const {
   linear.validate();
   angular.validate();
-  math::require_positive(nominal_dt, "nominal_dt");
-  math::require_positive(max_dt, "max_dt");
-  math::require(max_dt >= nominal_dt, "max_dt", "must be at least nominal_dt");
-  math::require_positive(quaternion_norm_tolerance, "quaternion_norm_tolerance");
-  math::require(quaternion_norm_tolerance < 0.5, "quaternion_norm_tolerance", "must be below 0.5");
-  math::require_pose(flange_to_sensor, "flange_to_sensor");
+  require_positive(nominal_dt, "nominal_dt");
+  require_positive(max_dt, "max_dt");
+  require(max_dt >= nominal_dt, "max_dt", "must be at least nominal_dt");
+  require_pose(flange_to_sensor, "flange_to_sensor");
 }
 
 PoseDifferentiator::PoseDifferentiator(const Params& params)
-    : params_((params.validate(), params)),
+    : params_(validated(params)),
       linear_(params.linear, params.nominal_dt),
       angular_(params.angular, params.nominal_dt) {
   params_.flange_to_sensor.q.normalize();
@@ -28,7 +26,7 @@ Status PoseDifferentiator::update(const FlangePoseSample& sample) noexcept {
   if (!std::isfinite(sample.t) || !sample.p_base_flange.allFinite() ||
       !sample.q_base_flange.coeffs().allFinite())
     return Status::kNonFinite;
-  if (std::abs(sample.q_base_flange.norm() - 1.0) > params_.quaternion_norm_tolerance)
+  if (std::abs(sample.q_base_flange.norm() - 1.0) > kQuaternionNormTolerance)
     return Status::kBadQuaternion;
   if (initialized_ && !(sample.t > t_last_)) return Status::kTimeNotIncreasing;
 

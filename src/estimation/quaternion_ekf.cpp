@@ -3,21 +3,21 @@
 #include <Eigen/LU>
 
 #include "loadcomp/math/quaternion.hpp"
-#include "loadcomp/math/validate.hpp"
+#include "loadcomp/core/validate.hpp"
 
 namespace loadcomp::estimation {
 
 void QuaternionEkfParams::validate() const {
-  math::require_non_negative(process_noise, "angular.process_noise");
-  math::require_positive(measurement_noise, "angular.measurement_noise");
-  math::require_positive(initial_omega_std, "angular.initial_omega_std");
-  math::require_positive(initial_domega_std, "angular.initial_domega_std");
+  require_non_negative(process_noise, "angular.process_noise");
+  require_positive(measurement_noise, "angular.measurement_noise");
+  require_positive(initial_omega_std, "angular.initial_omega_std");
+  require_positive(initial_domega_std, "angular.initial_domega_std");
 }
 
 QuaternionEkf::QuaternionEkf(const Params& params, double nominal_dt)
     : params_(params), nominal_dt_(nominal_dt) {
   params_.validate();
-  math::require_positive(nominal_dt, "nominal_dt");
+  require_positive(nominal_dt, "nominal_dt");
 }
 
 void QuaternionEkf::initialize(const Eigen::Quaterniond& q_measured) noexcept {

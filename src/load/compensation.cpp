@@ -1,30 +1,22 @@
 #include "loadcomp/load/compensation.hpp"
 
-#include "loadcomp/math/validate.hpp"
+#include "loadcomp/core/validate.hpp"
 
 namespace loadcomp::load {
 
 void CompensationParams::validate() const {
   load.validate("load");
-  math::require_finite(g_base, "g_base");
-  math::require(reading == ReadingConvention::kSensorOnLoad ||
+  require_finite(g_base, "g_base");
+  require(reading == ReadingConvention::kSensorOnLoad ||
                     reading == ReadingConvention::kLoadOnSensor,
                 "reading", "must be sensor_on_load or load_on_sensor");
-  math::require_finite(offset, "offset");
+  require_finite(offset, "offset");
 }
 
 Compensation::Compensation(const Params& params)
-    : params_((params.validate(), params)),
+    : params_(validated(params)),
       sign_(reading_sign(params.reading)),
       offset_(params.offset) {}
-
-SensorMotion Compensation::sensor_motion(const Eigen::Matrix3d& R_base_sensor,
-                                         const Eigen::Vector3d& a_base_sensor,
-                                         const Eigen::Vector3d& omega_sensor,
-                                         const Eigen::Vector3d& domega_sensor) const noexcept {
-  return to_sensor_motion(R_base_sensor, a_base_sensor, omega_sensor, domega_sensor,
-                          params_.g_base);
-}
 
 Vector6d Compensation::non_contact(const SensorMotion& motion) const noexcept {
   return non_contact_wrench(motion, params_.load.vector());

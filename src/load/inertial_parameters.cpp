@@ -6,7 +6,7 @@
 
 #include <Eigen/Eigenvalues>
 
-#include "loadcomp/math/validate.hpp"
+#include "loadcomp/core/validate.hpp"
 
 namespace loadcomp::load {
 namespace {
@@ -32,28 +32,28 @@ Eigen::Matrix3d InertialParameters::inertia_com() const noexcept {
 }
 
 void InertialParameters::validate(const std::string& field) const {
-  math::require_finite(phi_, field);
-  math::require(phi_(kMass) > 0.0, field + ".mass", "must be positive");
+  require_finite(phi_, field);
+  require(phi_(kMass) > 0.0, field + ".mass", "must be positive");
   const Eigen::Matrix3d I_c = inertia_com();
   const Eigen::Vector3d principal = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(
                                         I_c, Eigen::EigenvaluesOnly)
                                         .eigenvalues();  // ascending
   std::ostringstream moments;
   moments << "principal moments about the centre of mass [" << principal.transpose() << "] kg*m^2";
-  math::require(principal(0) > 0.0, field + ".inertia",
+  require(principal(0) > 0.0, field + ".inertia",
                 "must be positive definite about the centre of mass (" + moments.str() + ")");
   const double tolerance = 1e-9 * principal.sum();
-  math::require(principal(0) + principal(1) >= principal(2) - tolerance, field + ".inertia",
+  require(principal(0) + principal(1) >= principal(2) - tolerance, field + ".inertia",
                 "violates the triangle inequality I1 + I2 >= I3 (" + moments.str() + ")");
 }
 
 InertialParameters InertialParameters::from_com_inertia(double mass,
                                                         const Eigen::Vector3d& com_sensor,
                                                         const Eigen::Matrix3d& inertia_com) {
-  math::require_positive(mass, "load.mass");
-  math::require_finite(com_sensor, "load.com");
-  math::require_finite(inertia_com, "load.inertia_com");
-  math::require((inertia_com - inertia_com.transpose()).cwiseAbs().maxCoeff() <=
+  require_positive(mass, "load.mass");
+  require_finite(com_sensor, "load.com");
+  require_finite(inertia_com, "load.inertia_com");
+  require((inertia_com - inertia_com.transpose()).cwiseAbs().maxCoeff() <=
                     1e-12 * std::max(1.0, inertia_com.cwiseAbs().maxCoeff()),
                 "load.inertia_com", "must be symmetric");
   const InertialParameters p(
@@ -65,10 +65,10 @@ InertialParameters InertialParameters::from_com_inertia(double mass,
 InertialParameters InertialParameters::from_sensor_inertia(double mass,
                                                            const Eigen::Vector3d& com_sensor,
                                                            const Eigen::Matrix3d& inertia_sensor) {
-  math::require_positive(mass, "load.mass");
-  math::require_finite(com_sensor, "load.com");
-  math::require_finite(inertia_sensor, "load.inertia_sensor");
-  math::require((inertia_sensor - inertia_sensor.transpose()).cwiseAbs().maxCoeff() <=
+  require_positive(mass, "load.mass");
+  require_finite(com_sensor, "load.com");
+  require_finite(inertia_sensor, "load.inertia_sensor");
+  require((inertia_sensor - inertia_sensor.transpose()).cwiseAbs().maxCoeff() <=
                     1e-12 * std::max(1.0, inertia_sensor.cwiseAbs().maxCoeff()),
                 "load.inertia_sensor", "must be symmetric");
   const InertialParameters p(make_phi(mass, com_sensor, inertia_sensor));
@@ -84,9 +84,9 @@ InertialParameters InertialParameters::from_vector(const Vector10d& phi) {
 
 Eigen::Matrix3d InertialParameters::solid_cylinder_inertia(double mass, double radius,
                                                            double height) {
-  math::require_positive(mass, "mass");
-  math::require_positive(radius, "radius");
-  math::require_positive(height, "height");
+  require_positive(mass, "mass");
+  require_positive(radius, "radius");
+  require_positive(height, "height");
   const double transverse = mass * (3.0 * radius * radius + height * height) / 12.0;
   return Eigen::Vector3d(transverse, transverse, 0.5 * mass * radius * radius).asDiagonal();
 }

@@ -4,27 +4,27 @@
 
 #include <Eigen/Cholesky>
 
-#include "loadcomp/math/validate.hpp"
+#include "loadcomp/core/validate.hpp"
 
 namespace loadcomp::load {
 
 void RecursiveIdentificationParams::validate() const {
-  math::require(reading == ReadingConvention::kSensorOnLoad ||
+  require(reading == ReadingConvention::kSensorOnLoad ||
                     reading == ReadingConvention::kLoadOnSensor,
                 "recursive_identification.reading", "must be sensor_on_load or load_on_sensor");
-  math::require_finite(forgetting, "recursive_identification.forgetting");
-  math::require(forgetting > 0.0 && forgetting <= 1.0, "recursive_identification.forgetting",
+  require_finite(forgetting, "recursive_identification.forgetting");
+  require(forgetting > 0.0 && forgetting <= 1.0, "recursive_identification.forgetting",
                 "must be in (0, 1]");
-  math::require_positive(reading_std, "recursive_identification.reading_std");
-  math::require_finite(initial_estimate, "recursive_identification.initial_estimate");
-  math::require_positive(initial_std, "recursive_identification.initial_std");
-  math::require_positive(max_std, "recursive_identification.max_std");
-  math::require((max_std.array() >= initial_std.array()).all(), "recursive_identification.max_std",
+  require_positive(reading_std, "recursive_identification.reading_std");
+  require_finite(initial_estimate, "recursive_identification.initial_estimate");
+  require_positive(initial_std, "recursive_identification.initial_std");
+  require_positive(max_std, "recursive_identification.max_std");
+  require((max_std.array() >= initial_std.array()).all(), "recursive_identification.max_std",
                 "must be at least initial_std");
 }
 
 RecursiveIdentification::RecursiveIdentification(const Params& params)
-    : params_((params.validate(), params)),
+    : params_(validated(params)),
       R_(params.reading_std.cwiseAbs2()),
       max_var_(params.max_std.cwiseAbs2()) {
   reset();

@@ -35,6 +35,19 @@ SensorMotion to_sensor_motion(const Eigen::Matrix3d& R_base_sensor,
   return m;
 }
 
+SensorMotion to_sensor_motion(const MotionEstimate& e, const Eigen::Vector3d& g_base) noexcept {
+  return to_sensor_motion(e.q_base_sensor.toRotationMatrix(), e.a_base_sensor, e.omega_sensor,
+                          e.domega_sensor, g_base);
+}
+
+IdentRegressor identification_regressor(const SensorMotion& motion,
+                                        ReadingConvention reading) noexcept {
+  IdentRegressor A;
+  A.leftCols<10>() = reading_sign(reading) * regressor(motion);
+  A.rightCols<6>().setIdentity();
+  return A;
+}
+
 Vector6d non_contact_wrench(const SensorMotion& motion, const Vector10d& phi) noexcept {
   const double m = phi(InertialParameters::kMass);
   const Eigen::Vector3d h = phi.segment<3>(InertialParameters::kFirstMoment);

@@ -1,4 +1,4 @@
-// loadcomp excite and identify (issue 5): the excitation file is the flange's motion of the
+// loadcomp excite and identify: the excitation file is the flange's motion of the
 // trajectory that generate simulates; identify recovers the load from a simulated log at the
 // paper's noise levels, writes a `load` section that io::parse_config reads back to the fit, and
 // refuses a log without rotation.
@@ -171,10 +171,10 @@ TEST(Identify, WrittenLoadSectionParsesBackToTheFit) {
 }
 
 TEST(Identify, ALogWithoutRotationIsReportedBadlyConditioned) {
-  sim::ExcitationParams p;
+  identification::ExcitationParams p;
   p.max_angle = 0.0;
   p.candidates = 2;
-  const sim::ExcitationTrajectory traj(p);
+  const identification::ExcitationTrajectory traj(p);
   sim::FtSensorParams sp;
   sp.offset = GenerateOptions{}.ft_offset;
   sim::FtSensor sensor(sp, io::default_load());
@@ -186,7 +186,7 @@ TEST(Identify, ALogWithoutRotationIsReportedBadlyConditioned) {
     for (const auto c : kWrenchColumns) out.text(c);
     out.end_row();
     for (int k = 0; k <= 500 * traj.duration(); ++k) {
-      const sim::TrajectoryPoint x = traj.at(k / 500.0);
+      const trajectory::TrajectoryPoint x = traj.at(k / 500.0);
       const Eigen::Vector3d pos = noise.position(x.p_base);
       const Eigen::Quaterniond q = noise.orientation(x.q_base);
       const Vector6d w = sensor.read(x);
@@ -202,8 +202,8 @@ TEST(Identify, ALogWithoutRotationIsReportedBadlyConditioned) {
   print_identification_summary(r, IdentifyOptions{}, summary);
   std::printf("%s", summary.str().c_str());
   EXPECT_FALSE(r.ok());
-  EXPECT_TRUE(r.result.status == load::IdentificationStatus::kNotExcited ||
-              r.result.status == load::IdentificationStatus::kIllConditioned);
+  EXPECT_TRUE(r.result.status == identification::IdentificationStatus::kNotExcited ||
+              r.result.status == identification::IdentificationStatus::kIllConditioned);
   EXPECT_NE(summary.str().find("BADLY CONDITIONED"), std::string::npos);
   EXPECT_THROW(load_yaml(r, IdentifyOptions{}), std::logic_error);
   std::filesystem::remove(path);

@@ -14,7 +14,7 @@
 #include "loadcomp/cli/csv.hpp"
 #include "loadcomp/cli/demo.hpp"
 #include "loadcomp/cli/generate.hpp"
-#include "loadcomp/sim/trajectory.hpp"
+#include "loadcomp/trajectory/trajectory.hpp"
 
 namespace loadcomp::cli {
 namespace {
@@ -195,7 +195,7 @@ TEST(Replay, GeneratedLogRoundTripTracksTheTruth) {
   EXPECT_TRUE(result.contact.present);
   EXPECT_EQ(result.contact.false_detections, 0u);
   // The exact truth, independently of the demo's reading: sinusoid at t = 5 s.
-  const sim::TrajectoryPoint truth = sim::SinusoidTrajectory::standard(6.0).at(5.0);
+  const trajectory::TrajectoryPoint truth = trajectory::SinusoidTrajectory::standard(6.0).at(5.0);
   CsvReader out(result.out_csv, {"t", "vx", "vy", "vz", "wx", "wy", "wz"});
   std::array<double, 7> v{};
   while (out.next(v) && v[0] < 5.0) {}

@@ -10,7 +10,7 @@
 
 #include "loadcomp/estimation/pose_differentiator.hpp"
 #include "loadcomp/sim/pose_noise.hpp"
-#include "loadcomp/sim/trajectory.hpp"
+#include "loadcomp/trajectory/trajectory.hpp"
 #include "support/allocation_counter.hpp"
 
 namespace loadcomp::baseline {
@@ -21,7 +21,7 @@ using estimation::PoseDifferentiator;
 
 constexpr double kDt = 0.002;  // s, 500 Hz
 
-FlangePoseSample sample_at(const sim::TrajectoryPoint& x) {
+FlangePoseSample sample_at(const trajectory::TrajectoryPoint& x) {
   return FlangePoseSample{x.t, x.p_base, x.q_base};
 }
 
@@ -30,15 +30,12 @@ TEST(KdlDifferentiator, RejectsBadParams) {
   p.max_dt = 0.0;
   EXPECT_THROW(KdlDifferentiator{p}, std::invalid_argument);
   p = {};
-  p.quaternion_norm_tolerance = 0.6;
-  EXPECT_THROW(KdlDifferentiator{p}, std::invalid_argument);
-  p = {};
   p.flange_to_sensor.q.coeffs() << 0.0, 0.0, 0.0, 2.0;
   EXPECT_THROW(KdlDifferentiator{p}, std::invalid_argument);
 }
 
 TEST(KdlDifferentiator, FirstSampleInitialisesThenVelocityThenAcceleration) {
-  const auto traj = sim::SinusoidTrajectory::standard();
+  const auto traj = trajectory::SinusoidTrajectory::standard();
   KdlDifferentiator d({});
   EXPECT_FALSE(d.initialized());
   EXPECT_EQ(d.update(sample_at(traj.at(0.0))), Status::kInitialized);
@@ -58,7 +55,7 @@ TEST(KdlDifferentiator, FirstSampleInitialisesThenVelocityThenAcceleration) {
 }
 
 TEST(KdlDifferentiator, BadInputLeavesStateUntouched) {
-  const auto traj = sim::SinusoidTrajectory::standard();
+  const auto traj = trajectory::SinusoidTrajectory::standard();
   KdlDifferentiator d({});
   for (int k = 0; k < 3; ++k) d.update(sample_at(traj.at(k * kDt)));
   const KdlDerivatives before = d.estimate();
@@ -82,7 +79,7 @@ TEST(KdlDifferentiator, BadInputLeavesStateUntouched) {
 }
 
 TEST(KdlDifferentiator, NegatedQuaternionGivesSameRates) {
-  const auto traj = sim::SinusoidTrajectory::standard();
+  const auto traj = trajectory::SinusoidTrajectory::standard();
   KdlDifferentiator a({}), b({});
   for (int k = 0; k < 5; ++k) {
     FlangePoseSample s = sample_at(traj.at(k * kDt));
@@ -95,7 +92,7 @@ TEST(KdlDifferentiator, NegatedQuaternionGivesSameRates) {
 }
 
 TEST(KdlDifferentiator, UpdateDoesNotAllocate) {
-  const auto traj = sim::SinusoidTrajectory::standard();
+  const auto traj = trajectory::SinusoidTrajectory::standard();
   std::vector<FlangePoseSample> samples;
   for (int k = 0; k < 50; ++k) samples.push_back(sample_at(traj.at(k * kDt)));
   KdlDifferentiator d({});
@@ -111,7 +108,7 @@ TEST(KdlDifferentiator, UpdateDoesNotAllocate) {
 // 1.04e-5 rad/s at t_k − Δt/2; ω̇ error 0.119 rad/s² at t_k, 1.45e-4 rad/s² at t_k − Δt;
 // v error 3.5e-6 m/s at t_k − Δt/2, a error 5.0e-5 m/s² at t_k − Δt.
 TEST(KdlDifferentiator, ApproachesTruthOnNoiseFreeSinusoid) {
-  const auto traj = sim::SinusoidTrajectory::standard(4.0);
+  const auto traj = trajectory::SinusoidTrajectory::standard(4.0);
   // A sensor offset from the flange, so that the flange→sensor composition is exercised too.
   KdlDifferentiatorParams params;
   params.flange_to_sensor.p = Eigen::Vector3d(0.01, -0.02, 0.05);
@@ -120,7 +117,7 @@ TEST(KdlDifferentiator, ApproachesTruthOnNoiseFreeSinusoid) {
   const Eigen::Quaterniond q_sf = params.flange_to_sensor.q.conjugate();
   const Eigen::Vector3d p_fs = params.flange_to_sensor.p;
   // The flange pose that puts the sensor frame on the trajectory.
-  auto flange_sample = [&](const sim::TrajectoryPoint& x) {
+  auto flange_sample = [&](const trajectory::TrajectoryPoint& x) {
     const Eigen::Quaterniond q_bf = x.q_base * q_sf;
     return FlangePoseSample{x.t, x.p_base - q_bf * p_fs, q_bf};
   };
@@ -162,7 +159,7 @@ struct Comparison {
 };
 
 // Both differentiators on the same noisy pose stream; RMS of the error norms after 1 s.
-Comparison compare(const sim::Trajectory& traj, std::uint64_t seed) {
+Comparison compare(const trajectory::Trajectory& traj, std::uint64_t seed) {
   sim::PoseNoise noise(10e-6, 1e-5, seed);
   estimation::PoseDifferentiatorParams kf_params;
   kf_params.nominal_dt = kDt;
@@ -172,7 +169,7 @@ Comparison compare(const sim::Trajectory& traj, std::uint64_t seed) {
   int count = 0;
   const int n = static_cast<int>(traj.duration() / kDt);
   for (int k = 0; k <= n; ++k) {
-    const sim::TrajectoryPoint x = traj.at(k * kDt);
+    const trajectory::TrajectoryPoint x = traj.at(k * kDt);
     const FlangePoseSample s{x.t, noise.position(x.p_base), noise.orientation(x.q_base)};
     kf.update(s);
     kdl.update(s);
@@ -212,9 +209,9 @@ void print(const char* name, const Comparison& c) {
 //                   KDL       10.74      0.0131      10.32     ratios 47.7, 3.16, 15.9
 // The floors asserted below sit about a third under the measured ratios.
 TEST(KdlDifferentiator, KalmanFilterBeatsKdlOnNoisyPoses) {
-  const Comparison sin = compare(sim::SinusoidTrajectory::standard(), 7);
+  const Comparison sin = compare(trajectory::SinusoidTrajectory::standard(), 7);
   print("sinusoid", sin);
-  const Comparison mj = compare(sim::MinimumJerkTrajectory::standard(), 7);
+  const Comparison mj = compare(trajectory::MinimumJerkTrajectory::standard(), 7);
   print("minimum jerk", mj);
   for (const Comparison* c : {&sin, &mj}) {
     EXPECT_GE(c->kdl.domega / c->kf.domega, 10.0);

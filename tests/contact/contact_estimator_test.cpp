@@ -10,7 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "loadcomp/sim/ft_sensor.hpp"
-#include "loadcomp/sim/trajectory.hpp"
+#include "loadcomp/trajectory/trajectory.hpp"
 #include "support/allocation_counter.hpp"
 
 namespace loadcomp::contact {
@@ -29,10 +29,8 @@ ContactEstimatorParams default_params() {
 }
 
 /// Exact pose derivatives of a trajectory point, with small σ.
-estimation::PoseDerivatives exact(const sim::TrajectoryPoint& x) {
-  estimation::PoseDerivatives d;
-  d.t = x.t;
-  d.p_base_sensor = x.p_base;
+MotionEstimate exact(const trajectory::TrajectoryPoint& x) {
+  MotionEstimate d;
   d.q_base_sensor = x.q_base;
   d.v_base_sensor = x.v_base;
   d.a_base_sensor = x.a_base;
@@ -76,7 +74,7 @@ TEST(ContactEstimator, StatusesThroughOffsetEstimationAndBothConventions) {
     p.compensation.reading = conv;
     ContactEstimator est(p);
     sim::FtSensor sensor(sensor_params(conv), cylinder());
-    sim::TrajectoryPoint rest;
+    trajectory::TrajectoryPoint rest;
     rest.q_base = Eigen::Quaterniond(Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitX()));
     Status s = Status::kOk;
     int k = 0;
@@ -103,12 +101,12 @@ TEST(ContactEstimator, StatusesThroughOffsetEstimationAndBothConventions) {
 }
 
 TEST(ContactEstimator, RefusesAnOffsetWindowWhileMoving) {
-  const sim::MinimumJerkTrajectory traj = sim::MinimumJerkTrajectory::standard();
+  const trajectory::MinimumJerkTrajectory traj = trajectory::MinimumJerkTrajectory::standard();
   ContactEstimator est(default_params());
   sim::FtSensor sensor(sensor_params(load::ReadingConvention::kSensorOnLoad), cylinder());
   int refused = 0;
   for (double t = 0.6; t < 1.4; t += 0.002) {  // inside the first move
-    const sim::TrajectoryPoint x = traj.at(t);
+    const trajectory::TrajectoryPoint x = traj.at(t);
     const Status s = est.update(t, sensor.read(x), exact(x));
     EXPECT_NE(s, Status::kInitialized);
     refused += s == Status::kNotAtRest;
@@ -118,7 +116,7 @@ TEST(ContactEstimator, RefusesAnOffsetWindowWhileMoving) {
 
   // Still motion (exact derivatives zero) but someone touching the load: refused on the spread.
   ContactEstimator touched(default_params());
-  sim::TrajectoryPoint rest;
+  trajectory::TrajectoryPoint rest;
   int spread_refusals = 0;
   for (int k = 0; k < 1000; ++k) {  // 2 s: several windows
     rest.t = k * 0.002;
@@ -135,7 +133,7 @@ TEST(ContactEstimator, SaturationNonFiniteAndTime) {
   ContactEstimatorParams p = default_params();
   p.estimate_offset = false;
   ContactEstimator est(p);
-  sim::TrajectoryPoint rest;
+  trajectory::TrajectoryPoint rest;
   sim::FtSensorParams sp = sensor_params(load::ReadingConvention::kSensorOnLoad);
   sp.offset.setZero();
   sim::FtSensor sensor(sp, cylinder());
@@ -146,11 +144,11 @@ TEST(ContactEstimator, SaturationNonFiniteAndTime) {
   Vector6d bad = sensor.read(rest);
   bad(3) = std::numeric_limits<double>::quiet_NaN();
   EXPECT_EQ(est.update(0.002, bad, exact(rest)), Status::kNonFinite);
-  estimation::PoseDerivatives d = exact(rest);
+  MotionEstimate d = exact(rest);
   d.a_base_sensor_std(1) = std::numeric_limits<double>::infinity();
   EXPECT_EQ(est.update(0.002, sensor.read(rest), d), Status::kNonFinite);
   EXPECT_EQ(est.update(0.0, sensor.read(rest), exact(rest)), Status::kTimeNotIncreasing);
-  estimation::PoseDerivatives not_unit = exact(rest);
+  MotionEstimate not_unit = exact(rest);
   not_unit.q_base_sensor.coeffs() *= 1.01;
   EXPECT_EQ(est.update(0.002, sensor.read(rest), not_unit), Status::kBadQuaternion);
   EXPECT_EQ(est.estimate().t, before.t);
@@ -187,11 +185,11 @@ TEST(ContactEstimator, TareAtRestMatchesKnownOffset) {
   sp.noise_std.setZero();
   sp.resolution.setZero();
   sim::FtSensor sensor(sp, cylinder());
-  sim::TrajectoryPoint init;
+  trajectory::TrajectoryPoint init;
   init.q_base = Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 1, 0).normalized()));
   const Vector6d tare = sensor.read(init);
   est.set_tared_at(init.q_base);
-  sim::TrajectoryPoint other;
+  trajectory::TrajectoryPoint other;
   other.q_base = Eigen::Quaterniond(Eigen::AngleAxisd(-1.2, Eigen::Vector3d::UnitY()));
   ASSERT_EQ(est.update(0.0, sensor.read(other) - tare, exact(other)), Status::kOk);
   EXPECT_NEAR(est.estimate().contact.norm(), 0.0, 1e-10);
@@ -199,13 +197,13 @@ TEST(ContactEstimator, TareAtRestMatchesKnownOffset) {
 
 TEST(ContactEstimator, UpdateDoesNotAllocate) {
   ContactEstimator est(default_params());
-  const sim::MinimumJerkTrajectory traj = sim::MinimumJerkTrajectory::standard();
+  const trajectory::MinimumJerkTrajectory traj = trajectory::MinimumJerkTrajectory::standard();
   sim::FtSensor sensor(sensor_params(load::ReadingConvention::kSensorOnLoad), cylinder());
   // Precompute the inputs: the simulator may allocate, the estimator must not.
   std::vector<Vector6d> readings;
-  std::vector<estimation::PoseDerivatives> motions;
+  std::vector<MotionEstimate> motions;
   for (int k = 0; k < 1500; ++k) {
-    const sim::TrajectoryPoint x = traj.at(k * 0.002);
+    const trajectory::TrajectoryPoint x = traj.at(k * 0.002);
     readings.push_back(sensor.read(x));
     motions.push_back(exact(x));
   }

@@ -18,7 +18,7 @@
 #include "loadcomp/estimation/pose_differentiator.hpp"
 #include "loadcomp/sim/ft_sensor.hpp"
 #include "loadcomp/sim/pose_noise.hpp"
-#include "loadcomp/sim/trajectory.hpp"
+#include "loadcomp/trajectory/trajectory.hpp"
 
 namespace loadcomp::contact {
 namespace {
@@ -51,7 +51,7 @@ const Vector6d kTrueOffset = (Vector6d() << 1.5, -2.0, 3.0, 0.05, -0.03, 0.02).f
 
 std::vector<Sample> run(const load::InertialParameters& model, const ContactFn& contact,
                         Vector6d* offset_estimate = nullptr) {
-  const sim::MinimumJerkTrajectory traj = sim::MinimumJerkTrajectory::standard();
+  const trajectory::MinimumJerkTrajectory traj = trajectory::MinimumJerkTrajectory::standard();
   sim::PoseNoise noise(1e-5, 1e-5, 42);
   estimation::PoseDifferentiator diff(estimation::PoseDifferentiatorParams{});
   sim::FtSensorParams sp;
@@ -66,7 +66,7 @@ std::vector<Sample> run(const load::InertialParameters& model, const ContactFn& 
   const int n = static_cast<int>(traj.duration() * kRate);
   for (int k = 0; k <= n; ++k) {
     const double t = k / kRate;
-    const sim::TrajectoryPoint x = traj.at(t);
+    const trajectory::TrajectoryPoint x = traj.at(t);
     estimation::FlangePoseSample pose;
     pose.t = t;
     pose.p_base_flange = noise.position(x.p_base);

@@ -108,8 +108,6 @@ TEST(AdmittanceController, ValidatesParamsNamingTheField) {
   expect_throws_naming(with([](auto& p) { p.workspace_min.x() = 1.0; p.workspace_max.x() = 0.0; }),
                        "workspace_max");
   expect_throws_naming(with([](auto& p) { p.workspace_min.y() = kNaN; }), "workspace_min");
-  expect_throws_naming(with([](auto& p) { p.quaternion_norm_tolerance = 0.0; }),
-                       "quaternion_norm_tolerance");
 }
 
 TEST(AdmittanceController, DefaultsAndShape) {

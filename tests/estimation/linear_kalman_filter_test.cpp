@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "loadcomp/sim/trajectory.hpp"
+#include "loadcomp/trajectory/trajectory.hpp"
 
 namespace loadcomp::estimation {
 namespace {
@@ -57,7 +57,7 @@ TEST(LinearKalmanFilter, ThreeAxisFormEqualsTheNineStateForm) {
   params.measurement_noise << 1e-10, 4e-10, 2.5e-11;
   LinearKalmanFilter filter(params, 0.002);
   FullFilter full{.params = params, .nominal_dt = 0.002};
-  const auto trajectory = sim::SinusoidTrajectory::standard();
+  const auto trajectory = trajectory::SinusoidTrajectory::standard();
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> jitter(0.5e-3, 6e-3);
   std::normal_distribution<double> noise(0.0, 1e-5);

@@ -38,8 +38,8 @@ void expect_within(const TrackingErrors& e, const Bounds& b) {
   EXPECT_LT(e.domega.rms, b.domega);
 }
 
-const sim::SinusoidTrajectory kSinusoid = sim::SinusoidTrajectory::standard();
-const sim::MinimumJerkTrajectory kMinJerk = sim::MinimumJerkTrajectory::standard();
+const trajectory::SinusoidTrajectory kSinusoid = trajectory::SinusoidTrajectory::standard();
+const trajectory::MinimumJerkTrajectory kMinJerk = trajectory::MinimumJerkTrajectory::standard();
 
 TEST(PoseDifferentiator, TracksSinusoids) {
   PoseDifferentiator clean{PoseDifferentiatorParams{}}, noisy{PoseDifferentiatorParams{}};
@@ -130,7 +130,7 @@ TEST(PoseDifferentiator, ComposesTheFlangeToSensorTransform) {
   PoseDifferentiator with_transform(params), reference{PoseDifferentiatorParams{}};
   const Eigen::Quaterniond q_sensor_flange = params.flange_to_sensor.q.conjugate();
   for (int k = 0; k * 0.002 <= 3.0; ++k) {
-    const sim::TrajectoryPoint s = kMinJerk.at(k * 0.002);
+    const trajectory::TrajectoryPoint s = kMinJerk.at(k * 0.002);
     FlangePoseSample sensor{s.t, s.p_base, s.q_base};
     FlangePoseSample flange;
     flange.t = s.t;
@@ -151,7 +151,7 @@ TEST(PoseDifferentiator, SignFlipsInTheReportCauseNoSpike) {
   PoseDifferentiator plain{PoseDifferentiatorParams{}}, flipped{PoseDifferentiatorParams{}};
   sim::PoseNoise noise(10e-6, 1e-5, 3);
   for (int k = 0; k * 0.002 <= 4.0; ++k) {
-    const sim::TrajectoryPoint s = kSinusoid.at(k * 0.002);
+    const trajectory::TrajectoryPoint s = kSinusoid.at(k * 0.002);
     FlangePoseSample sample{s.t, noise.position(s.p_base), noise.orientation(s.q_base)};
     ASSERT_TRUE(accepted(plain.update(sample)));
     if ((k / 50) % 2 == 1) sample.q_base_flange.coeffs() *= -1.0;  // −q for 100 ms at a time
@@ -176,11 +176,11 @@ bool same_state(const PoseDifferentiator& a, const PoseDifferentiator& b) {
 TEST(PoseDifferentiator, RejectsBadInputAndLeavesTheStateUntouched) {
   PoseDifferentiator diff{PoseDifferentiatorParams{}};
   for (int k = 0; k < 100; ++k) {
-    const sim::TrajectoryPoint s = kSinusoid.at(k * 0.002);
+    const trajectory::TrajectoryPoint s = kSinusoid.at(k * 0.002);
     ASSERT_TRUE(accepted(diff.update({s.t, s.p_base, s.q_base})));
   }
   const PoseDifferentiator before = diff;
-  const sim::TrajectoryPoint s = kSinusoid.at(0.2);
+  const trajectory::TrajectoryPoint s = kSinusoid.at(0.2);
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
   struct Case {
@@ -208,7 +208,7 @@ TEST(PoseDifferentiator, RejectsBadInputAndLeavesTheStateUntouched) {
 TEST(PoseDifferentiator, FirstSampleGapAndResetInitialize) {
   PoseDifferentiator diff{PoseDifferentiatorParams{}};
   EXPECT_FALSE(diff.initialized());
-  const sim::TrajectoryPoint s = kSinusoid.at(1.0);
+  const trajectory::TrajectoryPoint s = kSinusoid.at(1.0);
   EXPECT_EQ(diff.update({1.0, s.p_base, s.q_base}), Status::kInitialized);
   EXPECT_EQ(diff.estimate().p_base_sensor, s.p_base);
   EXPECT_EQ(diff.estimate().v_base_sensor, Eigen::Vector3d::Zero());
@@ -241,7 +241,7 @@ TEST(PoseDifferentiator, UpdateNeitherAllocatesNorThrows) {
   PoseDifferentiator diff{PoseDifferentiatorParams{}};
   std::vector<FlangePoseSample> samples;
   for (int k = 0; k < 2000; ++k) {
-    const sim::TrajectoryPoint s = kMinJerk.at(k * 0.002);
+    const trajectory::TrajectoryPoint s = kMinJerk.at(k * 0.002);
     samples.push_back({s.t, s.p_base, s.q_base});
   }
   samples[500].q_base_flange.coeffs() *= 2.0;  // a rejected sample on the way

@@ -8,7 +8,7 @@
 
 #include "loadcomp/math/quaternion.hpp"
 #include "loadcomp/sim/pose_noise.hpp"
-#include "loadcomp/sim/trajectory.hpp"
+#include "loadcomp/trajectory/trajectory.hpp"
 
 namespace loadcomp::estimation {
 namespace {
@@ -60,7 +60,7 @@ TEST(QuaternionEkf, PredictionIsEq26AndKeepsTheNorm) {
 }
 
 // Runs the filter on a trajectory with orientation noise; returns the filter.
-QuaternionEkf run(const sim::Trajectory& trajectory, double dt, double rotation_noise,
+QuaternionEkf run(const trajectory::Trajectory& trajectory, double dt, double rotation_noise,
                   bool flip_signs, std::vector<Vector10d>* states = nullptr) {
   QuaternionEkf ekf(QuaternionEkfParams{}, 0.002);
   sim::PoseNoise noise(0.0, rotation_noise, 5);
@@ -76,7 +76,7 @@ QuaternionEkf run(const sim::Trajectory& trajectory, double dt, double rotation_
 
 TEST(QuaternionEkf, SignFlippedMeasurementsChangeNothing) {
   // The robot reports −q on every third sample: the estimates are bit-identical.
-  const auto trajectory = sim::SinusoidTrajectory::standard(4.0);
+  const auto trajectory = trajectory::SinusoidTrajectory::standard(4.0);
   std::vector<Vector10d> plain, flipped;
   run(trajectory, 0.002, 1e-5, false, &plain);
   run(trajectory, 0.002, 1e-5, true, &flipped);
@@ -89,7 +89,7 @@ TEST(QuaternionEkf, SignFlippedMeasurementsChangeNothing) {
 
 TEST(QuaternionEkf, StateStaysUnitAndCovarianceSymmetricPositiveDefinite) {
   QuaternionEkf ekf(QuaternionEkfParams{}, 0.002);
-  const auto trajectory = sim::SinusoidTrajectory::standard(20.0);
+  const auto trajectory = trajectory::SinusoidTrajectory::standard(20.0);
   sim::PoseNoise noise(0.0, 1e-5, 9);
   ekf.initialize(trajectory.at(0.0).q_base);
   std::mt19937_64 rng(23);
@@ -112,7 +112,7 @@ TEST(QuaternionEkf, UpdateEqualsTheLiteralEkfEquations) {
   // The block-structured update against Eq. 15–19 written out with F of Eq. 24 and C of Eq. 27.
   const QuaternionEkfParams params;
   QuaternionEkf ekf(params, 0.002);
-  const auto trajectory = sim::SinusoidTrajectory::standard(4.0);
+  const auto trajectory = trajectory::SinusoidTrajectory::standard(4.0);
   sim::PoseNoise noise(0.0, 1e-5, 13);
   ekf.initialize(trajectory.at(0.0).q_base);
   Vector10d x = ekf.state();

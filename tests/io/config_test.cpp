@@ -1,6 +1,7 @@
 #include "loadcomp/io/config.hpp"
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <ostream>
@@ -20,7 +21,6 @@ void expect_same(const Config& actual, const Config& expected) {
   const estimation::PoseDifferentiatorParams& e = expected.differentiator;
   EXPECT_EQ(a.nominal_dt, e.nominal_dt);
   EXPECT_EQ(a.max_dt, e.max_dt);
-  EXPECT_EQ(a.quaternion_norm_tolerance, e.quaternion_norm_tolerance);
   EXPECT_EQ(a.flange_to_sensor.p, e.flange_to_sensor.p);
   EXPECT_EQ(a.flange_to_sensor.q.coeffs(), e.flange_to_sensor.q.coeffs());
   EXPECT_EQ(a.linear.process_noise, e.linear.process_noise);
@@ -66,7 +66,6 @@ void expect_same(const Config& actual, const Config& expected) {
   EXPECT_EQ(aa.axis_enabled, ae.axis_enabled);
   EXPECT_EQ(aa.workspace_min, ae.workspace_min);
   EXPECT_EQ(aa.workspace_max, ae.workspace_max);
-  EXPECT_EQ(aa.quaternion_norm_tolerance, ae.quaternion_norm_tolerance);
   EXPECT_EQ(actual.max_input_age, expected.max_input_age);
   EXPECT_EQ(actual.resume_delay, expected.resume_delay);
 }
@@ -101,7 +100,6 @@ flange_to_sensor:
   rotation: [0, 0, 0, 1]
 differentiator:
   max_dt: 0.1
-  quaternion_norm_tolerance: 1e-2
   linear:
     process_noise: [1, 2, 3, 4, 5, 6, 7, 8, 9]
     measurement_noise:
@@ -122,7 +120,6 @@ differentiator:
   EXPECT_EQ(p.flange_to_sensor.p, Eigen::Vector3d(0.01, 0.02, 0.03));
   EXPECT_EQ(p.flange_to_sensor.q.coeffs(), Eigen::Vector4d(0, 0, 1, 0));  // (x, y, z, w)
   EXPECT_EQ(p.max_dt, 0.1);
-  EXPECT_EQ(p.quaternion_norm_tolerance, 1e-2);
   EXPECT_EQ(p.linear.process_noise(8), 9.0);
   EXPECT_EQ(p.linear.measurement_noise, Eigen::Vector3d(1e-9, 2e-9, 3e-9));
   EXPECT_EQ(p.linear.initial_velocity_std, 2.0);
@@ -215,7 +212,6 @@ admittance:
   max_linear_acceleration: 0.5
   max_angular_acceleration: 1.5
   axis_enabled: [true, true, false, false, false, true]
-  quaternion_norm_tolerance: 1e-2
   workspace: {min: [0.2, -0.5, -.inf], max: [0.8, 0.5, 1.0]}
 pipeline:
   max_input_age: 0.01
@@ -232,7 +228,6 @@ pipeline:
   EXPECT_EQ(a.max_linear_acceleration, 0.5);
   EXPECT_EQ(a.max_angular_acceleration, 1.5);
   EXPECT_EQ(a.axis_enabled, (std::array<bool, 6>{true, true, false, false, false, true}));
-  EXPECT_EQ(a.quaternion_norm_tolerance, 1e-2);
   EXPECT_EQ(a.workspace_min, Eigen::Vector3d(0.2, -0.5, -control::kNoLimit));
   EXPECT_EQ(a.workspace_max, Eigen::Vector3d(0.8, 0.5, 1.0));
   EXPECT_EQ(config.max_input_age, 0.01);
@@ -363,10 +358,10 @@ INSTANTIATE_TEST_SUITE_P(
         Rejection{"rate: -500", "cfg.yaml:1: rate: must be positive, got -500"},
         Rejection{"differentiator:\n  max_dt: 0\n",
                   "cfg.yaml:2: differentiator.max_dt: must be positive"},
-        Rejection{"differentiator:\n  quaternion_norm_tolerance: -1e-3\n",
-                  "cfg.yaml:2: differentiator.quaternion_norm_tolerance: must be positive"},
+        Rejection{"differentiator:\n  quaternion_norm_tolerance: 1e-2\n",
+                  "cfg.yaml:2: differentiator.quaternion_norm_tolerance: unknown key"},
         // Non-unit rotation.
-        Rejection{"flange_to_sensor:\n  rotation: [1, 0, 0, 0.01]\n",
+        Rejection{"flange_to_sensor:\n  rotation: [1, 0, 0, 0.1]\n",
                   "cfg.yaml:2: flange_to_sensor.rotation: must be a unit quaternion (w, x, y, z)"},
         Rejection{"flange_to_sensor:\n  rotation: [0, 0, 0, 0]\n",
                   "cfg.yaml:2: flange_to_sensor.rotation: must be a unit quaternion"},
@@ -489,9 +484,16 @@ INSTANTIATE_TEST_SUITE_P(
         // What the blocks' validate() rejects, wrapped with the source.
         Rejection{"rate: 4\ndifferentiator:\n  max_dt: 1\n",
                   "cfg.yaml: contact.low_pass.cutoff: must be below half the sample rate"},
-        Rejection{"rate: 1\n", "cfg.yaml: differentiator.max_dt: must be at least nominal_dt"},
-        Rejection{"differentiator:\n  quaternion_norm_tolerance: 0.5\n",
-                  "cfg.yaml: differentiator.quaternion_norm_tolerance: must be below 0.5"}));
+        Rejection{"rate: 1\n", "cfg.yaml: differentiator.max_dt: must be at least nominal_dt"}));
+
+TEST(Config, RotationFromADrawingIsNormalised) {
+  // Four decimals: the norm is off by 1.4e-5, inside the one quaternion tolerance (1e-3).
+  const io::Config c = io::parse_config("flange_to_sensor:\n  rotation: [0.7071, 0, 0, 0.7071]\n");
+  const Eigen::Quaterniond& q = c.differentiator.flange_to_sensor.q;
+  EXPECT_NEAR(q.norm(), 1.0, 1e-15);
+  EXPECT_NEAR(q.w(), std::sqrt(0.5), 1e-15);
+  EXPECT_NEAR(q.z(), std::sqrt(0.5), 1e-15);
+}
 
 TEST(Config, MissingFileIsRejectedWithItsPath) {
   const std::string path = testing::TempDir() + "/loadcomp_no_such_config.yaml";

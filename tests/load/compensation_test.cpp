@@ -6,7 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "loadcomp/sim/ft_sensor.hpp"
-#include "loadcomp/sim/trajectory.hpp"
+#include "loadcomp/trajectory/trajectory.hpp"
 #include "support/allocation_counter.hpp"
 
 namespace loadcomp::load {
@@ -35,12 +35,13 @@ CompensationParams compensation_params(ReadingConvention reading) {
 }
 
 /// The exact motion of the sensor as the estimator would see it.
-SensorMotion motion_of(const Compensation& comp, const sim::TrajectoryPoint& x) {
-  return comp.sensor_motion(x.q_base.toRotationMatrix(), x.a_base, x.omega_body, x.domega_body);
+SensorMotion motion_of(const Compensation& comp, const trajectory::TrajectoryPoint& x) {
+  return to_sensor_motion(x.q_base.toRotationMatrix(), x.a_base, x.omega_body, x.domega_body,
+                          comp.params().g_base);
 }
 
 TEST(Compensation, RecoversTheHumanPushInBothConventions) {
-  const sim::MinimumJerkTrajectory traj = sim::MinimumJerkTrajectory::standard();
+  const trajectory::MinimumJerkTrajectory traj = trajectory::MinimumJerkTrajectory::standard();
   const Vector6d offset = (Vector6d() << 1.5, -2.0, 3.0, 0.05, -0.03, 0.02).finished();
   // A 10 N push along +x at the rim of the cylinder's top face.
   const Vector6d push =
@@ -52,7 +53,7 @@ TEST(Compensation, RecoversTheHumanPushInBothConventions) {
     p.offset = offset;
     const Compensation comp(p);
     for (double t = 0.0; t < traj.duration(); t += 0.01) {
-      const sim::TrajectoryPoint x = traj.at(t);
+      const trajectory::TrajectoryPoint x = traj.at(t);
       const Vector6d reading = sensor.read(x, push);
       const Vector6d nc = comp.non_contact(motion_of(comp, x));
       ASSERT_NEAR((comp.contact(reading, nc) - push).cwiseAbs().maxCoeff(), 0.0, 1e-10);
@@ -63,7 +64,7 @@ TEST(Compensation, RecoversTheHumanPushInBothConventions) {
 
 TEST(Compensation, SignsAtRest) {
   // At rest upright, a sensor_on_load reading is +m·9.81 on z; a load_on_sensor one −m·9.81.
-  sim::TrajectoryPoint rest;
+  trajectory::TrajectoryPoint rest;
   sim::FtSensor a(exact_sensor(ReadingConvention::kSensorOnLoad, Vector6d::Zero()), cylinder());
   sim::FtSensor b(exact_sensor(ReadingConvention::kLoadOnSensor, Vector6d::Zero()), cylinder());
   EXPECT_NEAR(a.read(rest)(2), 1.042 * 9.81, 1e-12);
@@ -78,10 +79,10 @@ TEST(Compensation, SignsAtRest) {
 }
 
 TEST(Compensation, TareAtAStaticPoseIsThePapersEq30) {
-  const sim::SinusoidTrajectory traj = sim::SinusoidTrajectory::standard();
+  const trajectory::SinusoidTrajectory traj = trajectory::SinusoidTrajectory::standard();
   const Vector6d bias = (Vector6d() << 0.7, 0.2, -1.1, 0.01, 0.02, -0.03).finished();
   sim::FtSensor raw(exact_sensor(ReadingConvention::kSensorOnLoad, bias), cylinder());
-  sim::TrajectoryPoint init = traj.at(0.0);
+  trajectory::TrajectoryPoint init = traj.at(0.0);
   init.v_base.setZero();
   init.a_base.setZero();
   init.omega_body.setZero();
@@ -94,7 +95,7 @@ TEST(Compensation, TareAtAStaticPoseIsThePapersEq30) {
   const Vector6d push =
       sim::FtSensor::contact_at(Eigen::Vector3d(3.0, -4.0, 6.0), Eigen::Vector3d(0.03, 0.02, 0.05));
   for (double t = 0.0; t < 5.0; t += 0.05) {
-    const sim::TrajectoryPoint x = traj.at(t);
+    const trajectory::TrajectoryPoint x = traj.at(t);
     const Vector6d F_s = raw.read(x, push) - tare;
     const Vector6d F_nc = comp.non_contact(motion_of(comp, x));
     const Vector6d paper = F_s - F_nc + F_g_init;  // Eq. 30 as printed
@@ -119,8 +120,8 @@ TEST(Compensation, ValidatesAndDoesNotAllocate) {
   const Eigen::Matrix3d R = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitY()).toRotationMatrix();
   Vector6d out;
   test::AllocationCounter c;
-  const SensorMotion m = comp.sensor_motion(R, Eigen::Vector3d::Ones(), Eigen::Vector3d::Ones(),
-                                            Eigen::Vector3d::Ones());
+  const SensorMotion m = to_sensor_motion(R, Eigen::Vector3d::Ones(), Eigen::Vector3d::Ones(),
+                                          Eigen::Vector3d::Ones(), comp.params().g_base);
   out = comp.contact(Vector6d::Ones(), comp.non_contact(m));
   out += comp.pseudo_gravity(R);
   EXPECT_EQ(c.count(), 0u);

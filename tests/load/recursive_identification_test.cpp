@@ -1,4 +1,4 @@
-// Recursive least squares with forgetting (issue 5): agreement with the batch fit on the same
+// Recursive least squares with forgetting: agreement with the batch fit on the same
 // data, tracking of a mass step, bounded covariance without excitation, no allocation.
 
 #include "loadcomp/load/recursive_identification.hpp"
@@ -12,14 +12,22 @@
 #include <gtest/gtest.h>
 
 #include "loadcomp/estimation/pose_differentiator.hpp"
-#include "loadcomp/load/identification.hpp"
-#include "loadcomp/sim/excitation.hpp"
+#include "loadcomp/estimation/smoother.hpp"
+#include "loadcomp/identification/batch_identification.hpp"
+#include "loadcomp/identification/excitation.hpp"
 #include "loadcomp/sim/ft_sensor.hpp"
 #include "loadcomp/sim/pose_noise.hpp"
 #include "support/allocation_counter.hpp"
 
 namespace loadcomp::load {
 namespace {
+
+using estimation::PoseDerivativeTrack;
+using estimation::smooth_pose_derivatives;
+using identification::BatchIdentification;
+using identification::IdentificationParams;
+using identification::IdentificationResult;
+using identification::IdentificationStatus;
 
 constexpr double kRate = 500.0;
 const Eigen::Vector3d kGravity(0.0, 0.0, -9.81);
@@ -31,8 +39,8 @@ InertialParameters cylinder(double mass = 1.042) {
       InertialParameters::solid_cylinder_inertia(mass, 0.0575, 0.036));
 }
 
-const sim::ExcitationTrajectory& excitation() {
-  static const sim::ExcitationTrajectory traj{sim::ExcitationParams{}};
+const identification::ExcitationTrajectory& excitation() {
+  static const identification::ExcitationTrajectory traj{identification::ExcitationParams{}};
   return traj;
 }
 
@@ -51,9 +59,9 @@ Data simulate(const InertialParameters& first, const InertialParameters& second,
   sim::PoseNoise noise(1e-5, 1e-5, 12);
   std::vector<estimation::FlangePoseSample> poses;
   Data d;
-  const sim::ExcitationTrajectory& traj = excitation();
+  const identification::ExcitationTrajectory& traj = excitation();
   for (int k = 0; k <= traj.duration() * kRate; ++k) {
-    const sim::TrajectoryPoint x = traj.at(k / kRate);
+    const trajectory::TrajectoryPoint x = traj.at(k / kRate);
     poses.push_back({x.t, noise.position(x.p_base), noise.orientation(x.q_base)});
     d.t.push_back(x.t);
     d.reading.push_back(x.t < t_switch ? sensor_a.read(x) : sensor_b.read(x));
@@ -144,10 +152,10 @@ TEST(RecursiveIdentification, CovarianceStaysBoundedAndSymmetricWithoutExcitatio
 TEST(RecursiveIdentification, UpdateIsRealTimeSafe) {
   RecursiveIdentification rls{RecursiveIdentificationParams{}};
   static_assert(noexcept(rls.update(std::declval<const SensorMotion&>(), std::declval<const Vector6d&>())));
-  const sim::ExcitationTrajectory& traj = excitation();
+  const identification::ExcitationTrajectory& traj = excitation();
   std::vector<SensorMotion> motions;
   for (int k = 0; k < 200; ++k) {
-    const sim::TrajectoryPoint x = traj.at(5.0 + k / kRate);
+    const trajectory::TrajectoryPoint x = traj.at(5.0 + k / kRate);
     motions.push_back(to_sensor_motion(x.q_base.toRotationMatrix(), x.a_base, x.omega_body,
                                        x.domega_body, kGravity));
   }

@@ -14,8 +14,8 @@
 namespace loadcomp::sim {
 namespace {
 
-TrajectoryPoint rest_pose() {
-  TrajectoryPoint s;
+trajectory::TrajectoryPoint rest_pose() {
+  trajectory::TrajectoryPoint s;
   s.p_base = Eigen::Vector3d(0.5, 0.0, 0.4);
   s.q_base = Eigen::Quaterniond(0.0, 1.0, 0.0, 0.0);  // sensor z down
   return s;
@@ -28,7 +28,7 @@ TEST(Payload, RigidLoadFeelsEq28MinusTheContact) {
   sp.noise_std.setZero();
   sp.resolution.setZero();
   FtSensor sensor(sp, phi);
-  const MinimumJerkTrajectory traj = MinimumJerkTrajectory::standard();
+  const trajectory::MinimumJerkTrajectory traj = trajectory::MinimumJerkTrajectory::standard();
   const Vector6d env = FtSensor::contact_at(Eigen::Vector3d(1.0, -2.0, 3.0), Eigen::Vector3d(0, 0.05, 0.04));
   for (double t = 0.0; t < traj.duration(); t += 0.01) {
     payload.advance(traj.at(t), env, 0.01);
@@ -41,7 +41,7 @@ TEST(Payload, CompliantMountStartsAtRestAtItsStaticDeflection) {
   CompliantMountParams m;
   m.enabled = true;
   Payload payload(aluminium_cylinder(), m);
-  const TrajectoryPoint s = rest_pose();
+  const trajectory::TrajectoryPoint s = rest_pose();
   payload.reset(s);
   Payload rigid(aluminium_cylinder(), CompliantMountParams{});
   rigid.reset(s);
@@ -62,7 +62,7 @@ TEST(Payload, CompliantMountRingsAtItsNaturalFrequency) {
   m.frequency = 20.0;
   m.damping_ratio = 0.05;
   Payload payload(aluminium_cylinder(), m);
-  const TrajectoryPoint s = rest_pose();
+  const trajectory::TrajectoryPoint s = rest_pose();
   payload.reset(s);
   const double h = 2e-4;
   const double f_rest = payload.sensor_on_load()(2);

@@ -49,7 +49,7 @@ TEST(Robot, ReportedDerivativesAreThoseOfTheIntegratedMotion) {
   Robot robot(RobotParams{});
   robot.reset(Pose{});
   // A moving reference: a ramp in position and a rotation about a turning axis.
-  std::vector<TrajectoryPoint> m;
+  std::vector<trajectory::TrajectoryPoint> m;
   for (int k = 1; k <= 3000; ++k) {
     const double t = k * kH;
     Pose ref;

@@ -8,7 +8,7 @@
 
 #include "loadcomp/estimation/pose_differentiator.hpp"
 #include "loadcomp/sim/pose_noise.hpp"
-#include "loadcomp/sim/trajectory.hpp"
+#include "loadcomp/trajectory/trajectory.hpp"
 
 namespace loadcomp::test {
 
@@ -34,7 +34,7 @@ struct TrackingErrors {
 };
 
 struct TrackingRun {
-  const sim::Trajectory* trajectory = nullptr;
+  const trajectory::Trajectory* trajectory = nullptr;
   double dt = 0.002;                    ///< s, nominal step
   double settle = 1.0;                  ///< s, errors counted after this time
   double position_noise = 0.0;          ///< m
@@ -52,7 +52,7 @@ inline TrackingErrors track(estimation::PoseDifferentiator& diff, const Tracking
   for (int k = 0;; ++k) {
     const double t = run.time_of ? run.time_of(k) : k * run.dt;
     if (t > run.trajectory->duration()) break;
-    const sim::TrajectoryPoint truth = run.trajectory->at(t);
+    const trajectory::TrajectoryPoint truth = run.trajectory->at(t);
     estimation::FlangePoseSample s;
     s.t = t;
     s.p_base_flange = noise.position(truth.p_base);
@@ -73,7 +73,7 @@ inline TrackingErrors track(estimation::PoseDifferentiator& diff, const Tracking
     const double lag = 1e-3 * lag_ms;
     ErrorStats a, domega;
     for (const auto& [t, e] : settled) {
-      const sim::TrajectoryPoint truth = run.trajectory->at(std::max(0.0, t - lag));
+      const trajectory::TrajectoryPoint truth = run.trajectory->at(std::max(0.0, t - lag));
       a.add(e.a_base_sensor - truth.a_base);
       domega.add(e.domega_sensor - truth.domega_body);
     }

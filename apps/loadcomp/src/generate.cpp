@@ -7,11 +7,11 @@
 #include <stdexcept>
 
 #include "loadcomp/cli/csv.hpp"
-#include "loadcomp/math/validate.hpp"
-#include "loadcomp/sim/excitation.hpp"
+#include "loadcomp/core/validate.hpp"
+#include "loadcomp/identification/excitation.hpp"
 #include "loadcomp/sim/ft_sensor.hpp"
 #include "loadcomp/sim/pose_noise.hpp"
-#include "loadcomp/sim/trajectory.hpp"
+#include "loadcomp/trajectory/trajectory.hpp"
 
 namespace loadcomp::cli {
 
@@ -29,29 +29,27 @@ std::string_view to_string(TrajectoryKind kind) noexcept {
 }
 
 void GenerateOptions::validate() const {
-  math::require_positive(seconds, "seconds");
-  math::require_positive(rate, "rate");
-  math::require(seconds * rate >= 1.0, "seconds", "must hold at least one sample at this rate");
-  math::require(seconds * rate <= 1e9, "seconds", "more than 1e9 samples");
-  math::require_finite(noise_position, "noise_position");
-  math::require(noise_position >= 0.0, "noise_position", "must be non-negative");
-  math::require_finite(noise_rotation, "noise_rotation");
-  math::require(noise_rotation >= 0.0, "noise_rotation", "must be non-negative");
-  math::require_finite(flange_to_sensor.p, "flange_to_sensor.translation");
-  math::require(std::abs(flange_to_sensor.q.norm() - 1.0) <= 1e-6, "flange_to_sensor.rotation",
-                "must be a unit quaternion");
-  math::require_finite(rest, "rest");
-  math::require(rest >= 0.0, "rest", "must be non-negative");
-  math::require(trajectory != TrajectoryKind::kExcitation || seconds - rest > 4.0, "seconds",
+  require_positive(seconds, "seconds");
+  require_positive(rate, "rate");
+  require(seconds * rate >= 1.0, "seconds", "must hold at least one sample at this rate");
+  require(seconds * rate <= 1e9, "seconds", "more than 1e9 samples");
+  require_finite(noise_position, "noise_position");
+  require(noise_position >= 0.0, "noise_position", "must be non-negative");
+  require_finite(noise_rotation, "noise_rotation");
+  require(noise_rotation >= 0.0, "noise_rotation", "must be non-negative");
+  require_pose(flange_to_sensor, "flange_to_sensor");
+  require_finite(rest, "rest");
+  require(rest >= 0.0, "rest", "must be non-negative");
+  require(trajectory != TrajectoryKind::kExcitation || seconds - rest > 4.0, "seconds",
                 "must exceed rest + 4 s with the excitation trajectory (two 2 s fades)");
   load.validate("load");
-  math::require_finite(g_base, "g_base");
-  math::require_positive(ft_range, "ft_range");
-  math::require_finite(ft_offset, "ft_offset");
-  math::require_finite(push_every, "push_every");
-  math::require(push_every == 0.0 || push_every >= 3.0, "push_every",
+  require_finite(g_base, "g_base");
+  require_positive(ft_range, "ft_range");
+  require_finite(ft_offset, "ft_offset");
+  require_finite(push_every, "push_every");
+  require(push_every == 0.0 || push_every >= 3.0, "push_every",
                 "must be 0 (no pushes) or at least 3 s (2 s pushes and 1 s of free motion)");
-  math::require_finite(push_force, "push_force");
+  require_finite(push_force, "push_force");
 }
 
 namespace {
@@ -61,13 +59,13 @@ namespace {
 /// rotation on the left leaves body rates, and base-axis linear rates, unchanged.
 class RepeatedMinimumJerk {
  public:
-  RepeatedMinimumJerk() : moves_(sim::MinimumJerkTrajectory::standard()) {
-    const sim::TrajectoryPoint first = moves_.at(0.0), last = moves_.at(moves_.duration());
+  RepeatedMinimumJerk() : moves_(trajectory::MinimumJerkTrajectory::standard()) {
+    const trajectory::TrajectoryPoint first = moves_.at(0.0), last = moves_.at(moves_.duration());
     dq_ = last.q_base * first.q_base.conjugate();
     dp_ = last.p_base - first.p_base;
   }
   /// Fastest for increasing t: Q^k is updated, not recomputed.
-  sim::TrajectoryPoint at(double t) {
+  trajectory::TrajectoryPoint at(double t) {
     const double period = moves_.duration();
     const double k = std::floor(t / period);
     if (k < k_) {
@@ -75,7 +73,7 @@ class RepeatedMinimumJerk {
       dq_k_ = Eigen::Quaterniond::Identity();
     }
     for (; k_ < k; k_ += 1.0) dq_k_ = (dq_ * dq_k_).normalized();
-    sim::TrajectoryPoint point = moves_.at(t - k * period);
+    trajectory::TrajectoryPoint point = moves_.at(t - k * period);
     point.t = t;
     point.q_base = dq_k_ * point.q_base;
     point.p_base += k * dp_;
@@ -83,7 +81,7 @@ class RepeatedMinimumJerk {
   }
 
  private:
-  sim::MinimumJerkTrajectory moves_;
+  trajectory::MinimumJerkTrajectory moves_;
   Eigen::Quaterniond dq_;  ///< net rotation of one repetition
   Eigen::Vector3d dp_;     ///< m, net displacement of one repetition
   double k_ = 0.0;         ///< repetitions in dq_k_
@@ -105,7 +103,7 @@ TimeWarp warp(double t, double rest) {
 }
 
 /// The trajectory's point at τ, seen at time t through the warp.
-sim::TrajectoryPoint warped(sim::TrajectoryPoint p, double t, const TimeWarp& w) {
+trajectory::TrajectoryPoint warped(trajectory::TrajectoryPoint p, double t, const TimeWarp& w) {
   p.t = t;
   p.a_base = p.a_base * (w.rate * w.rate) + p.v_base * w.rate_dot;
   p.v_base *= w.rate;
@@ -134,17 +132,17 @@ Vector6d push(const GenerateOptions& o, double t) {
 std::uint64_t generate_log(const GenerateOptions& options, const std::string& out_path) {
   options.validate();
   const auto rows = static_cast<std::uint64_t>(std::llround(options.seconds * options.rate));
-  std::unique_ptr<sim::SinusoidTrajectory> sinusoid;
+  std::unique_ptr<trajectory::SinusoidTrajectory> sinusoid;
   std::unique_ptr<RepeatedMinimumJerk> minjerk;
-  std::unique_ptr<sim::ExcitationTrajectory> excitation;
+  std::unique_ptr<identification::ExcitationTrajectory> excitation;
   if (options.trajectory == TrajectoryKind::kExcitation) {
-    sim::ExcitationParams params;
+    identification::ExcitationParams params;
     params.duration = options.seconds - options.rest;
     params.g_base = options.g_base;
-    excitation = std::make_unique<sim::ExcitationTrajectory>(params);
+    excitation = std::make_unique<identification::ExcitationTrajectory>(params);
   } else if (options.trajectory == TrajectoryKind::kSinusoid)
-    sinusoid = std::make_unique<sim::SinusoidTrajectory>(
-        sim::SinusoidTrajectory::standard(options.seconds));
+    sinusoid = std::make_unique<trajectory::SinusoidTrajectory>(
+        trajectory::SinusoidTrajectory::standard(options.seconds));
   else
     minjerk = std::make_unique<RepeatedMinimumJerk>();
   sim::PoseNoise noise(options.noise_position, options.noise_rotation, options.seed);
@@ -175,7 +173,7 @@ std::uint64_t generate_log(const GenerateOptions& options, const std::string& ou
     const double t = static_cast<double>(i) / options.rate;
     const TimeWarp w = excitation ? TimeWarp{std::max(0.0, t - options.rest), 1.0, 0.0}
                                   : warp(t, options.rest);
-    const sim::TrajectoryPoint s =
+    const trajectory::TrajectoryPoint s =
         warped(excitation ? excitation->at(w.tau)
                : sinusoid ? sinusoid->at(w.tau)
                           : minjerk->at(w.tau),

@@ -1,3 +1,4 @@
+#include "loadcomp/estimation/smoother.hpp"
 #include "loadcomp/cli/identify.hpp"
 
 #include <algorithm>
@@ -13,7 +14,7 @@
 
 #include "loadcomp/cli/csv.hpp"
 #include "loadcomp/cli/replay.hpp"
-#include "loadcomp/math/validate.hpp"
+#include "loadcomp/core/validate.hpp"
 
 namespace loadcomp::cli {
 
@@ -68,14 +69,14 @@ Eigen::Matrix<double, 9, 1> derived(const Vector10d& phi) {
 
 void ExciteOptions::validate() const {
   excitation.validate();
-  math::require_pose(flange_to_sensor, "flange_to_sensor");
-  math::require_positive(rate, "rate");
-  math::require(excitation.duration * rate <= 1e8, "rate", "more than 1e8 rows");
+  require_pose(flange_to_sensor, "flange_to_sensor");
+  require_positive(rate, "rate");
+  require(excitation.duration * rate <= 1e8, "rate", "more than 1e8 rows");
 }
 
 ExciteReport write_excitation(const ExciteOptions& options, const std::string& out_path) {
   options.validate();
-  const sim::ExcitationTrajectory traj(options.excitation);
+  const identification::ExcitationTrajectory traj(options.excitation);
   const Eigen::Quaterniond q_fs = options.flange_to_sensor.q.normalized();
   const Eigen::Matrix3d R_fs = q_fs.toRotationMatrix();
   const Eigen::Vector3d p_sf = -(R_fs.transpose() * options.flange_to_sensor.p);  // sensor axes
@@ -94,7 +95,7 @@ ExciteReport write_excitation(const ExciteOptions& options, const std::string& o
   out.end_row();
   for (std::uint64_t i = 0; i < report.rows; ++i) {
     const double t = std::min(static_cast<double>(i) / options.rate, traj.duration());
-    const sim::TrajectoryPoint s = traj.at(t);
+    const trajectory::TrajectoryPoint s = traj.at(t);
     const Eigen::Matrix3d R_bs = s.q_base.toRotationMatrix();
     const Eigen::Quaterniond q_bf = (s.q_base * q_fs.conjugate()).normalized();
     const Eigen::Vector3d p_bf = s.p_base + R_bs * p_sf;
@@ -123,8 +124,8 @@ ExciteReport write_excitation(const ExciteOptions& options, const std::string& o
 }
 
 void print_excitation_summary(const ExciteReport& r, const ExciteOptions& o, std::ostream& out) {
-  const sim::ExcitationParams& p = o.excitation;
-  const sim::ExcitationReport& e = r.excitation;
+  const identification::ExcitationParams& p = o.excitation;
+  const identification::ExcitationReport& e = r.excitation;
   out << fmt(
       "excite: %llu rows at %g Hz, %.3g s (fade-in and fade-out %.3g s, at rest at both "
       "ends); candidate %d of %d (seed %llu)\n",
@@ -160,7 +161,7 @@ void print_excitation_summary(const ExciteReport& r, const ExciteOptions& o, std
   out << fmt(
       "  condition number %.3g (column-scaled regressor of the exact motion, 16 unknowns: "
       "load and offset; identify refuses above %.3g)\n",
-      e.condition_number, load::IdentificationParams{}.max_condition_number);
+      e.condition_number, identification::IdentificationParams{}.max_condition_number);
   out << "  Check the workspace for collisions before running it; then log t, the flange pose "
          "and fx..tz at the control rate and run `loadcomp identify`.\n";
 }
@@ -171,10 +172,10 @@ void print_excitation_summary(const ExciteReport& r, const ExciteOptions& o, std
 void IdentifyOptions::validate() const {
   differentiator.validate();
   identification.validate();
-  math::require_finite(g_base, "g_base");
-  math::require_positive(sensor_range, "sensor_range");
-  math::require_positive(sigma_factor, "sigma_factor");
-  math::require_finite(sigma_factor, "sigma_factor");
+  require_finite(g_base, "g_base");
+  require_positive(sensor_range, "sensor_range");
+  require_positive(sigma_factor, "sigma_factor");
+  require_finite(sigma_factor, "sigma_factor");
 }
 
 IdentifyReport identify(const std::string& in_path, const IdentifyOptions& options) {
@@ -202,9 +203,9 @@ IdentifyReport identify(const std::string& in_path, const IdentifyOptions& optio
     report.t_last = poses.back().t;
   }
 
-  const load::PoseDerivativeTrack track =
-      load::smooth_pose_derivatives(poses, options.differentiator);
-  load::BatchIdentification fit(options.identification);
+  const estimation::PoseDerivativeTrack track =
+      estimation::smooth_pose_derivatives(poses, options.differentiator);
+  identification::BatchIdentification fit(options.identification);
   for (std::size_t k = 0; k < poses.size(); ++k) {
     if (!accepted(track.status[k])) {
       ++report.rows_rejected;
@@ -243,8 +244,8 @@ IdentifyReport identify(const std::string& in_path, const IdentifyOptions& optio
 std::string load_yaml(const IdentifyReport& report, const IdentifyOptions& options) {
   if (!report.ok())
     throw std::logic_error("load_yaml: the identification did not succeed (" +
-                           load::to_string(report.result.status) + ")");
-  const load::IdentificationResult& r = report.result;
+                           identification::to_string(report.result.status) + ")");
+  const identification::IdentificationResult& r = report.result;
   const load::InertialParameters& L = r.load;
   std::string y;
   y += "# Identified by `loadcomp identify` from " + report.in_path + ": " +
@@ -294,8 +295,8 @@ void write_load_yaml(const IdentifyReport& report, const IdentifyOptions& option
 
 void print_identification_summary(const IdentifyReport& rep, const IdentifyOptions& options,
                                   std::ostream& out) {
-  const load::IdentificationResult& r = rep.result;
-  const load::IdentificationParams& p = options.identification;
+  const identification::IdentificationResult& r = rep.result;
+  const identification::IdentificationParams& p = options.identification;
   out << fmt(
       "identify: %s: %llu rows read (t %.6g .. %.6g s), %llu used, %llu rejected by the "
       "differentiator, %llu saturated\n",
@@ -303,7 +304,7 @@ void print_identification_summary(const IdentifyReport& rep, const IdentifyOptio
       static_cast<unsigned long long>(rep.rows_used),
       static_cast<unsigned long long>(rep.rows_rejected),
       static_cast<unsigned long long>(rep.rows_saturated));
-  out << "  status           " << load::to_string(r.status) << "\n";
+  out << "  status           " << identification::to_string(r.status) << "\n";
   out << fmt("  condition number %.4g (column-scaled, %d unknowns; limit %.4g)\n",
              r.condition_number, p.estimate_offset ? 16 : 10, p.max_condition_number);
   out << fmt("  rotation         RMS |domega| %.3g rad/s^2 (minimum %.3g)\n",
@@ -311,10 +312,10 @@ void print_identification_summary(const IdentifyReport& rep, const IdentifyOptio
 
   if (!rep.ok()) {
     switch (r.status) {
-      case load::IdentificationStatus::kTooFewSamples:
+      case identification::IdentificationStatus::kTooFewSamples:
         out << "  Too few usable samples for the unknowns: log a longer excitation.\n";
         break;
-      case load::IdentificationStatus::kNotExcited:
+      case identification::IdentificationStatus::kNotExcited:
         out << "  BADLY CONDITIONED: the log does not rotate the load enough to identify its "
                "inertia\n  (the angular acceleration is the filters' noise). Run the trajectory "
                "of `loadcomp excite`.\n";

@@ -284,7 +284,7 @@ int main(int argc, char** argv) {
       cli::print_identification_summary(result, ident, std::cout);
       if (!result.ok()) {
         std::cerr << "loadcomp identify: " << ident_in << ": "
-                  << load::to_string(result.result.status) << " (condition number "
+                  << identification::to_string(result.result.status) << " (condition number "
                   << result.result.condition_number << "); nothing written to " << ident_out
                   << "\n";
         return kExitBadData;

@@ -311,10 +311,10 @@ ReportResult run_report(const ReportOptions& options, std::ostream& progress) {
   // Identification
   md << "## 2. Payload identification (not in the paper's experiments)\n\n"
      << "The paper assumes Φ known and cites online identification. Here the cylinder is identified in "
-        "simulation: a " << fixed(id.duration, 0) << " s exciting trajectory (`sim::ExcitationTrajectory`), the "
+        "simulation: a " << fixed(id.duration, 0) << " s exciting trajectory (`identification::ExcitationTrajectory`), the "
         "robot's pose noise and the Mini45 twin's noise, quantisation and offset, pose derivatives from the "
-        "zero-lag RTS smoother (`load::smooth_pose_derivatives`) and a weighted batch fit of Φ and the offset "
-        "(`load::BatchIdentification`): status **" << id.status << "**, " << id.samples << " samples, condition "
+        "zero-lag RTS smoother (`estimation::smooth_pose_derivatives`) and a weighted batch fit of Φ and the offset "
+        "(`identification::BatchIdentification`): status **" << id.status << "**, " << id.samples << " samples, condition "
         "number " << num(id.condition_number) << ", data " << (id.data_consistent ? "physically consistent" : "projected onto the consistent set")
      << ".\n\n| parameter | true | identified | σ (fit) | error |\n| --- | ---: | ---: | ---: | ---: |\n";
   {

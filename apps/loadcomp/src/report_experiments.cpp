@@ -1,3 +1,4 @@
+#include "loadcomp/estimation/smoother.hpp"
 #include "loadcomp/cli/report_experiments.hpp"
 
 #include <algorithm>
@@ -13,8 +14,8 @@
 #include "loadcomp/baseline/remez.hpp"
 #include "loadcomp/contact/contact_estimator.hpp"
 #include "loadcomp/contact/dead_zone.hpp"
-#include "loadcomp/load/identification.hpp"
-#include "loadcomp/sim/excitation.hpp"
+#include "loadcomp/identification/batch_identification.hpp"
+#include "loadcomp/identification/excitation.hpp"
 #include "loadcomp/sim/ft_sensor.hpp"
 #include "loadcomp/sim/pose_noise.hpp"
 #include "loadcomp/sim/scenario.hpp"
@@ -183,7 +184,7 @@ EstimatorComparison run_estimator_comparison(const ExperimentContext& ctx) {
     for (auto& s : q) s.reserve(log.size());
   std::size_t first = log.size();
   for (const sim::StepRecord& r : log) {
-    sim::TrajectoryPoint truth = r.truth;
+    trajectory::TrajectoryPoint truth = r.truth;
     twin.set_motion(truth);
     kdl.update(twin.measure(r.t));
     const baseline::KdlDerivatives& d = kdl.estimate();
@@ -219,12 +220,12 @@ EstimatorComparison run_estimator_comparison(const ExperimentContext& ctx) {
 
 Identification run_identification(const ExperimentContext& ctx) {
   constexpr double kRate = 500.0;
-  sim::ExcitationParams ep;
+  identification::ExcitationParams ep;
   if (ctx.quick) ep.duration = 12.0;
   if (ctx.progress)
     *ctx.progress << "      excitation: " << ep.duration << " s, " << ep.candidates
                   << " candidate trajectories\n" << std::flush;
-  const sim::ExcitationTrajectory traj(ep);
+  const identification::ExcitationTrajectory traj(ep);
 
   Identification out;
   out.truth = sim::aluminium_cylinder();
@@ -238,10 +239,10 @@ Identification run_identification(const ExperimentContext& ctx) {
 
   std::vector<estimation::FlangePoseSample> poses;
   std::vector<Vector6d> readings;
-  std::vector<sim::TrajectoryPoint> truth;
+  std::vector<trajectory::TrajectoryPoint> truth;
   const int n = static_cast<int>(traj.duration() * kRate);
   for (int k = 0; k <= n; ++k) {
-    const sim::TrajectoryPoint x = traj.at(k / kRate);
+    const trajectory::TrajectoryPoint x = traj.at(k / kRate);
     truth.push_back(x);
     poses.push_back({x.t, noise.position(x.p_base), noise.orientation(x.q_base)});
     readings.push_back(sensor.read(x));
@@ -249,15 +250,15 @@ Identification run_identification(const ExperimentContext& ctx) {
   if (ctx.progress) *ctx.progress << "      " << poses.size() << " samples; RTS smoother, batch fit\n" << std::flush;
   estimation::PoseDifferentiatorParams dp;
   dp.nominal_dt = 1.0 / kRate;
-  const load::PoseDerivativeTrack track = load::smooth_pose_derivatives(poses, dp);
-  load::IdentificationParams ip;
-  load::BatchIdentification id(ip);
+  const estimation::PoseDerivativeTrack track = estimation::smooth_pose_derivatives(poses, dp);
+  identification::IdentificationParams ip;
+  identification::BatchIdentification id(ip);
   for (std::size_t k = 0; k < readings.size(); ++k)
     if (accepted(track.status[k])) id.add(load::to_sensor_motion(track.estimates[k], sp.g_base), readings[k]);
-  const load::IdentificationResult r = id.solve();
+  const identification::IdentificationResult r = id.solve();
 
-  out.status = load::to_string(r.status);
-  out.identified = r.status == load::IdentificationStatus::kOk ? r.load : out.truth;
+  out.status = identification::to_string(r.status);
+  out.identified = r.status == identification::IdentificationStatus::kOk ? r.load : out.truth;
   out.phi_std = r.phi_std;
   out.offset = r.offset;
   out.offset_std = r.offset_std;
@@ -266,7 +267,7 @@ Identification run_identification(const ExperimentContext& ctx) {
   out.condition_number = r.condition_number;
   out.samples = r.samples;
   out.data_consistent = r.data_consistent;
-  if (r.status == load::IdentificationStatus::kOk) {
+  if (r.status == identification::IdentificationStatus::kOk) {
     out.mass_error = std::abs(r.load.mass() - out.truth.mass()) / out.truth.mass();
     out.com_error = (r.load.com() - out.truth.com()).norm();
     out.inertia_error = (r.load.inertia_com() - out.truth.inertia_com()).norm() /

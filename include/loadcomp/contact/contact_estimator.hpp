@@ -7,10 +7,10 @@
 #include "loadcomp/contact/butterworth.hpp"
 #include "loadcomp/contact/offset_estimator.hpp"
 #include "loadcomp/contact/uncertainty_threshold.hpp"
-#include "loadcomp/estimation/pose_differentiator.hpp"
+#include "loadcomp/core/motion.hpp"
 #include "loadcomp/load/compensation.hpp"
-#include "loadcomp/math/status.hpp"
-#include "loadcomp/math/types.hpp"
+#include "loadcomp/core/status.hpp"
+#include "loadcomp/core/types.hpp"
 
 namespace loadcomp::contact {
 
@@ -52,8 +52,8 @@ struct ContactEstimate {
 /// The output wrench is the one the human applies to the load, positive along the push.
 ///
 /// Input: the reading F_s (sensor frame, in the configured convention) at time t and the
-/// PoseDifferentiator's estimate of the same instant (R̂ = q_base_sensor, â_base with σ in base
-/// axes, ω̂, ω̂̇ with σ in sensor axes). The low-pass assumes samples at low_pass.sample_rate.
+/// estimated motion of the same instant (MotionEstimate: R̂ = q_base_sensor, â_base with σ in
+/// base axes, ω̂, ω̂̇ with σ in sensor axes; an estimation::PoseDerivatives is one). The low-pass assumes samples at low_pass.sample_rate.
 ///
 /// Offset: with estimate_offset, the first samples go to an OffsetEstimator: the status is
 /// kNotReady while it collects and kNotAtRest when it refuses a window (it then starts again);
@@ -64,21 +64,18 @@ struct ContactEstimate {
 /// sensor_range^i — the sample is used as is (state advances, `saturated` is set) but the true
 /// wrench is unknown, so `human` is forced to zero for that sample; treat it as a fault (note
 /// loadcomp::accepted() is false for it). kNonFinite, kBadQuaternion (|‖q̂‖ − 1| above
-/// kQuaternionNormTolerance) and kTimeNotIncreasing leave the state and the last estimate
+/// loadcomp::kQuaternionNormTolerance) and kTimeNotIncreasing leave the state and the last estimate
 /// untouched.
 /// update() is real-time safe: no allocation, no exceptions.
 class ContactEstimator {
  public:
   using Params = ContactEstimatorParams;
-  /// The estimated orientation comes from a filter that keeps it unit; anything further off is
-  /// a caller's error.
-  static constexpr double kQuaternionNormTolerance = 1e-6;
 
   /// Validates params; throws std::invalid_argument naming the field.
   explicit ContactEstimator(const Params& params);
 
   Status update(double t, const Vector6d& reading_sensor,
-                const estimation::PoseDerivatives& motion) noexcept;
+                const MotionEstimate& motion) noexcept;
 
   /// Forgets the filter state and time; with estimate_offset, also the offset.
   void reset() noexcept;

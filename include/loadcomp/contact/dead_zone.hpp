@@ -3,7 +3,7 @@
 
 #include <Eigen/Core>
 
-#include "loadcomp/math/types.hpp"
+#include "loadcomp/core/types.hpp"
 
 namespace loadcomp::contact {
 

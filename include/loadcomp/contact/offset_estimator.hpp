@@ -4,9 +4,9 @@
 
 #include <Eigen/Core>
 
-#include "loadcomp/estimation/pose_differentiator.hpp"
-#include "loadcomp/math/status.hpp"
-#include "loadcomp/math/types.hpp"
+#include "loadcomp/core/motion.hpp"
+#include "loadcomp/core/status.hpp"
+#include "loadcomp/core/types.hpp"
 
 namespace loadcomp::contact {
 
@@ -29,14 +29,34 @@ struct OffsetEstimatorParams {
   void validate() const;
 };
 
+/// Why the last window was refused (OffsetEstimator::refusal()).
+struct OffsetRefusal {
+  enum Reason {
+    kNone,                 ///< no window refused since the last reset()
+    kSpeed,                ///< ‖v̂‖ above max_speed
+    kAcceleration,         ///< ‖â‖ above max_acceleration
+    kAngularSpeed,         ///< ‖ω̂‖ above max_angular_speed
+    kAngularAcceleration,  ///< ‖ω̂̇‖ above max_angular_acceleration
+    kResidualSpread,       ///< σ of the residual's `component` above max_residual_std
+  };
+  Reason reason = kNone;
+  double t = 0.0;      ///< s, the sample that ended the window
+  double value = 0.0;  ///< what was measured (m/s, m/s², rad/s, rad/s², N or N·m)
+  double limit = 0.0;  ///< the threshold it exceeded, same unit
+  int component = -1;  ///< kResidualSpread: 0…5 for fx fy fz tx ty tz
+};
+
+/// The parameter's name of a refusal reason ("max_speed", …; "" for kNone).
+const char* to_string(OffsetRefusal::Reason reason) noexcept;
+
 /// Estimates F_o as the mean over a rest window of the residual
 ///   r_k − s·F_nc,k   (the reading minus the model's non-contact reading, load::Compensation),
 /// where at rest F_nc,k is the gravity term at the estimated orientation.
 ///
 /// add() feeds one sample. The window starts at the first sample and lasts `duration`.
 /// A sample whose estimated motion exceeds a threshold, or a window whose residual spread
-/// exceeds max_residual_std, is refused with Status::kNotAtRest and the window restarts at the
-/// next sample. While collecting, add() returns kNotReady; the sample that completes a valid
+/// exceeds max_residual_std, is refused with Status::kNotAtRest, refusal() says why, and the
+/// window restarts at the next sample. While collecting, add() returns kNotReady; the sample that completes a valid
 /// window returns kOk, and from then on offset() holds the estimate and add() ignores samples
 /// (returns kOk) until reset(). Non-finite input returns kNonFinite, state untouched.
 /// add() is real-time safe.
@@ -47,10 +67,10 @@ class OffsetEstimator {
   /// Validates params; throws std::invalid_argument naming the field.
   explicit OffsetEstimator(const Params& params);
 
-  /// t (s), residual = reading − s·F_nc (N, N·m, sensor axes), motion = the differentiator's
-  /// estimate at the same instant.
+  /// t (s), residual = reading − s·F_nc (N, N·m, sensor axes), motion = the sensor frame's
+  /// estimated motion at the same instant.
   Status add(double t, const Vector6d& residual,
-             const estimation::PoseDerivatives& motion) noexcept;
+             const MotionEstimate& motion) noexcept;
   void reset() noexcept;
 
   bool done() const noexcept { return done_; }
@@ -59,10 +79,12 @@ class OffsetEstimator {
   /// Standard deviation of the residual over the current (or accepted) window.
   Vector6d residual_std() const noexcept;
   int samples() const noexcept { return count_; }
+  /// The last refusal since reset() (reason kNone if none).
+  const OffsetRefusal& refusal() const noexcept { return refusal_; }
   const Params& params() const noexcept { return params_; }
 
  private:
-  bool at_rest(const estimation::PoseDerivatives& motion) const noexcept;
+  bool at_rest(double t, const MotionEstimate& motion) noexcept;
 
   Params params_;
   bool done_ = false;
@@ -70,6 +92,7 @@ class OffsetEstimator {
   double t_start_ = 0.0;
   Vector6d mean_ = Vector6d::Zero();
   Vector6d m2_ = Vector6d::Zero();  // Welford's sum of squared deviations
+  OffsetRefusal refusal_;
 };
 
 }  // namespace loadcomp::contact

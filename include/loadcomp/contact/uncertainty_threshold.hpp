@@ -6,7 +6,7 @@
 
 #include "loadcomp/load/inertial_parameters.hpp"
 #include "loadcomp/load/regressor.hpp"
-#include "loadcomp/math/types.hpp"
+#include "loadcomp/core/types.hpp"
 
 namespace loadcomp::contact {
 

@@ -8,8 +8,8 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include "loadcomp/math/status.hpp"
-#include "loadcomp/math/types.hpp"
+#include "loadcomp/core/status.hpp"
+#include "loadcomp/core/types.hpp"
 
 namespace loadcomp::control {
 
@@ -46,8 +46,6 @@ struct AdmittanceControllerParams {
   /// (the default) leaves an axis unbounded. Set it for the cell.
   Eigen::Vector3d workspace_min = Eigen::Vector3d::Constant(-kNoLimit);
   Eigen::Vector3d workspace_max = Eigen::Vector3d::Constant(kNoLimit);
-  /// |‖q‖ − 1| of a pose or measured orientation above this rejects it.
-  double quaternion_norm_tolerance = 1e-3;
 
   /// Throws std::invalid_argument naming the offending field.
   void validate() const;

@@ -10,8 +10,8 @@
 #include "loadcomp/contact/contact_estimator.hpp"
 #include "loadcomp/control/admittance_controller.hpp"
 #include "loadcomp/estimation/pose_differentiator.hpp"
-#include "loadcomp/math/status.hpp"
-#include "loadcomp/math/types.hpp"
+#include "loadcomp/core/status.hpp"
+#include "loadcomp/core/types.hpp"
 
 namespace loadcomp::control {
 

@@ -5,10 +5,11 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "loadcomp/core/motion.hpp"
 #include "loadcomp/estimation/linear_kalman_filter.hpp"
 #include "loadcomp/estimation/quaternion_ekf.hpp"
-#include "loadcomp/math/status.hpp"
-#include "loadcomp/math/types.hpp"
+#include "loadcomp/core/status.hpp"
+#include "loadcomp/core/types.hpp"
 
 namespace loadcomp::estimation {
 
@@ -17,7 +18,6 @@ struct PoseDifferentiatorParams {
   QuaternionEkfParams angular;       ///< orientation filter (Eq. 23–27)
   double nominal_dt = 0.002;         ///< s, the step at which Q_l and Q_a are given (500 Hz)
   double max_dt = 0.5;               ///< s, a longer gap between samples restarts the filters
-  double quaternion_norm_tolerance = 1e-3;  ///< |‖q‖ − 1| above this rejects the sample
   Pose flange_to_sensor;             ///< sensor frame in the flange frame (p_flange_sensor, q_flange_sensor)
 
   /// Throws std::invalid_argument naming the offending field.
@@ -31,21 +31,12 @@ struct FlangePoseSample {
   Eigen::Quaterniond q_base_flange = Eigen::Quaterniond::Identity(); ///< either sign
 };
 
-/// The estimate after a sample. Linear quantities are those of the sensor origin in base axes;
-/// angular ones are those of the sensor frame relative to the base, in sensor axes.
-/// The `*_std` members are √diag(P) of the filters, in the same frames and units.
-struct PoseDerivatives {
-  double t = 0.0;                                                     ///< s
-  Eigen::Vector3d p_base_sensor = Eigen::Vector3d::Zero();            ///< m, filtered
-  Eigen::Quaterniond q_base_sensor = Eigen::Quaterniond::Identity();  ///< filtered, unit
-  Eigen::Vector3d v_base_sensor = Eigen::Vector3d::Zero();            ///< m/s
-  Eigen::Vector3d a_base_sensor = Eigen::Vector3d::Zero();            ///< m/s²
-  Eigen::Vector3d omega_sensor = Eigen::Vector3d::Zero();             ///< rad/s
-  Eigen::Vector3d domega_sensor = Eigen::Vector3d::Zero();            ///< rad/s²
-  Eigen::Vector3d v_base_sensor_std = Eigen::Vector3d::Zero();
-  Eigen::Vector3d a_base_sensor_std = Eigen::Vector3d::Zero();
-  Eigen::Vector3d omega_sensor_std = Eigen::Vector3d::Zero();
-  Eigen::Vector3d domega_sensor_std = Eigen::Vector3d::Zero();
+/// The estimate after a sample: the MotionEstimate (its frames and σ) with the time, the
+/// filtered position and the σ of the velocity. The `*_std` members are √diag(P) of the filters.
+struct PoseDerivatives : MotionEstimate {
+  double t = 0.0;                                           ///< s
+  Eigen::Vector3d p_base_sensor = Eigen::Vector3d::Zero();  ///< m, filtered
+  Eigen::Vector3d v_base_sensor_std = Eigen::Vector3d::Zero();  ///< m/s
 };
 
 /// Composes the flange pose with the flange→sensor transform,

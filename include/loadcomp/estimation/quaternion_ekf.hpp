@@ -5,7 +5,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include "loadcomp/math/types.hpp"
+#include "loadcomp/core/types.hpp"
 
 namespace loadcomp::estimation {
 

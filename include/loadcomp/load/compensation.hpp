@@ -5,20 +5,9 @@
 
 #include "loadcomp/load/inertial_parameters.hpp"
 #include "loadcomp/load/regressor.hpp"
-#include "loadcomp/math/types.hpp"
+#include "loadcomp/core/types.hpp"
 
 namespace loadcomp::load {
-
-/// What the F/T sensor reports.
-enum class ReadingConvention {
-  kSensorOnLoad,  ///< the wrench the sensor applies to the load (Eq. 28's sign: +m·9.81 up at rest)
-  kLoadOnSensor,  ///< the wrench the load applies to the sensor (the opposite sign)
-};
-
-/// +1 for kSensorOnLoad, −1 for kLoadOnSensor.
-constexpr double reading_sign(ReadingConvention c) noexcept {
-  return c == ReadingConvention::kSensorOnLoad ? 1.0 : -1.0;
-}
 
 struct CompensationParams {
   InertialParameters load;  ///< Φ about the sensor origin, sensor axes; must be set (default invalid)
@@ -53,11 +42,6 @@ class Compensation {
   /// Validates params; throws std::invalid_argument naming the field.
   explicit Compensation(const Params& params);
 
-  /// The motion of Eq. 28 from base-axis estimates: a_s = R_base_sensorᵀ·a_base, g_s = R_base_sensorᵀ·g_base.
-  SensorMotion sensor_motion(const Eigen::Matrix3d& R_base_sensor,
-                             const Eigen::Vector3d& a_base_sensor,
-                             const Eigen::Vector3d& omega_sensor,
-                             const Eigen::Vector3d& domega_sensor) const noexcept;
   /// Eq. 28: F_nc, the wrench the sensor applies to the load without contact.
   Vector6d non_contact(const SensorMotion& motion) const noexcept;
   /// Eq. 30: W_env = F_nc − s·(r − F_o).

@@ -1,14 +1,13 @@
 #pragma once
 /// @file Online identification of the load's inertial parameters and the sensor offset:
-/// recursive least squares with exponential forgetting (issue 5).
+/// recursive least squares with exponential forgetting.
 
 #include <Eigen/Core>
 
 #include "loadcomp/load/compensation.hpp"
-#include "loadcomp/load/identification.hpp"
 #include "loadcomp/load/regressor.hpp"
-#include "loadcomp/math/status.hpp"
-#include "loadcomp/math/types.hpp"
+#include "loadcomp/core/status.hpp"
+#include "loadcomp/core/types.hpp"
 
 namespace loadcomp::load {
 
@@ -17,8 +16,9 @@ struct RecursiveIdentificationParams {
   /// λ per sample, in (0, 1]: the data are weighted by λ^age, a memory of ≈ 1/(1 − λ) samples
   /// (0.999: 1000 samples, 2 s at 500 Hz). 1 is plain recursive least squares.
   double forgetting = 0.999;
-  /// σ per reading component (N ×3, N·m ×3), as IdentificationParams::reading_std.
-  Vector6d reading_std = IdentificationParams{}.reading_std;
+  /// σ per reading component (N ×3, N·m ×3), the weights of the fit. Default: an ATI Mini45's
+  /// noise and quantisation, √(σ_n² + Δ²/12) (σ_n 0.03 N, 8e-4 N·m; Δ 1/16 N, 1/752 N·m).
+  Vector6d reading_std = (Vector6d() << 0.0347, 0.0347, 0.0347, 8.9e-4, 8.9e-4, 8.9e-4).finished();
   IdentVector initial_estimate = IdentVector::Zero();  ///< x₀ = [Φ₀; F_o,0]
   /// √diag(P₀): kg, kg·m ×3, kg·m² ×6, N ×3, N·m ×3.
   IdentVector initial_std = (IdentVector() << 10.0, 1.0, 1.0, 1.0, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1,

@@ -4,7 +4,8 @@
 #include <Eigen/Core>
 
 #include "loadcomp/load/inertial_parameters.hpp"
-#include "loadcomp/math/types.hpp"
+#include "loadcomp/core/motion.hpp"
+#include "loadcomp/core/types.hpp"
 
 namespace loadcomp::load {
 
@@ -23,6 +24,8 @@ SensorMotion to_sensor_motion(const Eigen::Matrix3d& R_base_sensor,
                               const Eigen::Vector3d& omega_sensor,
                               const Eigen::Vector3d& domega_sensor,
                               const Eigen::Vector3d& g_base) noexcept;
+/// The same from an estimate: R_base_sensor = estimate.q_base_sensor.
+SensorMotion to_sensor_motion(const MotionEstimate& estimate, const Eigen::Vector3d& g_base) noexcept;
 
 using Regressor = Eigen::Matrix<double, 6, 10>;
 /// ∂F_nc/∂Θ with Θ = [a_s, ω_s, ω̇_s, Φ] (3 + 3 + 3 + 10 = 19, Eq. 31).
@@ -50,5 +53,27 @@ Regressor regressor(const SensorMotion& motion) noexcept;
 ///   ∂F/∂Φ = V_s.
 /// Real-time safe.
 NonContactJacobian non_contact_jacobian(const SensorMotion& motion, const Vector10d& phi) noexcept;
+
+/// What the F/T sensor reports.
+enum class ReadingConvention {
+  kSensorOnLoad,  ///< the wrench the sensor applies to the load (Eq. 28's sign: +m·9.81 up at rest)
+  kLoadOnSensor,  ///< the wrench the load applies to the sensor (the opposite sign)
+};
+
+/// +1 for kSensorOnLoad, −1 for kLoadOnSensor.
+constexpr double reading_sign(ReadingConvention c) noexcept {
+  return c == ReadingConvention::kSensorOnLoad ? 1.0 : -1.0;
+}
+
+/// The unknowns: x = [Φ (10); F_o (6)].
+inline constexpr int kIdentPhi = 0, kIdentOffset = 10, kIdentSize = 16;
+using IdentVector = Eigen::Matrix<double, kIdentSize, 1>;
+using IdentMatrix = Eigen::Matrix<double, kIdentSize, kIdentSize>;
+/// One sample's rows of the stacked regressor: A = [s·V_s, I₆] (6×16).
+using IdentRegressor = Eigen::Matrix<double, 6, kIdentSize>;
+
+/// The reading model r = s·V_s(a, ω, ω̇, g)·Φ + F_o (+ noise), s = reading_sign (Eq. 29–30),
+/// as rows of a linear regression in x = [Φ; F_o]. Real-time safe.
+IdentRegressor identification_regressor(const SensorMotion& motion, ReadingConvention reading) noexcept;
 
 }  // namespace loadcomp::load

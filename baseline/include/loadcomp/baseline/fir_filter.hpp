@@ -9,7 +9,7 @@
 
 #include <Eigen/Core>
 
-#include "loadcomp/math/validate.hpp"
+#include "loadcomp/core/validate.hpp"
 
 namespace loadcomp::baseline {
 
@@ -75,8 +75,8 @@ class FirFilter {
 
  private:
   static void validate_taps(const std::vector<double>& taps) {
-    math::require(!taps.empty(), "taps", "must hold at least one coefficient");
-    for (double h : taps) math::require_finite(h, "taps");
+    require(!taps.empty(), "taps", "must hold at least one coefficient");
+    for (double h : taps) require_finite(h, "taps");
   }
 
   std::vector<double> taps_;

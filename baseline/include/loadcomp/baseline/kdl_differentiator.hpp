@@ -7,14 +7,13 @@
 #include <kdl/frames.hpp>
 
 #include "loadcomp/estimation/pose_differentiator.hpp"
-#include "loadcomp/math/status.hpp"
-#include "loadcomp/math/types.hpp"
+#include "loadcomp/core/status.hpp"
+#include "loadcomp/core/types.hpp"
 
 namespace loadcomp::baseline {
 
 struct KdlDifferentiatorParams {
   double max_dt = 0.5;                      ///< s, a longer gap between samples restarts
-  double quaternion_norm_tolerance = 1e-3;  ///< |‖q‖ − 1| above this rejects the sample
   Pose flange_to_sensor;  ///< sensor frame in the flange frame (p_flange_sensor, q_flange_sensor)
 
   /// Throws std::invalid_argument naming the offending field.

@@ -15,7 +15,7 @@
 #include "loadcomp/sim/human.hpp"
 #include "loadcomp/sim/payload.hpp"
 #include "loadcomp/sim/robot.hpp"
-#include "loadcomp/sim/trajectory.hpp"
+#include "loadcomp/trajectory/trajectory.hpp"
 
 namespace loadcomp::sim {
 
@@ -79,7 +79,7 @@ struct ClosedLoopParams {
 /// sensor axes.
 struct StepRecord {
   double t = 0.0;
-  TrajectoryPoint truth;                 ///< true sensor-frame motion at t
+  trajectory::TrajectoryPoint truth;                 ///< true sensor-frame motion at t
   estimation::PoseDerivatives estimate;  ///< the pipeline's differentiator
   contact::ContactEstimate contact;      ///< the pipeline's contact estimator
   Pose reference;                        ///< P_ref of the sensor frame (output.base_sensor_ref)
@@ -105,7 +105,7 @@ class ClosedLoop {
   using Params = ClosedLoopParams;
 
   /// Validates; open loop needs a script. Throws std::invalid_argument naming the field.
-  explicit ClosedLoop(const Params& params, std::shared_ptr<const Trajectory> script = nullptr);
+  explicit ClosedLoop(const Params& params, std::shared_ptr<const trajectory::Trajectory> script = nullptr);
 
   /// One loop period; false (and nothing done) once the run is complete.
   bool step();
@@ -125,10 +125,10 @@ class ClosedLoop {
                                                    const load::InertialParameters& model);
   bool active(FaultInjection::Kind kind, double t) const noexcept;
   Vector6d env_load(double t) const noexcept;
-  TrajectoryPoint script_at(double t) const;  ///< the script delayed by script_delay, at time t
+  trajectory::TrajectoryPoint script_at(double t) const;  ///< the script delayed by script_delay, at time t
 
   Params params_;
-  std::shared_ptr<const Trajectory> script_;
+  std::shared_ptr<const trajectory::Trajectory> script_;
   load::InertialParameters model_load_;
   control::Pipeline pipeline_;
   Robot robot_;

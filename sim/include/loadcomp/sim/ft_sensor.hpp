@@ -8,8 +8,8 @@
 
 #include "loadcomp/load/compensation.hpp"
 #include "loadcomp/load/inertial_parameters.hpp"
-#include "loadcomp/math/types.hpp"
-#include "loadcomp/sim/trajectory.hpp"
+#include "loadcomp/core/types.hpp"
+#include "loadcomp/trajectory/trajectory.hpp"
 
 namespace loadcomp::sim {
 
@@ -45,12 +45,12 @@ class FtSensor {
 
   /// contact_sensor: the wrench the environment applies to the load, at the sensor origin, in
   /// sensor axes (N, N·m), see contact_at().
-  Vector6d read(const TrajectoryPoint& motion, const Vector6d& contact_sensor = Vector6d::Zero());
+  Vector6d read(const trajectory::TrajectoryPoint& motion, const Vector6d& contact_sensor = Vector6d::Zero());
   /// The same from W_sl directly (the wrench the sensor applies to the load, sensor origin and
   /// axes), e.g. the spring force of a CompliantMount, at time t (s, for the drift).
   Vector6d read_wrench(double t, const Vector6d& sensor_on_load);
   /// The exact non-contact wrench F_nc (Eq. 28) for this motion.
-  Vector6d non_contact(const TrajectoryPoint& motion) const;
+  Vector6d non_contact(const trajectory::TrajectoryPoint& motion) const;
   /// True when the last read() clamped a component.
   bool saturated() const noexcept { return saturated_; }
 

@@ -6,8 +6,8 @@
 #include <Eigen/Geometry>
 
 #include "loadcomp/load/inertial_parameters.hpp"
-#include "loadcomp/math/types.hpp"
-#include "loadcomp/sim/trajectory.hpp"
+#include "loadcomp/core/types.hpp"
+#include "loadcomp/trajectory/trajectory.hpp"
 
 namespace loadcomp::sim {
 
@@ -45,10 +45,10 @@ class Payload {
           const Eigen::Vector3d& g_base = Eigen::Vector3d(0.0, 0.0, -9.81));
 
   /// The sensor is at this motion (normally at rest); the load at its static deflection.
-  void reset(const TrajectoryPoint& sensor);
+  void reset(const trajectory::TrajectoryPoint& sensor);
   /// Advances h seconds; `sensor` is the sensor motion at the END of the step, env the
   /// environment's wrench on the load over it.
-  void advance(const TrajectoryPoint& sensor, const Vector6d& env_load, double h);
+  void advance(const trajectory::TrajectoryPoint& sensor, const Vector6d& env_load, double h);
 
   /// W_sl at the sensor origin in sensor axes, at the last advance()/reset().
   const Vector6d& sensor_on_load() const noexcept { return sensor_on_load_; }
@@ -61,14 +61,14 @@ class Payload {
   Eigen::Vector3d angular_deflection() const;
 
  private:
-  Vector6d spring_wrench(const TrajectoryPoint& s) const;  ///< [f; τ] on the load, S axes, at L
+  Vector6d spring_wrench(const trajectory::TrajectoryPoint& s) const;  ///< [f; τ] on the load, S axes, at L
 
   load::InertialParameters load_;
   CompliantMountParams mount_;
   Eigen::Vector3d g_base_;
   Matrix6d M_inv_ = Matrix6d::Identity();
   Vector6d k_ = Vector6d::Zero(), d_ = Vector6d::Zero();
-  TrajectoryPoint sensor_;
+  trajectory::TrajectoryPoint sensor_;
   Eigen::Vector3d p_L_ = Eigen::Vector3d::Zero(), v_L_ = Eigen::Vector3d::Zero();
   Eigen::Quaterniond q_L_ = Eigen::Quaterniond::Identity();
   Eigen::Vector3d omega_L_ = Eigen::Vector3d::Zero();

@@ -9,8 +9,8 @@
 #include <Eigen/Geometry>
 
 #include "loadcomp/estimation/pose_differentiator.hpp"
-#include "loadcomp/math/types.hpp"
-#include "loadcomp/sim/trajectory.hpp"
+#include "loadcomp/core/types.hpp"
+#include "loadcomp/trajectory/trajectory.hpp"
 
 namespace loadcomp::sim {
 
@@ -63,10 +63,10 @@ class Robot {
   /// Tracks the reference (sensor frame in base frame) for dt seconds (FOH from the last one).
   void step(const Pose& base_sensor_ref, double dt);
   /// Scripted (open-loop) motion: the sensor frame is exactly here; the reference too.
-  void set_motion(const TrajectoryPoint& base_sensor);
+  void set_motion(const trajectory::TrajectoryPoint& base_sensor);
 
   /// The true motion of the sensor frame.
-  const TrajectoryPoint& motion() const noexcept { return motion_; }
+  const trajectory::TrajectoryPoint& motion() const noexcept { return motion_; }
   /// The true flange pose.
   Pose flange() const;
   /// The pose the robot reports at time t (noise, quantisation, sign).
@@ -77,7 +77,7 @@ class Robot {
  private:
   Params params_;
   double lambda_;
-  TrajectoryPoint motion_;
+  trajectory::TrajectoryPoint motion_;
   Pose ref_;  ///< reference at the end of the last step
   std::mt19937_64 rng_;
   std::normal_distribution<double> normal_{0.0, 1.0};

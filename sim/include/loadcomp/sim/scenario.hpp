@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "loadcomp/sim/closed_loop.hpp"
-#include "loadcomp/sim/trajectory.hpp"
+#include "loadcomp/trajectory/trajectory.hpp"
 
 namespace loadcomp::sim {
 
@@ -16,7 +16,7 @@ struct Scenario {
   std::string name;
   std::string description;
   ClosedLoopParams loop;
-  std::shared_ptr<const Trajectory> trajectory;  ///< the script; required in open loop, else null
+  std::shared_ptr<const trajectory::Trajectory> trajectory;  ///< the script; required in open loop, else null
 };
 
 /// Parses YAML text. Keys left out keep ClosedLoopParams' defaults. Throws

@@ -1,7 +1,7 @@
 #pragma once
 /// @file Example logs with known truth, from the project's own test trajectories.
 ///
-/// The trajectory (sim::SinusoidTrajectory::standard or sim::MinimumJerkTrajectory::standard)
+/// The trajectory (trajectory::SinusoidTrajectory::standard or trajectory::MinimumJerkTrajectory::standard)
 /// is the motion of the sensor frame. The log holds what a robot would report — the flange
 /// pose, p_base_flange = p_base_sensor − R_base_flange·p_flange_sensor and
 /// q_base_flange = q_base_sensor ⊗ q_flange_sensor⁻¹, with sim::PoseNoise added and the
@@ -37,14 +37,14 @@
 #include "loadcomp/io/config.hpp"
 #include "loadcomp/load/compensation.hpp"
 #include "loadcomp/load/inertial_parameters.hpp"
-#include "loadcomp/math/types.hpp"
+#include "loadcomp/core/types.hpp"
 
 namespace loadcomp::cli {
 
 /// s, the smooth start after the rest (see above).
 inline constexpr double kStartRamp = 1.0;
 
-/// kExcitation: sim::ExcitationTrajectory with its default parameters (the sensor frame's
+/// kExcitation: identification::ExcitationTrajectory with its default parameters (the sensor frame's
 /// motion of `loadcomp excite`), lasting seconds − rest and simply delayed by the rest (it
 /// starts at rest and smoothly by itself, so no time warp).
 enum class TrajectoryKind { kSinusoid, kMinimumJerk, kExcitation };

@@ -1,8 +1,8 @@
 #pragma once
-/// @file Payload identification from the command line (issue 5): `loadcomp excite` writes an
+/// @file Payload identification from the command line: `loadcomp excite` writes an
 /// exciting trajectory for the robot to run, `loadcomp identify` fits the load to the log of it.
 ///
-/// excite: sim::ExcitationTrajectory is the motion of the SENSOR frame (its limits, workspace
+/// excite: identification::ExcitationTrajectory is the motion of the SENSOR frame (its limits, workspace
 /// and conditioning are the sensor frame's). A robot is commanded at its flange, so the file
 /// holds the flange pose, p_base_flange = p_base_sensor − R_base_flange·p_flange_sensor,
 /// q_base_flange = q_base_sensor ⊗ q_flange_sensor⁻¹, and the flange's derivatives (rigid
@@ -15,9 +15,9 @@
 ///
 /// identify: a log in the replay format (csv.hpp; `t px py pz qw qx qy qz` of the flange and
 /// the F/T reading `fx fy fz tx ty tz`, all six required). The poses go through the zero-lag
-/// load::smooth_pose_derivatives() with the configuration's differentiator (flange→sensor
+/// estimation::smooth_pose_derivatives() with the configuration's differentiator (flange→sensor
 /// included), and every accepted row whose reading is inside sensor.range feeds
-/// load::BatchIdentification (Φ and the offset F_o as unknowns, the configuration's reading
+/// identification::BatchIdentification (Φ and the offset F_o as unknowns, the configuration's reading
 /// convention and gravity). The result is the `load` section of the configuration (mass, com,
 /// inertia_com, uncertainty.absolute = sigma_factor·σ(Φ), uncertainty.relative = 0).
 
@@ -29,9 +29,9 @@
 #include <string_view>
 
 #include "loadcomp/estimation/pose_differentiator.hpp"
-#include "loadcomp/load/identification.hpp"
-#include "loadcomp/math/types.hpp"
-#include "loadcomp/sim/excitation.hpp"
+#include "loadcomp/identification/batch_identification.hpp"
+#include "loadcomp/core/types.hpp"
+#include "loadcomp/identification/excitation.hpp"
 
 namespace loadcomp::cli {
 
@@ -45,7 +45,7 @@ inline constexpr std::array<std::string_view, 12> kExcitationRateColumns = {
 struct ExciteOptions {
   /// The sensor frame's trajectory: duration, centre, workspace, limits, seed (g_base: the
   /// configuration's gravity, for the conditioning).
-  sim::ExcitationParams excitation;
+  identification::ExcitationParams excitation;
   Pose flange_to_sensor;  ///< sensor frame in the flange frame (the configuration's)
   double rate = 500.0;    ///< Hz, rows per second of the file (the configuration's rate)
 
@@ -54,7 +54,7 @@ struct ExciteOptions {
 };
 
 struct ExciteReport {
-  sim::ExcitationReport excitation;  ///< the sensor frame's peaks and cond (16 unknowns)
+  identification::ExcitationReport excitation;  ///< the sensor frame's peaks and cond (16 unknowns)
   std::uint64_t rows = 0;
   double duration = 0.0;  ///< s
   /// Peaks of the flange frame over the written rows (they differ from the sensor frame's by
@@ -78,7 +78,7 @@ void print_excitation_summary(const ExciteReport& report, const ExciteOptions& o
 struct IdentifyOptions {
   estimation::PoseDifferentiatorParams differentiator;  ///< the configuration's (flange→sensor)
   /// Reading convention (sensor.reading), conditioning and excitation thresholds, weights.
-  load::IdentificationParams identification;
+  identification::IdentificationParams identification;
   Eigen::Vector3d g_base = Eigen::Vector3d(0.0, 0.0, -9.81);  ///< m/s², base axes
   /// N ×3, N·m ×3: rows with |reading_i| ≥ range_i (saturated) are left out of the fit.
   Vector6d sensor_range = (Vector6d() << 145.0, 145.0, 290.0, 5.0, 5.0, 5.0).finished();
@@ -97,13 +97,13 @@ struct IdentifyReport {
   std::uint64_t rows_rejected = 0;   ///< refused by the differentiator (NaN, bad quaternion, time)
   std::uint64_t rows_saturated = 0;  ///< a reading component at sensor.range
   double t_first = 0.0, t_last = 0.0;  ///< s, of the rows read
-  load::IdentificationResult result;
+  identification::IdentificationResult result;
   /// Derived from Φ with first-order propagation of result.covariance: the centre of mass
   /// (m, sensor axes) and I_c's entries xx, xy, xz, yy, yz, zz (kg·m², sensor axes), and σ.
   Eigen::Vector3d com_std = Eigen::Vector3d::Zero();
   Vector6d inertia_com_std = Vector6d::Zero();
 
-  bool ok() const noexcept { return result.status == load::IdentificationStatus::kOk; }
+  bool ok() const noexcept { return result.status == identification::IdentificationStatus::kOk; }
 };
 
 /// Reads and fits the log. A log the data do not determine is not an exception: the report's

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "loadcomp/load/inertial_parameters.hpp"
-#include "loadcomp/math/types.hpp"
+#include "loadcomp/core/types.hpp"
 
 namespace loadcomp::cli {
 
@@ -54,7 +54,7 @@ EstimatorComparison run_estimator_comparison(const ExperimentContext& ctx);
 // Payload identification
 
 struct Identification {
-  std::string status;                  ///< load::IdentificationStatus as text
+  std::string status;                  ///< identification::IdentificationStatus as text
   load::InertialParameters truth, identified;
   Vector10d phi_std = Vector10d::Zero();
   Vector6d offset_truth = Vector6d::Zero(), offset = Vector6d::Zero(), offset_std = Vector6d::Zero();

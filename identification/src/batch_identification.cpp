@@ -1,4 +1,4 @@
-#include "loadcomp/load/identification.hpp"
+#include "loadcomp/identification/batch_identification.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,33 +8,23 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 
-#include "loadcomp/estimation/linear_kalman_filter.hpp"
-#include "loadcomp/estimation/quaternion_ekf.hpp"
-#include "loadcomp/math/validate.hpp"
+#include "loadcomp/core/validate.hpp"
 
-namespace loadcomp::load {
-
-IdentRegressor identification_regressor(const SensorMotion& motion,
-                                        ReadingConvention reading) noexcept {
-  IdentRegressor A;
-  A.leftCols<10>() = reading_sign(reading) * regressor(motion);
-  A.rightCols<6>().setIdentity();
-  return A;
-}
+namespace loadcomp::identification {
 
 void IdentificationParams::validate() const {
-  math::require(reading == ReadingConvention::kSensorOnLoad ||
+  require(reading == ReadingConvention::kSensorOnLoad ||
                     reading == ReadingConvention::kLoadOnSensor,
                 "identification.reading", "must be sensor_on_load or load_on_sensor");
-  math::require_finite(offset, "identification.offset");
-  math::require_positive(reading_std, "identification.reading_std");
-  math::require_positive(max_condition_number, "identification.max_condition_number");
-  math::require_finite(min_angular_acceleration_rms, "identification.min_angular_acceleration_rms");
-  math::require(min_angular_acceleration_rms >= 0.0, "identification.min_angular_acceleration_rms",
+  require_finite(offset, "identification.offset");
+  require_positive(reading_std, "identification.reading_std");
+  require_positive(max_condition_number, "identification.max_condition_number");
+  require_finite(min_angular_acceleration_rms, "identification.min_angular_acceleration_rms");
+  require(min_angular_acceleration_rms >= 0.0, "identification.min_angular_acceleration_rms",
                 "must be non-negative");
-  math::require_positive(min_mass, "identification.min_mass");
-  math::require_finite(consistency_margin, "identification.consistency_margin");
-  math::require(consistency_margin > 0.0 && consistency_margin < 1.0 / 3.0,
+  require_positive(min_mass, "identification.min_mass");
+  require_finite(consistency_margin, "identification.consistency_margin");
+  require(consistency_margin > 0.0 && consistency_margin < 1.0 / 3.0,
                 "identification.consistency_margin", "must be in (0, 1/3)");
 }
 
@@ -99,7 +89,7 @@ ConsistentParameters make_consistent(const Vector10d& phi, double min_mass, doub
 // Batch least squares
 
 BatchIdentification::BatchIdentification(const Params& params)
-    : params_((params.validate(), params)), sign_(reading_sign(params.reading)) {
+    : params_(validated(params)), sign_(reading_sign(params.reading)) {
   reset();
 }
 
@@ -247,129 +237,4 @@ double stacked_condition_number(const std::vector<SensorMotion>& motions, bool w
   return scaled_condition(full.topLeftCorner(p, p));
 }
 
-// ---------------------------------------------------------------------------------------------
-// Pose derivatives: causal and zero-lag
-
-SensorMotion to_sensor_motion(const estimation::PoseDerivatives& e,
-                              const Eigen::Vector3d& g_base) noexcept {
-  return to_sensor_motion(e.q_base_sensor.toRotationMatrix(), e.a_base_sensor, e.omega_sensor,
-                          e.domega_sensor, g_base);
-}
-
-PoseDerivativeTrack filter_pose_derivatives(const std::vector<estimation::FlangePoseSample>& poses,
-                                            const estimation::PoseDifferentiatorParams& params) {
-  estimation::PoseDifferentiator diff(params);
-  PoseDerivativeTrack track;
-  track.estimates.reserve(poses.size());
-  track.status.reserve(poses.size());
-  for (const auto& pose : poses) {
-    track.status.push_back(diff.update(pose));
-    track.estimates.push_back(diff.estimate());
-  }
-  return track;
-}
-
-namespace {
-
-using estimation::LinearKalmanFilter;
-using estimation::QuaternionEkf;
-
-/// One accepted forward step: the filtered states and covariances.
-struct ForwardStep {
-  std::size_t index;  // into poses
-  double t;
-  bool restart;
-  std::array<Eigen::Vector3d, 3> xl;  // per axis [p v a]
-  std::array<Eigen::Matrix3d, 3> Pl;
-  Vector10d xa;
-  Matrix10d Pa;
-};
-
-}  // namespace
-
-PoseDerivativeTrack smooth_pose_derivatives(const std::vector<estimation::FlangePoseSample>& poses,
-                                            const estimation::PoseDifferentiatorParams& params) {
-  estimation::PoseDifferentiator diff(params);
-  PoseDerivativeTrack track;
-  track.estimates.resize(poses.size());
-  track.status.resize(poses.size());
-  std::vector<ForwardStep> fwd;
-  fwd.reserve(poses.size());
-  for (std::size_t k = 0; k < poses.size(); ++k) {
-    const Status s = diff.update(poses[k]);
-    track.status[k] = s;
-    track.estimates[k] = diff.estimate();  // stale for rejected samples
-    if (!accepted(s)) continue;
-    ForwardStep f;
-    f.index = k;
-    f.t = poses[k].t;
-    f.restart = s == Status::kInitialized;
-    const LinearKalmanFilter& lin = diff.linear_filter();
-    for (int axis = 0; axis < 3; ++axis) {
-      f.xl[axis] = lin.axis_state(axis);
-      f.Pl[axis] = lin.axis_covariance(axis);
-    }
-    f.xa = diff.angular_filter().state();
-    f.Pa = diff.angular_filter().covariance();
-    fwd.push_back(f);
-  }
-  if (fwd.empty()) return track;
-
-  const double dt_nom = params.nominal_dt;
-  const LinearKalmanFilter& lin = diff.linear_filter();
-  const Vector10d& qa = params.angular.process_noise;
-  // Backward pass, in place: fwd[i] becomes the smoothed step.
-  for (std::size_t i = fwd.size() - 1; i-- > 0;) {
-    ForwardStep& f = fwd[i];
-    const ForwardStep& s_next = fwd[i + 1];
-    if (s_next.restart) continue;  // segment boundary: the last step of a segment stays filtered
-    const double dt = s_next.t - f.t;
-    const double q_scale = dt / dt_nom;
-    const Eigen::Matrix3d A = LinearKalmanFilter::transition(dt);
-    for (int axis = 0; axis < 3; ++axis) {
-      Eigen::Matrix3d P_pred = A * f.Pl[axis] * A.transpose();
-      P_pred.diagonal() += q_scale * lin.axis_process_noise(axis);
-      const Eigen::Matrix3d G = P_pred.ldlt().solve(A * f.Pl[axis]).transpose();
-      f.xl[axis] += G * (s_next.xl[axis] - A * f.xl[axis]);
-      f.Pl[axis] += G * (s_next.Pl[axis] - P_pred) * G.transpose();
-      f.Pl[axis] = 0.5 * (f.Pl[axis] + f.Pl[axis].transpose()).eval();
-    }
-    const Vector10d x_pred = QuaternionEkf::predict_state(f.xa, dt);
-    const Matrix10d F = QuaternionEkf::transition_jacobian(f.xa, dt);
-    Matrix10d P_pred = F * f.Pa * F.transpose();
-    P_pred.diagonal() += q_scale * qa;
-    const Matrix10d G = P_pred.ldlt().solve(F * f.Pa).transpose();
-    Vector10d x_next = s_next.xa;
-    if (x_next.segment<4>(QuaternionEkf::kQ).dot(x_pred.segment<4>(QuaternionEkf::kQ)) < 0.0)
-      x_next.segment<4>(QuaternionEkf::kQ) *= -1.0;
-    f.xa += G * (x_next - x_pred);
-    f.xa.segment<4>(QuaternionEkf::kQ).normalize();
-    f.Pa += G * (s_next.Pa - P_pred) * G.transpose();
-    f.Pa = 0.5 * (f.Pa + f.Pa.transpose()).eval();
-  }
-
-  for (const ForwardStep& f : fwd) {
-    estimation::PoseDerivatives& e = track.estimates[f.index];
-    e.t = f.t;
-    for (int axis = 0; axis < 3; ++axis) {
-      e.p_base_sensor(axis) = f.xl[axis](0);
-      e.v_base_sensor(axis) = f.xl[axis](1);
-      e.a_base_sensor(axis) = f.xl[axis](2);
-      e.v_base_sensor_std(axis) = std::sqrt(std::max(0.0, f.Pl[axis](1, 1)));
-      e.a_base_sensor_std(axis) = std::sqrt(std::max(0.0, f.Pl[axis](2, 2)));
-    }
-    const Eigen::Vector4d q = f.xa.segment<4>(QuaternionEkf::kQ);
-    e.q_base_sensor = Eigen::Quaterniond(q(0), q(1), q(2), q(3));
-    e.omega_sensor = f.xa.segment<3>(QuaternionEkf::kOmega);
-    e.domega_sensor = f.xa.segment<3>(QuaternionEkf::kDomega);
-    e.omega_sensor_std = f.Pa.diagonal().segment<3>(QuaternionEkf::kOmega).cwiseMax(0.0).cwiseSqrt();
-    e.domega_sensor_std =
-        f.Pa.diagonal().segment<3>(QuaternionEkf::kDomega).cwiseMax(0.0).cwiseSqrt();
-  }
-  // Rejected samples repeat the previous accepted (smoothed) estimate.
-  for (std::size_t k = 1; k < poses.size(); ++k)
-    if (!accepted(track.status[k])) track.estimates[k] = track.estimates[k - 1];
-  return track;
-}
-
-}  // namespace loadcomp::load
+}  // namespace loadcomp::identification

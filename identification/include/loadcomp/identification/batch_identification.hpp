@@ -1,6 +1,6 @@
 #pragma once
 /// @file Batch identification of the load's inertial parameters and the sensor offset from a
-/// logged motion (issue 5; the paper assumes Φ known and cites identification, Sec. IV, [24]).
+/// logged motion (the paper assumes Φ known and cites identification, Sec. IV, [24]).
 
 #include <array>
 #include <string>
@@ -8,25 +8,22 @@
 
 #include <Eigen/Core>
 
-#include "loadcomp/estimation/pose_differentiator.hpp"
-#include "loadcomp/load/compensation.hpp"
+#include "loadcomp/core/status.hpp"
+#include "loadcomp/core/types.hpp"
 #include "loadcomp/load/inertial_parameters.hpp"
 #include "loadcomp/load/regressor.hpp"
-#include "loadcomp/math/status.hpp"
-#include "loadcomp/math/types.hpp"
 
-namespace loadcomp::load {
+namespace loadcomp::identification {
 
-/// The unknowns: x = [Φ (10); F_o (6)].
-inline constexpr int kIdentPhi = 0, kIdentOffset = 10, kIdentSize = 16;
-using IdentVector = Eigen::Matrix<double, kIdentSize, 1>;
-using IdentMatrix = Eigen::Matrix<double, kIdentSize, kIdentSize>;
-/// One sample's rows of the stacked regressor: A = [s·V_s, I₆] (6×16).
-using IdentRegressor = Eigen::Matrix<double, 6, kIdentSize>;
-
-/// The reading model r = s·V_s(a, ω, ω̇, g)·Φ + F_o (+ noise), s = reading_sign (Eq. 29–30),
-/// as rows of a linear regression in x = [Φ; F_o]. Real-time safe.
-IdentRegressor identification_regressor(const SensorMotion& motion, ReadingConvention reading) noexcept;
+using load::IdentMatrix;
+using load::IdentRegressor;
+using load::IdentVector;
+using load::InertialParameters;
+using load::ReadingConvention;
+using load::SensorMotion;
+using load::kIdentOffset;
+using load::kIdentPhi;
+using load::kIdentSize;
 
 struct IdentificationParams {
   ReadingConvention reading = ReadingConvention::kSensorOnLoad;
@@ -66,7 +63,7 @@ struct IdentificationResult {
   Vector10d phi_unconstrained = Vector10d::Zero();  ///< the least-squares Φ before projection
   /// σ per entry of Φ from σ̂²(AᵀWA)⁻¹ (kg, kg·m, kg·m²), for UncertaintyThresholdParams'
   /// load_absolute. Assumes white residuals: estimation errors of the motion are correlated in
-  /// time, so these are optimistic (see tests/load/identification_test.cpp).
+  /// time, so these are optimistic (see tests/identification/batch_identification_test.cpp).
   Vector10d phi_std = Vector10d::Zero();
   Vector6d offset = Vector6d::Zero();      ///< F_o, N, N·m, reading sign (refitted after projection)
   Vector6d offset_std = Vector6d::Zero();  ///< 0 when !estimate_offset
@@ -140,30 +137,4 @@ ConsistentParameters make_consistent(const Vector10d& phi, double min_mass, doub
 /// weights; infinity when a column is zero (e.g. the inertia columns without rotation).
 double stacked_condition_number(const std::vector<SensorMotion>& motions, bool with_offset);
 
-/// The motion of Eq. 28 from an estimate: a_s = R̂ᵀâ_base, g_s = R̂ᵀg_base.
-SensorMotion to_sensor_motion(const estimation::PoseDerivatives& estimate,
-                              const Eigen::Vector3d& g_base) noexcept;
-
-/// Pose derivatives for each logged pose; status[k] is the differentiator's for sample k, and
-/// estimates[k] is meaningful only where accepted(status[k]).
-struct PoseDerivativeTrack {
-  std::vector<estimation::PoseDerivatives> estimates;
-  std::vector<Status> status;
-};
-
-/// Causal: the PoseDifferentiator's estimate after each sample (what runs online).
-PoseDerivativeTrack filter_pose_derivatives(const std::vector<estimation::FlangePoseSample>& poses,
-                                            const estimation::PoseDifferentiatorParams& params);
-
-/// Zero-lag: a Rauch–Tung–Striebel smoother over the PoseDifferentiator's own models. The
-/// forward pass is the PoseDifferentiator itself; backwards, per accepted step k → k+1,
-///   P⁻ = F P_k Fᵀ + Q·Δt/Δt_nom,  G = P_k Fᵀ (P⁻)⁻¹,
-///   x̃_k = x_k + G (x̃_{k+1} − f(x_k)),  P̃_k = P_k + G (P̃_{k+1} − P⁻) Gᵀ,
-/// with F = A (Eq. 21) per axis of the linear filter and F = ∂f/∂x (Eq. 24) for the quaternion
-/// EKF (extended RTS: x̃_{k+1}'s quaternion brought to f(x_k)'s hemisphere, renormalised).
-/// A filter restart (first sample, gap > max_dt) ends a segment. The `*_std` members are the
-/// smoothed √diag(P̃). Offline: allocates.
-PoseDerivativeTrack smooth_pose_derivatives(const std::vector<estimation::FlangePoseSample>& poses,
-                                            const estimation::PoseDifferentiatorParams& params);
-
-}  // namespace loadcomp::load
+}  // namespace loadcomp::identification

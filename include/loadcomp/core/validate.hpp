@@ -8,9 +8,9 @@
 
 #include <Eigen/Core>
 
-#include "loadcomp/math/types.hpp"
+#include "loadcomp/core/types.hpp"
 
-namespace loadcomp::math {
+namespace loadcomp {
 
 inline void require(bool condition, const std::string& field, const std::string& what) {
   if (!condition) throw std::invalid_argument(field + ": " + what);
@@ -42,12 +42,28 @@ void require_positive(const Eigen::MatrixBase<Derived>& value, const std::string
   require((value.array() > 0.0).all(), field, "must be positive");
 }
 
-/// A rigid transform: finite `<field>.translation`, unit `<field>.rotation` (|‖q‖ − 1| ≤ 1e-6).
-inline void require_pose(const Pose& pose, const std::string& field) {
-  require_finite(pose.p, field + ".translation");
-  require_finite(pose.q.coeffs(), field + ".rotation");
-  require(std::abs(pose.q.norm() - 1.0) <= 1e-6, field + ".rotation",
-          "must be a unit quaternion (|norm - 1| <= 1e-6)");
+/// A unit quaternion within kQuaternionNormTolerance.
+inline void require_unit(const Eigen::Quaterniond& q, const std::string& field) {
+  require_finite(q.coeffs(), field);
+  require(std::abs(q.norm() - 1.0) <= kQuaternionNormTolerance, field,
+          "must be a unit quaternion [w, x, y, z] (|norm - 1| <= 1e-3; its norm is " +
+              std::to_string(q.norm()) + ")");
 }
 
-}  // namespace loadcomp::math
+/// A rigid transform: finite `<field>.translation`, unit `<field>.rotation`.
+inline void require_pose(const Pose& pose, const std::string& field) {
+  require_finite(pose.p, field + ".translation");
+  require_unit(pose.q, field + ".rotation");
+}
+
+/// `params` after params.validate(), which throws std::invalid_argument naming the field: for
+/// constructors that validate their Params before anything else is built from them,
+///   Block::Block(const Params& params) : params_(validated(params)), inner_(params_.inner) {}
+/// Extra arguments go to validate() (e.g. the field name of an InertialParameters).
+template <typename Params, typename... Args>
+const Params& validated(const Params& params, const Args&... args) {
+  params.validate(args...);
+  return params;
+}
+
+}  // namespace loadcomp

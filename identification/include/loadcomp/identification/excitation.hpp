@@ -1,5 +1,5 @@
 #pragma once
-/// @file An exciting trajectory for payload identification (issue 5): smooth, bounded, and
+/// @file An exciting trajectory for payload identification: smooth, bounded, and
 /// chosen so that the stacked regressor of Eq. 29 is well conditioned.
 
 #include <array>
@@ -8,9 +8,9 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include "loadcomp/sim/trajectory.hpp"
+#include "loadcomp/trajectory/trajectory.hpp"
 
-namespace loadcomp::sim {
+namespace loadcomp::identification {
 
 /// Configuration of ExcitationTrajectory. Defaults: 24 s at robot-friendly limits (the paper's
 /// free-motion test goes up to 1 m/s and 3 m/s²).
@@ -65,16 +65,16 @@ struct ExcitationReport {
 /// rotation iteratively) until every limit holds with a 1 % margin at check_rate, and the one
 /// with the smallest condition number of the column-scaled stacked regressor is kept.
 /// Throws std::invalid_argument from the constructor; at() is then cheap and const.
-class ExcitationTrajectory final : public Trajectory {
+class ExcitationTrajectory final : public trajectory::Trajectory {
  public:
   using Params = ExcitationParams;
-  using Term = SineTerm;
+  using Term = trajectory::SineTerm;
   static constexpr int kCoordinates = 6;  ///< x, y, z, θ_x, θ_y, θ_z
   using Terms = std::array<std::vector<Term>, kCoordinates>;
 
   explicit ExcitationTrajectory(const Params& params);
 
-  TrajectoryPoint at(double t) const override;
+  trajectory::TrajectoryPoint at(double t) const override;
   double duration() const override { return params_.duration; }
 
   const ExcitationReport& report() const noexcept { return report_; }
@@ -82,10 +82,10 @@ class ExcitationTrajectory final : public Trajectory {
   const Params& params() const noexcept { return params_; }
 
  private:
-  static TrajectoryPoint evaluate(const Params& params, const Terms& terms, double t);
+  static trajectory::TrajectoryPoint evaluate(const Params& params, const Terms& terms, double t);
   Params params_;
   Terms terms_;
   ExcitationReport report_;
 };
 
-}  // namespace loadcomp::sim
+}  // namespace loadcomp::identification

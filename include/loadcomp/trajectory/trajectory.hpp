@@ -6,7 +6,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-namespace loadcomp::sim {
+namespace loadcomp::trajectory {
 
 /// The exact motion of a frame at time t: pose in the base frame, linear velocity and
 /// acceleration of its origin in base axes, angular velocity and acceleration in its own axes.
@@ -111,4 +111,4 @@ class MinimumJerkTrajectory final : public Trajectory {
   double duration_ = 0.0;
 };
 
-}  // namespace loadcomp::sim
+}  // namespace loadcomp::trajectory

@@ -1,8 +1,8 @@
-// Payload identification (issue 5) on synthetic data: the excitation trajectory, batch weighted
+// Payload identification on synthetic data: the excitation trajectory, batch weighted
 // least squares with the offset, zero-lag (RTS-smoothed) vs causal pose derivatives, physical
 // consistency, conditioning, and the free-motion residual with identified parameters.
 
-#include "loadcomp/load/identification.hpp"
+#include "loadcomp/identification/batch_identification.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -13,13 +13,19 @@
 
 #include "loadcomp/contact/contact_estimator.hpp"
 #include "loadcomp/estimation/pose_differentiator.hpp"
-#include "loadcomp/sim/excitation.hpp"
+#include "loadcomp/estimation/smoother.hpp"
+#include "loadcomp/identification/excitation.hpp"
 #include "loadcomp/sim/ft_sensor.hpp"
 #include "loadcomp/sim/pose_noise.hpp"
-#include "loadcomp/sim/trajectory.hpp"
+#include "loadcomp/trajectory/trajectory.hpp"
 
-namespace loadcomp::load {
+namespace loadcomp::identification {
 namespace {
+
+using estimation::PoseDerivativeTrack;
+using estimation::smooth_pose_derivatives;
+using estimation::filter_pose_derivatives;
+using load::to_sensor_motion;
 
 constexpr double kRate = 500.0;
 const Eigen::Vector3d kGravity(0.0, 0.0, -9.81);
@@ -41,20 +47,20 @@ InertialParameters generic_load() {
       R * Eigen::Vector3d(2e-3, 3e-3, 4e-3).asDiagonal() * R.transpose());
 }
 
-const sim::ExcitationTrajectory& excitation() {
-  static const sim::ExcitationTrajectory traj{sim::ExcitationParams{}};
+const identification::ExcitationTrajectory& excitation() {
+  static const identification::ExcitationTrajectory traj{identification::ExcitationParams{}};
   return traj;
 }
 
 struct Log {
-  std::vector<sim::TrajectoryPoint> truth;
+  std::vector<trajectory::TrajectoryPoint> truth;
   std::vector<estimation::FlangePoseSample> poses;
   std::vector<Vector6d> readings;
 };
 
 /// Samples traj at 500 Hz. noisy: pose σ 10 µm / 1e-5 rad and the FtSensor twin's default
 /// noise and quantisation (Mini45); otherwise exact poses and readings. Offset kTrueOffset.
-Log simulate(const sim::Trajectory& traj, const InertialParameters& load, bool noisy,
+Log simulate(const trajectory::Trajectory& traj, const InertialParameters& load, bool noisy,
              unsigned seed = 3) {
   sim::FtSensorParams sp;
   sp.offset = kTrueOffset;
@@ -68,7 +74,7 @@ Log simulate(const sim::Trajectory& traj, const InertialParameters& load, bool n
   Log log;
   const int n = static_cast<int>(traj.duration() * kRate);
   for (int k = 0; k <= n; ++k) {
-    const sim::TrajectoryPoint x = traj.at(k / kRate);
+    const trajectory::TrajectoryPoint x = traj.at(k / kRate);
     log.truth.push_back(x);
     estimation::FlangePoseSample pose;
     pose.t = x.t;
@@ -81,7 +87,7 @@ Log simulate(const sim::Trajectory& traj, const InertialParameters& load, bool n
   return log;
 }
 
-SensorMotion exact_motion(const sim::TrajectoryPoint& x) {
+SensorMotion exact_motion(const trajectory::TrajectoryPoint& x) {
   return to_sensor_motion(x.q_base.toRotationMatrix(), x.a_base, x.omega_body, x.domega_body,
                           kGravity);
 }
@@ -134,10 +140,10 @@ void print(const char* what, const IdentificationResult& r, const InertialParame
 // Excitation trajectory
 
 TEST(Excitation, StartsAndEndsAtRestAtTheCentre) {
-  const sim::ExcitationTrajectory& traj = excitation();
-  const sim::ExcitationParams& p = traj.params();
+  const identification::ExcitationTrajectory& traj = excitation();
+  const identification::ExcitationParams& p = traj.params();
   for (double t : {0.0, traj.duration()}) {
-    const sim::TrajectoryPoint x = traj.at(t);
+    const trajectory::TrajectoryPoint x = traj.at(t);
     EXPECT_LT((x.p_base - p.p_center).norm(), 1e-12) << t;
     EXPECT_LT(x.q_base.angularDistance(p.q_center), 1e-12) << t;
     EXPECT_LT(x.v_base.norm() + x.a_base.norm(), 1e-12) << t;
@@ -146,19 +152,19 @@ TEST(Excitation, StartsAndEndsAtRestAtTheCentre) {
 }
 
 TEST(Excitation, LimitsHoldOnADenseGrid) {
-  const sim::ExcitationTrajectory& traj = excitation();
-  const sim::ExcitationParams& p = traj.params();
+  const identification::ExcitationTrajectory& traj = excitation();
+  const identification::ExcitationParams& p = traj.params();
   double v = 0, a = 0, w = 0, dw = 0;
   Eigen::Vector3d dev = Eigen::Vector3d::Zero();
   for (int k = 0; k <= 2000 * traj.duration(); ++k) {  // 2 kHz, 8× check_rate
-    const sim::TrajectoryPoint x = traj.at(k / 2000.0);
+    const trajectory::TrajectoryPoint x = traj.at(k / 2000.0);
     v = std::max(v, x.v_base.norm());
     a = std::max(a, x.a_base.norm());
     w = std::max(w, x.omega_body.norm());
     dw = std::max(dw, x.domega_body.norm());
     dev = dev.cwiseMax((x.p_base - p.p_center).cwiseAbs());
   }
-  const sim::ExcitationReport& r = traj.report();
+  const identification::ExcitationReport& r = traj.report();
   // Measured (default params, seed 1): candidate 5 of 12, cond 2.9 (16 unknowns, exact
   // motion); peaks 0.72 m/s, 2.59 m/s², 2.49 rad/s, 9.73 rad/s², 1.09 rad, excursion
   // 0.12 0.198 0.11 m: the workspace in y and ω bind.
@@ -182,10 +188,10 @@ TEST(Excitation, LimitsHoldOnADenseGrid) {
 }
 
 TEST(Excitation, DerivativesMatchFiniteDifferences) {
-  const sim::ExcitationTrajectory& traj = excitation();
+  const identification::ExcitationTrajectory& traj = excitation();
   const double h = 1e-5;
   for (double t : {0.7, 1.9, 5.3, 12.1, 22.9}) {
-    const sim::TrajectoryPoint x0 = traj.at(t - h), x = traj.at(t), x1 = traj.at(t + h);
+    const trajectory::TrajectoryPoint x0 = traj.at(t - h), x = traj.at(t), x1 = traj.at(t + h);
     EXPECT_LT((x.v_base - (x1.p_base - x0.p_base) / (2 * h)).norm(), 1e-7) << t;
     EXPECT_LT((x.a_base - (x1.v_base - x0.v_base) / (2 * h)).norm(), 1e-7) << t;
     const Eigen::AngleAxisd d(x0.q_base.conjugate() * x1.q_base);  // body-frame rotation
@@ -195,19 +201,19 @@ TEST(Excitation, DerivativesMatchFiniteDifferences) {
 }
 
 TEST(Excitation, TheSearchKeepsTheBestConditionedCandidate) {
-  sim::ExcitationParams one;
+  identification::ExcitationParams one;
   one.candidates = 1;
-  const sim::ExcitationTrajectory first(one);
+  const identification::ExcitationTrajectory first(one);
   EXPECT_LE(excitation().report().condition_number, first.report().condition_number);
   EXPECT_LT(excitation().report().condition_number, 100.0);
 }
 
 TEST(Excitation, RejectsBadConfiguration) {
   const auto bad = [](auto edit) {
-    sim::ExcitationParams p;
+    identification::ExcitationParams p;
     p.candidates = 1;
     edit(p);
-    return [p] { sim::ExcitationTrajectory t(p); };
+    return [p] { identification::ExcitationTrajectory t(p); };
   };
   EXPECT_THROW(bad([](auto& p) { p.duration = 3.0; })(), std::invalid_argument);  // fade
   EXPECT_THROW(bad([](auto& p) { p.max_speed = 0.0; })(), std::invalid_argument);
@@ -251,7 +257,7 @@ TEST(BatchIdentification, KnownOffsetLeavesTenUnknowns) {
 
 TEST(BatchIdentification, ReadingConventionIsHonoured) {
   const InertialParameters truth = cylinder();
-  const sim::MinimumJerkTrajectory traj = sim::MinimumJerkTrajectory::standard();
+  const trajectory::MinimumJerkTrajectory traj = trajectory::MinimumJerkTrajectory::standard();
   // The load-on-sensor twin reads −W_sl + F_o.
   sim::FtSensorParams sp;
   sp.reading = ReadingConvention::kLoadOnSensor;
@@ -263,7 +269,7 @@ TEST(BatchIdentification, ReadingConventionIsHonoured) {
   p.reading = ReadingConvention::kLoadOnSensor;
   BatchIdentification id(p);
   for (int k = 0; k <= traj.duration() * kRate; ++k) {
-    const sim::TrajectoryPoint x = traj.at(k / kRate);
+    const trajectory::TrajectoryPoint x = traj.at(k / kRate);
     id.add(exact_motion(x), sensor.read(x));
   }
   const IdentificationResult r = id.solve();
@@ -322,10 +328,10 @@ TEST(BatchIdentification, ZeroLagEstimatesBeatTheCausalFilter) {
 }
 
 TEST(BatchIdentification, MotionWithoutRotationIsReportedIllConditioned) {
-  sim::ExcitationParams p;
+  identification::ExcitationParams p;
   p.max_angle = 0.0;
   p.candidates = 2;
-  const sim::ExcitationTrajectory translation_only(p);
+  const identification::ExcitationTrajectory translation_only(p);
   EXPECT_FALSE(std::isfinite(translation_only.report().condition_number));
   const Log log = simulate(translation_only, cylinder(), true);
   // Exact motion: the inertia columns are zero.
@@ -405,7 +411,7 @@ TEST(BatchIdentification, TooFewSamplesAndBadInput) {
 
 contact::ContactEstimate last;
 Vector6d free_motion_residual_rms(const InertialParameters& model) {
-  const sim::MinimumJerkTrajectory traj = sim::MinimumJerkTrajectory::standard();
+  const trajectory::MinimumJerkTrajectory traj = trajectory::MinimumJerkTrajectory::standard();
   sim::PoseNoise noise(1e-5, 1e-5, 42);
   estimation::PoseDifferentiator diff(estimation::PoseDifferentiatorParams{});
   sim::FtSensorParams sp;
@@ -419,7 +425,7 @@ Vector6d free_motion_residual_rms(const InertialParameters& model) {
   int n = 0;
   for (int k = 0; k <= traj.duration() * kRate; ++k) {
     const double t = k / kRate;
-    const sim::TrajectoryPoint x = traj.at(t);
+    const trajectory::TrajectoryPoint x = traj.at(t);
     estimation::FlangePoseSample pose;
     pose.t = t;
     pose.p_base_flange = noise.position(x.p_base);
@@ -448,4 +454,4 @@ TEST(BatchIdentification, FreeMotionResidualWithIdentifiedParameters) {
 }
 
 }  // namespace
-}  // namespace loadcomp::load
+}  // namespace loadcomp::identification

@@ -1,11 +1,11 @@
-#include "loadcomp/sim/trajectory.hpp"
+#include "loadcomp/trajectory/trajectory.hpp"
 
 #include <cmath>
 #include <stdexcept>
 
 #include "loadcomp/math/quaternion.hpp"
 
-namespace loadcomp::sim {
+namespace loadcomp::trajectory {
 
 void compose_rotations(const Eigen::Quaterniond& q0, const std::vector<AxisRotation>& rotations,
                        TrajectoryPoint& out) {
@@ -129,4 +129,4 @@ TrajectoryPoint MinimumJerkTrajectory::at(double t) const {
   return out;
 }
 
-}  // namespace loadcomp::sim
+}  // namespace loadcomp::trajectory

@@ -1,4 +1,4 @@
-#include "loadcomp/sim/excitation.hpp"
+#include "loadcomp/identification/excitation.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,25 +6,25 @@
 #include <random>
 #include <vector>
 
-#include "loadcomp/load/identification.hpp"
-#include "loadcomp/math/validate.hpp"
+#include "loadcomp/identification/batch_identification.hpp"
+#include "loadcomp/core/validate.hpp"
 
-namespace loadcomp::sim {
+namespace loadcomp::identification {
 namespace {
 
 constexpr double kMargin = 0.99;  // limits are met with 1 % to spare
 
 /// w(t): minimum-jerk fade-in over [0, T_f], 1, fade-out over [T − T_f, T].
-Scalar3 window(double t, double T, double fade) {
-  if (t < fade) return MinimumJerkTrajectory::profile(t, fade);
+trajectory::Scalar3 window(double t, double T, double fade) {
+  if (t < fade) return trajectory::MinimumJerkTrajectory::profile(t, fade);
   if (t > T - fade) {
-    const Scalar3 s = MinimumJerkTrajectory::profile(T - t, fade);
+    const trajectory::Scalar3 s = trajectory::MinimumJerkTrajectory::profile(T - t, fade);
     return {s.value, -s.d1, s.d2};
   }
   return {1.0, 0.0, 0.0};
 }
 
-Scalar3 product(const Scalar3& w, const Scalar3& g) {
+trajectory::Scalar3 product(const trajectory::Scalar3& w, const trajectory::Scalar3& g) {
   return {w.value * g.value, w.d1 * g.value + w.value * g.d1,
           w.d2 * g.value + 2.0 * w.d1 * g.d1 + w.value * g.d2};
 }
@@ -42,56 +42,54 @@ void scale(ExcitationTrajectory::Terms& terms, int first, int last, double facto
 }  // namespace
 
 void ExcitationParams::validate() const {
-  math::require_positive(duration, "excitation.duration");
-  math::require_positive(fade, "excitation.fade");
-  math::require(2.0 * fade < duration, "excitation.fade", "must be shorter than half the duration");
-  math::require_finite(p_center, "excitation.p_center");
-  math::require_finite(q_center.coeffs(), "excitation.q_center");
-  math::require(std::abs(q_center.norm() - 1.0) < 1e-6, "excitation.q_center",
-                "must be a unit quaternion");
-  math::require_positive(workspace_half_extent, "excitation.workspace_half_extent");
-  math::require_finite(max_angle, "excitation.max_angle");
-  math::require(max_angle >= 0.0 && max_angle <= M_PI, "excitation.max_angle",
+  require_positive(duration, "excitation.duration");
+  require_positive(fade, "excitation.fade");
+  require(2.0 * fade < duration, "excitation.fade", "must be shorter than half the duration");
+  require_finite(p_center, "excitation.p_center");
+  require_unit(q_center, "excitation.q_center");
+  require_positive(workspace_half_extent, "excitation.workspace_half_extent");
+  require_finite(max_angle, "excitation.max_angle");
+  require(max_angle >= 0.0 && max_angle <= M_PI, "excitation.max_angle",
                 "must be in [0, pi]");
-  math::require_positive(max_speed, "excitation.max_speed");
-  math::require_positive(max_acceleration, "excitation.max_acceleration");
-  math::require_positive(max_angular_speed, "excitation.max_angular_speed");
-  math::require_positive(max_angular_acceleration, "excitation.max_angular_acceleration");
-  math::require_positive(min_frequency, "excitation.min_frequency");
-  math::require_positive(frequency_step, "excitation.frequency_step");
-  math::require(max_frequency > min_frequency, "excitation.max_frequency",
+  require_positive(max_speed, "excitation.max_speed");
+  require_positive(max_acceleration, "excitation.max_acceleration");
+  require_positive(max_angular_speed, "excitation.max_angular_speed");
+  require_positive(max_angular_acceleration, "excitation.max_angular_acceleration");
+  require_positive(min_frequency, "excitation.min_frequency");
+  require_positive(frequency_step, "excitation.frequency_step");
+  require(max_frequency > min_frequency, "excitation.max_frequency",
                 "must exceed min_frequency");
-  math::require(harmonics >= 1, "excitation.harmonics", "must be at least 1");
+  require(harmonics >= 1, "excitation.harmonics", "must be at least 1");
   const int grid = static_cast<int>(std::floor((max_frequency - min_frequency) / frequency_step)) + 1;
-  math::require(grid >= ExcitationTrajectory::kCoordinates * harmonics, "excitation.frequency_step",
+  require(grid >= ExcitationTrajectory::kCoordinates * harmonics, "excitation.frequency_step",
                 "the frequency grid must hold 6 * harmonics distinct frequencies");
-  math::require(candidates >= 1, "excitation.candidates", "must be at least 1");
-  math::require_finite(g_base, "excitation.g_base");
-  math::require_positive(check_rate, "excitation.check_rate");
-  math::require(check_rate >= 20.0 * max_frequency, "excitation.check_rate",
+  require(candidates >= 1, "excitation.candidates", "must be at least 1");
+  require_finite(g_base, "excitation.g_base");
+  require_positive(check_rate, "excitation.check_rate");
+  require(check_rate >= 20.0 * max_frequency, "excitation.check_rate",
                 "must be at least 20 * max_frequency");
 }
 
-TrajectoryPoint ExcitationTrajectory::evaluate(const Params& p, const Terms& terms, double t) {
-  TrajectoryPoint out;
+trajectory::TrajectoryPoint ExcitationTrajectory::evaluate(const Params& p, const Terms& terms, double t) {
+  trajectory::TrajectoryPoint out;
   out.t = t;
-  const Scalar3 w = window(t, p.duration, p.fade);
+  const trajectory::Scalar3 w = window(t, p.duration, p.fade);
   for (int i = 0; i < 3; ++i) {
-    const Scalar3 x = product(w, sum_of_sines(terms[i], t));
+    const trajectory::Scalar3 x = product(w, trajectory::sum_of_sines(terms[i], t));
     out.p_base(i) = p.p_center(i) + x.value;
     out.v_base(i) = x.d1;
     out.a_base(i) = x.d2;
   }
-  const std::vector<AxisRotation> rotations = {
-      {Eigen::Vector3d::UnitX(), product(w, sum_of_sines(terms[3], t))},
-      {Eigen::Vector3d::UnitY(), product(w, sum_of_sines(terms[4], t))},
-      {Eigen::Vector3d::UnitZ(), product(w, sum_of_sines(terms[5], t))}};
-  compose_rotations(p.q_center, rotations, out);
+  const std::vector<trajectory::AxisRotation> rotations = {
+      {Eigen::Vector3d::UnitX(), product(w, trajectory::sum_of_sines(terms[3], t))},
+      {Eigen::Vector3d::UnitY(), product(w, trajectory::sum_of_sines(terms[4], t))},
+      {Eigen::Vector3d::UnitZ(), product(w, trajectory::sum_of_sines(terms[5], t))}};
+  trajectory::compose_rotations(p.q_center, rotations, out);
   return out;
 }
 
 ExcitationTrajectory::ExcitationTrajectory(const Params& params)
-    : params_((params.validate(), params)) {
+    : params_(validated(params)) {
   params_.q_center.normalize();
   const Params& p = params_;
   const int n_check = static_cast<int>(std::ceil(p.duration * p.check_rate));
@@ -99,15 +97,15 @@ ExcitationTrajectory::ExcitationTrajectory(const Params& params)
   const auto peaks_of = [&](const Terms& terms) {
     Peaks pk;
     for (int k = 0; k <= n_check; ++k) {
-      const TrajectoryPoint x = evaluate(p, terms, times(k));
+      const trajectory::TrajectoryPoint x = evaluate(p, terms, times(k));
       pk.excursion = pk.excursion.cwiseMax((x.p_base - p.p_center).cwiseAbs());
       pk.speed = std::max(pk.speed, x.v_base.norm());
       pk.acceleration = std::max(pk.acceleration, x.a_base.norm());
       pk.angular_speed = std::max(pk.angular_speed, x.omega_body.norm());
       pk.angular_acceleration = std::max(pk.angular_acceleration, x.domega_body.norm());
-      const Scalar3 w = window(times(k), p.duration, p.fade);
+      const trajectory::Scalar3 w = window(times(k), p.duration, p.fade);
       for (int j = 3; j < 6; ++j)
-        pk.angle = std::max(pk.angle, std::abs(w.value * sum_of_sines(terms[j], times(k)).value));
+        pk.angle = std::max(pk.angle, std::abs(w.value * trajectory::sum_of_sines(terms[j], times(k)).value));
     }
     return pk;
   };
@@ -154,11 +152,11 @@ ExcitationTrajectory::ExcitationTrajectory(const Params& params)
     std::vector<load::SensorMotion> motions;
     motions.reserve(n_check + 1);
     for (int k = 0; k <= n_check; ++k) {
-      const TrajectoryPoint x = evaluate(p, terms, times(k));
+      const trajectory::TrajectoryPoint x = evaluate(p, terms, times(k));
       motions.push_back(load::to_sensor_motion(x.q_base.toRotationMatrix(), x.a_base,
                                                x.omega_body, x.domega_body, p.g_base));
     }
-    const double cond = load::stacked_condition_number(motions, true);
+    const double cond = stacked_condition_number(motions, true);
     if (report_.candidate < 0 || cond < best) {
       best = cond;
       terms_ = terms;
@@ -166,11 +164,11 @@ ExcitationTrajectory::ExcitationTrajectory(const Params& params)
                  pk.angular_acceleration, pk.angle, pk.excursion};
     }
   }
-  math::require(report_.candidate >= 0, "excitation", "no candidate met the limits");
+  require(report_.candidate >= 0, "excitation", "no candidate met the limits");
 }
 
-TrajectoryPoint ExcitationTrajectory::at(double t) const {
+trajectory::TrajectoryPoint ExcitationTrajectory::at(double t) const {
   return evaluate(params_, terms_, std::clamp(t, 0.0, params_.duration));
 }
 
-}  // namespace loadcomp::sim
+}  // namespace loadcomp::identification
