@@ -1,2 +1,2 @@
-# The loadcomp command-line tool (replay, generate, demo): a leaf target.
+# The loadcomp command-line tool (replay, generate, demo, excite, identify, rt-check).
 add_subdirectory(loadcomp)

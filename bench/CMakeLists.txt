@@ -1,19 +1,21 @@
-# Per-step latency of the differentiators, of the pipeline and its blocks, of the KDL baseline
-# and of a BFL peer of the linear KF.
-find_package(benchmark REQUIRED)
-find_package(PkgConfig REQUIRED)
+# Google Benchmark binaries: per-step latency of the differentiators, of the pipeline and its
+# blocks, of the KDL baseline and of a BFL peer of the linear KF; the replay's throughput and its
+# number formatting.
+loadcomp_find(LOADCOMP_BUILD_BENCH libbenchmark-dev benchmark)
+loadcomp_find(LOADCOMP_BUILD_BENCH pkg-config PkgConfig)
 # orocos-bfl.pc ends its Cflags with a dangling -I; pkg_check_modules drops it.
-pkg_check_modules(BFL REQUIRED IMPORTED_TARGET orocos-bfl)
+pkg_check_modules(BFL QUIET IMPORTED_TARGET orocos-bfl)
+if(NOT BFL_FOUND)
+  message(FATAL_ERROR "LOADCOMP_BUILD_BENCH needs orocos-bfl: install the Debian package "
+                      "liborocos-bfl-dev (tools/install-deps installs every dependency), or "
+                      "configure with -DLOADCOMP_BUILD_BENCH=OFF.")
+endif()
 
 # differentiator_bench.cpp provides main(): it checks the BFL peer against LinearKalmanFilter
 # before any benchmark runs.
 # pipeline_bench.cpp: the contact estimator, the admittance controller and the whole pipeline.
-add_executable(loadcomp_bench differentiator_bench.cpp pipeline_bench.cpp)
+# replay_bench.cpp: a one-hour log replayed file to file (io::replay), and the CSV number
+# formatting it spends its time in.
+add_executable(loadcomp_bench differentiator_bench.cpp pipeline_bench.cpp replay_bench.cpp)
 target_link_libraries(loadcomp_bench PRIVATE loadcomp::loadcomp loadcomp::baseline loadcomp::sim
-                      PkgConfig::BFL benchmark::benchmark loadcomp_warnings)
-# replay_bench.cpp belongs to the command-line tool's engineer; the EXISTS guard keeps configure
-# working while the target exists but the file does not yet.
-if(TARGET loadcomp_cli AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/replay_bench.cpp)
-  target_sources(loadcomp_bench PRIVATE replay_bench.cpp)
-  target_link_libraries(loadcomp_bench PRIVATE loadcomp_cli)
-endif()
+                      loadcomp::io PkgConfig::BFL benchmark::benchmark loadcomp_warnings)

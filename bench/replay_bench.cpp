@@ -1,16 +1,23 @@
-// End-to-end replay throughput: a one-hour 500 Hz log (1.8 M rows, with the truth columns of
-// `loadcomp generate`) is written once to a temporary file, then replayed file to file.
-// Target: under 5 s on a 2-core machine. Wall time is what counts (UseRealTime): the replay
-// runs its reading, filtering and writing stages on three threads.
+// End-to-end replay throughput: a one-hour 500 Hz log (1.8 M rows, with the wrench and truth
+// columns of sim::generate_log) is written once to a temporary file, then replayed file to file
+// by io::replay, on three threads (reading, filtering, writing) and on one. Target: under 5 s on
+// a 2-core machine. Wall time is what counts (UseRealTime).
+// And the cost of one output number: io::format_g9 against std::to_chars with precision 9,
+// which writes the same text (tests/io/csv_test.cpp).
 
 #include <benchmark/benchmark.h>
 #include <unistd.h>
 
+#include <charconv>
+#include <cmath>
 #include <filesystem>
+#include <random>
 #include <string>
+#include <vector>
 
-#include "loadcomp/cli/generate.hpp"
-#include "loadcomp/cli/replay.hpp"
+#include "loadcomp/io/csv.hpp"
+#include "loadcomp/io/replay.hpp"
+#include "loadcomp/sim/generate.hpp"
 
 namespace {
 
@@ -22,11 +29,11 @@ struct HourLog {
     std::filesystem::create_directories(dir);
     in = (dir / "hour.csv").string();
     out = (dir / "hour_out.csv").string();
-    loadcomp::cli::GenerateOptions options;
-    options.trajectory = loadcomp::cli::TrajectoryKind::kSinusoid;
+    loadcomp::sim::GenerateOptions options;
+    options.trajectory = loadcomp::sim::TrajectoryKind::kSinusoid;
     options.seconds = 3600.0;
     options.flip_sign_every = 100000;
-    rows = loadcomp::cli::generate_log(options, in);
+    rows = loadcomp::sim::generate_log(options, in);
   }
   ~HourLog() {
     std::error_code ec;
@@ -42,11 +49,14 @@ const HourLog& hour_log() {
   return log;
 }
 
+/// state.range(0): threads (io::ReplayOptions::threads).
 void BM_ReplayOneHourLog(benchmark::State& state) {
   const HourLog& log = hour_log();
+  loadcomp::io::ReplayOptions options;
+  options.threads = static_cast<int>(state.range(0));
   std::uint64_t written = 0;
   for (auto _ : state) {
-    const loadcomp::cli::ReplayReport report = loadcomp::cli::replay(log.in, log.out);
+    const loadcomp::io::ReplayReport report = loadcomp::io::replay(log.in, log.out, options);
     written = report.rows_written;
     benchmark::DoNotOptimize(written);
   }
@@ -56,6 +66,44 @@ void BM_ReplayOneHourLog(benchmark::State& state) {
       static_cast<double>(log.rows) * static_cast<double>(state.iterations()),
       benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_ReplayOneHourLog)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(3);
+BENCHMARK(BM_ReplayOneHourLog)->ArgName("threads")->Arg(3)->Arg(2)->Arg(1)->Unit(benchmark::kSecond)
+    ->UseRealTime()->Iterations(3);
+
+/// Values like the replay's: normal, scaled by 10^−4 … 10^2.
+const std::vector<double>& sample_values() {
+  static const std::vector<double> values = [] {
+    std::mt19937_64 rng(7);
+    std::normal_distribution<double> normal;
+    std::uniform_int_distribution<int> exponent(-4, 2);
+    std::vector<double> v(4096);
+    for (double& x : v) x = normal(rng) * std::pow(10.0, exponent(rng));
+    return v;
+  }();
+  return values;
+}
+
+void BM_FormatNumber_format_g9(benchmark::State& state) {
+  const std::vector<double>& values = sample_values();
+  char buffer[loadcomp::io::kMaxNumberChars];
+  std::size_t i = 0;
+  for (auto _ : state) {
+    char* end = loadcomp::io::format_g9(values[i++ % values.size()], buffer);
+    benchmark::DoNotOptimize(end);
+  }
+}
+BENCHMARK(BM_FormatNumber_format_g9);
+
+void BM_FormatNumber_to_chars(benchmark::State& state) {
+  const std::vector<double>& values = sample_values();
+  char buffer[loadcomp::io::kMaxNumberChars];
+  std::size_t i = 0;
+  for (auto _ : state) {
+    char* end = std::to_chars(buffer, buffer + sizeof buffer, values[i++ % values.size()],
+                              std::chars_format::general, 9)
+                    .ptr;
+    benchmark::DoNotOptimize(end);
+  }
+}
+BENCHMARK(BM_FormatNumber_to_chars);
 
 }  // namespace

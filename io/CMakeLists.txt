@@ -1,12 +1,10 @@
-# The configuration loader: a leaf target, never a dependency of the core. Installed and exported
-# as loadcomp::io; yaml-cpp stays private (the installed package finds it for the link step).
-find_package(yaml-cpp REQUIRED)
+# loadcomp::io: the configuration (YAML, parse and write), CSV logs, and the replay of a log
+# through the differentiator and the contact estimator. A leaf target, never a dependency of the
+# core; installed and exported. yaml-cpp stays private.
+loadcomp_find("loadcomp::io (the YAML configuration)" libyaml-cpp-dev yaml-cpp)
+find_package(Threads REQUIRED)
 
-add_library(loadcomp_io src/config.cpp)
-add_library(loadcomp::io ALIAS loadcomp_io)
-set_target_properties(loadcomp_io PROPERTIES EXPORT_NAME io POSITION_INDEPENDENT_CODE ON)
-target_include_directories(loadcomp_io PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(loadcomp_io PUBLIC loadcomp::loadcomp
-                      PRIVATE yaml-cpp $<BUILD_INTERFACE:loadcomp_warnings>)
+loadcomp_add_library(io
+  SOURCES src/config.cpp src/config_writer.cpp src/csv.cpp src/replay.cpp
+  PUBLIC loadcomp::loadcomp
+  PRIVATE yaml-cpp Threads::Threads)

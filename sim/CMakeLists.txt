@@ -1,5 +1,7 @@
-# The simulator and its test trajectories: a leaf target, never a dependency of the core.
-find_package(yaml-cpp REQUIRED)
+# The simulator: the closed loop (robot, F/T sensor, payload, human, YAML scenarios), simulated
+# logs with their truth (`loadcomp generate`) and the real-time check of the pipeline
+# (`loadcomp rt-check`). A leaf target, never a dependency of the core; not installed.
+loadcomp_find(LOADCOMP_BUILD_SIM libyaml-cpp-dev yaml-cpp)
 
 # The built-in scenarios (sim/scenarios/*.yaml) are embedded as raw string literals at configure
 # time; editing a file re-runs the configure step (CMAKE_CONFIGURE_DEPENDS).
@@ -22,10 +24,10 @@ const int kBuiltinScenarioCount = @scenario_count@;
 }  // namespace loadcomp::sim::detail
 ")
 
-add_library(loadcomp_sim src/pose_noise.cpp src/ft_sensor.cpp
-            src/robot.cpp src/payload.cpp src/human.cpp src/closed_loop.cpp src/scenario.cpp
-            ${CMAKE_CURRENT_BINARY_DIR}/builtin_scenarios.cpp)
-add_library(loadcomp::sim ALIAS loadcomp_sim)
-target_include_directories(loadcomp_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
-                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(loadcomp_sim PUBLIC loadcomp::loadcomp PRIVATE yaml-cpp loadcomp_warnings)
+loadcomp_add_library(sim
+  SOURCES src/pose_noise.cpp src/ft_sensor.cpp src/robot.cpp src/payload.cpp src/human.cpp
+          src/closed_loop.cpp src/scenario.cpp ${CMAKE_CURRENT_BINARY_DIR}/builtin_scenarios.cpp
+          src/generate.cpp src/rt_check.cpp
+  PUBLIC loadcomp::loadcomp loadcomp::io loadcomp::identification
+  PRIVATE yaml-cpp)
+target_include_directories(loadcomp_sim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -1,9 +1,16 @@
-find_package(GTest REQUIRED)
+loadcomp_find(LOADCOMP_BUILD_TESTS libgtest-dev GTest)
 include(GoogleTest)
 
 # loadcomp_add_test(<name> <source> [LIBS ...]): one executable per test file, mirroring src/.
+# A test that needs a part which is not built (LOADCOMP_BUILD_*=OFF) is left out.
 function(loadcomp_add_test name source)
   cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+  foreach(lib IN LISTS ARG_LIBS)
+    if(NOT TARGET ${lib})
+      set_property(GLOBAL APPEND PROPERTY LOADCOMP_TESTS_LEFT_OUT ${name})
+      return()
+    endif()
+  endforeach()
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE loadcomp::loadcomp loadcomp_test_support GTest::gtest_main
                         ${ARG_LIBS} loadcomp_warnings)
@@ -35,24 +42,32 @@ loadcomp_add_test(dead_zone_test contact/dead_zone_test.cpp)
 loadcomp_add_test(uncertainty_threshold_test contact/uncertainty_threshold_test.cpp)
 loadcomp_add_test(butterworth_test contact/butterworth_test.cpp)
 loadcomp_add_test(free_motion_test contact/free_motion_test.cpp LIBS loadcomp::sim)
-# The loadcomp command-line tool (apps/loadcomp).
-if(TARGET loadcomp_cli)
-  loadcomp_add_test(csv_test apps/csv_test.cpp LIBS loadcomp_cli)
-  loadcomp_add_test(replay_test apps/replay_test.cpp LIBS loadcomp_cli loadcomp::sim)
-  loadcomp_add_test(identify_test apps/identify_test.cpp LIBS loadcomp_cli loadcomp::sim)
+loadcomp_add_test(csv_test io/csv_test.cpp LIBS loadcomp::io)
+loadcomp_add_test(config_writer_test io/config_writer_test.cpp LIBS loadcomp::io)
+loadcomp_add_test(replay_test io/replay_test.cpp LIBS loadcomp::io loadcomp::sim)
+loadcomp_add_test(generate_test sim/generate_test.cpp LIBS loadcomp::sim)
+loadcomp_add_test(rt_check_test sim/rt_check_test.cpp LIBS loadcomp::sim)
+loadcomp_add_test(excitation_file_test identification/excitation_file_test.cpp
+                  LIBS loadcomp::identification loadcomp::sim)
+loadcomp_add_test(log_identification_test identification/log_identification_test.cpp
+                  LIBS loadcomp::identification loadcomp::sim)
+loadcomp_add_test(replay_score_test demo/replay_score_test.cpp LIBS loadcomp::demo)
+loadcomp_add_test(scoring_test demo/scoring_test.cpp LIBS loadcomp::demo)
+# The loadcomp command-line tool (apps/loadcomp) end to end, and the report folder its demo
+# writes (loadcomp_demo_report checks what loadcomp_demo wrote).
+if(TARGET loadcomp_app)
   add_test(NAME loadcomp_cli_end_to_end
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/apps/cli_test.sh $<TARGET_FILE:loadcomp_app>
-                   ${CMAKE_CURRENT_BINARY_DIR}/cli_test)
+                   ${CMAKE_CURRENT_BINARY_DIR}/scratch/cli)
   add_test(NAME loadcomp_demo
            COMMAND loadcomp_app demo --quick --out-dir ${CMAKE_CURRENT_BINARY_DIR}/demo_report)
   set_tests_properties(loadcomp_cli_end_to_end loadcomp_demo PROPERTIES TIMEOUT 120)
   set_tests_properties(loadcomp_demo PROPERTIES FIXTURES_SETUP demo_report)
-  # Checks the folder loadcomp_demo wrote (report.md, CSVs, figures of merit).
-  add_executable(demo_test apps/demo_test.cpp)
-  target_link_libraries(demo_test PRIVATE loadcomp_cli GTest::gtest_main loadcomp_warnings)
-  target_compile_definitions(demo_test PRIVATE
+  add_executable(demo_report_test demo/demo_report_test.cpp)
+  target_link_libraries(demo_report_test PRIVATE loadcomp::io GTest::gtest_main loadcomp_warnings)
+  target_compile_definitions(demo_report_test PRIVATE
                              LOADCOMP_DEMO_REPORT_DIR="${CMAKE_CURRENT_BINARY_DIR}/demo_report")
-  add_test(NAME loadcomp_demo_report COMMAND demo_test)
+  add_test(NAME loadcomp_demo_report COMMAND demo_report_test)
   set_tests_properties(loadcomp_demo_report PROPERTIES FIXTURES_REQUIRED demo_report TIMEOUT 60)
 endif()
 loadcomp_add_test(contact_estimator_test contact/contact_estimator_test.cpp LIBS loadcomp::sim)
@@ -65,11 +80,19 @@ loadcomp_add_test(closed_loop_test control/closed_loop_test.cpp LIBS loadcomp::s
 loadcomp_add_test(robot_test sim/robot_test.cpp LIBS loadcomp::sim)
 loadcomp_add_test(payload_test sim/payload_test.cpp LIBS loadcomp::sim)
 loadcomp_add_test(scenario_test sim/scenario_test.cpp LIBS loadcomp::sim)
-target_compile_definitions(scenario_test PRIVATE LOADCOMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(TARGET scenario_test)
+  target_compile_definitions(scenario_test PRIVATE LOADCOMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
 # `loadcomp rt-check`: exit code and report format (not timing values).
 if(TARGET loadcomp_app)
   add_test(NAME loadcomp_rt_check
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/apps/rt_check_test.sh $<TARGET_FILE:loadcomp_app>
-                   ${CMAKE_CURRENT_BINARY_DIR}/rt_check_test)
+                   ${CMAKE_CURRENT_BINARY_DIR}/scratch/rt_check)
   set_tests_properties(loadcomp_rt_check PROPERTIES TIMEOUT 120)
+endif()
+
+get_property(left_out GLOBAL PROPERTY LOADCOMP_TESTS_LEFT_OUT)
+if(left_out)
+  list(JOIN left_out ", " left_out)
+  message(STATUS "loadcomp tests left out (their part is not built): ${left_out}")
 endif()

@@ -7,7 +7,7 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 
-find_package(loadcomp CONFIG REQUIRED)
+find_package(loadcomp CONFIG REQUIRED COMPONENTS io)
 
 add_executable(app main.cpp)
 target_link_libraries(app PRIVATE loadcomp::loadcomp loadcomp::io)

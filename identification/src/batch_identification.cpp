@@ -237,4 +237,35 @@ double stacked_condition_number(const std::vector<SensorMotion>& motions, bool w
   return scaled_condition(full.topLeftCorner(p, p));
 }
 
+// ---------------------------------------------------------------------------------------------
+// Derived quantities
+
+Eigen::Matrix<double, 9, 10> derived_jacobian(const Vector10d& phi) {
+  const double m = phi(InertialParameters::kMass);
+  const Eigen::Vector3d h = phi.segment<3>(InertialParameters::kFirstMoment);
+  constexpr int kRow[6] = {0, 0, 0, 1, 1, 2}, kCol[6] = {0, 1, 2, 1, 2, 2};  // xx xy … zz
+  Eigen::Matrix<double, 9, 10> J = Eigen::Matrix<double, 9, 10>::Zero();
+  J.block<3, 1>(0, InertialParameters::kMass) = -h / (m * m);
+  J.block<3, 3>(0, InertialParameters::kFirstMoment) = Eigen::Matrix3d::Identity() / m;
+  for (int k = 0; k < 6; ++k) {
+    const int a = kRow[k], b = kCol[k];
+    const double delta_ab = a == b ? 1.0 : 0.0;
+    J(3 + k, InertialParameters::kMass) = (h.squaredNorm() * delta_ab - h(a) * h(b)) / (m * m);
+    for (int j = 0; j < 3; ++j)
+      J(3 + k, InertialParameters::kFirstMoment + j) =
+          -(2.0 * h(j) * delta_ab - (a == j ? h(b) : 0.0) - (b == j ? h(a) : 0.0)) / m;
+    J(3 + k, InertialParameters::kInertia + k) = 1.0;
+  }
+  return J;
+}
+
+DerivedStd derived_std(const Vector10d& phi, const Eigen::Matrix<double, 10, 10>& covariance) {
+  const Eigen::Matrix<double, 9, 10> J = derived_jacobian(phi);
+  const Eigen::Matrix<double, 9, 1> variance = (J * covariance * J.transpose()).diagonal();
+  DerivedStd out;
+  out.com = variance.head<3>().cwiseMax(0.0).cwiseSqrt();
+  out.inertia_com = variance.tail<6>().cwiseMax(0.0).cwiseSqrt();
+  return out;
+}
+
 }  // namespace loadcomp::identification

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <vector>
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
 #include "loadcomp/contact/contact_estimator.hpp"
@@ -451,6 +452,39 @@ TEST(BatchIdentification, FreeMotionResidualWithIdentifiedParameters) {
   // 0.1360 0.1319 0.1491 N, 0.00500 0.00501 0.00105 N·m with the true one: the residual is the
   // Kalman filter's lag, not the parameters.
   for (int i = 0; i < 6; ++i) EXPECT_LE(with_identified(i), 1.5 * with_true(i)) << i;
+}
+
+TEST(DerivedStd, JacobianMatchesCentralDifferencesOfComAndInertiaAboutIt) {
+  // A load with every entry of Φ nonzero: an off-centre, tilted cylinder.
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.6, Eigen::Vector3d(1.0, -2.0, 0.5).normalized())
+                                .toRotationMatrix();
+  const InertialParameters L = InertialParameters::from_com_inertia(
+      2.3, Eigen::Vector3d(0.012, -0.03, 0.045),
+      R * InertialParameters::solid_cylinder_inertia(2.3, 0.05, 0.12) * R.transpose());
+  const auto derived = [](const Vector10d& phi) {
+    const InertialParameters p = InertialParameters::from_vector(phi);
+    const Eigen::Matrix3d I = p.inertia_com();
+    Eigen::Matrix<double, 9, 1> out;
+    out << p.com(), I(0, 0), I(0, 1), I(0, 2), I(1, 1), I(1, 2), I(2, 2);
+    return out;
+  };
+  const Vector10d phi = L.vector();
+  const Eigen::Matrix<double, 9, 10> J = derived_jacobian(phi);
+  for (int j = 0; j < 10; ++j) {
+    const double h = 1e-6 * std::max(std::abs(phi(j)), 1e-3);
+    Vector10d up = phi, down = phi;
+    up(j) += h;
+    down(j) -= h;
+    const Eigen::Matrix<double, 9, 1> fd = (derived(up) - derived(down)) / (2.0 * h);
+    for (int i = 0; i < 9; ++i)
+      EXPECT_NEAR(J(i, j), fd(i), 1e-6 * std::max(1.0, std::abs(fd(i)))) << i << ", " << j;
+  }
+  // σ: √diag(J Σ Jᵀ); with Σ = σ_m² e₀e₀ᵀ only the mass's column counts.
+  Eigen::Matrix<double, 10, 10> cov = Eigen::Matrix<double, 10, 10>::Zero();
+  cov(0, 0) = 1e-4;
+  const DerivedStd s = derived_std(phi, cov);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(s.com(i), 1e-2 * std::abs(J(i, 0)), 1e-15);
+  for (int i = 0; i < 6; ++i) EXPECT_NEAR(s.inertia_com(i), 1e-2 * std::abs(J(3 + i, 0)), 1e-15);
 }
 
 }  // namespace

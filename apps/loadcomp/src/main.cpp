@@ -1,4 +1,4 @@
-/// @file The loadcomp command-line tool.
+/// @file The loadcomp command-line tool: parses the options, calls the libraries, prints.
 ///
 ///   loadcomp replay   [--config FILE] --in LOG.csv --out OUT.csv
 ///   loadcomp generate [--trajectory sinusoid|minjerk|excitation] [--seconds S] [--rate HZ]
@@ -23,14 +23,14 @@
 
 #include <CLI/CLI.hpp>
 
-#include "loadcomp/cli/csv.hpp"
-#include "loadcomp/cli/demo.hpp"
-#include "loadcomp/cli/generate.hpp"
-#include "loadcomp/cli/identify.hpp"
-#include "loadcomp/cli/replay.hpp"
-#include "loadcomp/cli/report.hpp"
-#include "loadcomp/cli/rt_check.hpp"
+#include "loadcomp/identification/excitation_file.hpp"
+#include "loadcomp/identification/log_identification.hpp"
 #include "loadcomp/io/config.hpp"
+#include "loadcomp/io/csv.hpp"
+#include "loadcomp/io/replay.hpp"
+#include "loadcomp/demo/report.hpp"
+#include "loadcomp/sim/generate.hpp"
+#include "loadcomp/sim/rt_check.hpp"
 
 #ifndef LOADCOMP_SOURCE_DIR
 #define LOADCOMP_SOURCE_DIR "."
@@ -78,7 +78,7 @@ int main(int argc, char** argv) {
                          "output CSV: t, estimates, their standard deviations, contact outputs")
       ->required();
 
-  cli::GenerateOptions gen;
+  sim::GenerateOptions gen;
   std::string trajectory = "minjerk", gen_config_path, gen_out;
   auto* generate_cmd =
       app.add_subcommand("generate", "Write a noisy example log with its truth columns");
@@ -111,22 +111,21 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   generate_cmd->add_option("--out", gen_out, "output CSV")->required();
 
-  cli::DemoOptions demo;
-  demo.in_path = std::string(LOADCOMP_SOURCE_DIR) + "/data/example_log.csv";
   std::string demo_config_path;
-  cli::ReportOptions report;
-  report.plot_script = std::string(LOADCOMP_SOURCE_DIR) + "/tools/plot_report.py";
+  demo::ReportOptions demo_report;
+  demo_report.replay.in_path = std::string(LOADCOMP_SOURCE_DIR) + "/data/example_log.csv";
+  demo_report.plot_script = std::string(LOADCOMP_SOURCE_DIR) + "/tools/plot_report.py";
   auto* demo_cmd = app.add_subcommand(
       "demo", "Run the paper's experiments in simulation and write a report (report.md, CSVs, "
               "figures); includes the replay of the bundled example log");
-  demo_cmd->add_option("--in", demo.in_path, "log with truth columns")->capture_default_str();
-  demo_cmd->add_option("--out-dir", report.out_dir, "the report folder (report.md, CSVs, PNGs)")
+  demo_cmd->add_option("--in", demo_report.replay.in_path, "log with truth columns")->capture_default_str();
+  demo_cmd->add_option("--out-dir", demo_report.out_dir, "the report folder (report.md, CSVs, PNGs)")
       ->capture_default_str();
-  demo_cmd->add_flag("--quick", report.quick, "shorter scenarios (for tests)");
+  demo_cmd->add_flag("--quick", demo_report.quick, "shorter scenarios (for tests)");
   demo_cmd->add_option("--config", demo_config_path, "YAML configuration (default: built-in)")
       ->check(CLI::ExistingFile);
 
-  cli::ExciteOptions excite;
+  identification::ExciteOptions excite;
   std::string excite_config_path, excite_out;
   double excite_rate = 0.0;
   std::vector<double> excite_workspace, excite_center, excite_rotation;
@@ -170,7 +169,7 @@ int main(int argc, char** argv) {
                          "candidates tried; the best conditioned is kept")
       ->capture_default_str();
 
-  cli::IdentifyOptions ident;
+  identification::IdentifyOptions ident;
   std::string ident_config_path, ident_in, ident_out;
   auto* identify_cmd = app.add_subcommand(
       "identify", "Fit the load's mass, centre of mass and inertia to a log of an excitation");
@@ -195,7 +194,7 @@ int main(int argc, char** argv) {
                            "rad/s^2, refuse a log whose RMS |domega| is below this")
       ->capture_default_str();
 
-  cli::RtCheckOptions rt;
+  sim::RtCheckOptions rt;
   std::string rt_config_path;
   auto* rt_cmd = app.add_subcommand(
       "rt-check", "Run the pipeline in a periodic real-time loop on a simulated robot and sensor; "
@@ -214,23 +213,23 @@ int main(int argc, char** argv) {
   try {
     if (*rt_cmd) {
       rt.pipeline = config_from(rt_config_path).pipeline_params();
-      const cli::RtCheckReport report = cli::run_rt_check(rt);
-      cli::print_rt_check_report(report, std::cout);
-      return report.ready ? 0 : kExitFailure;
+      const sim::RtCheckReport result = sim::run_rt_check(rt);
+      sim::print_rt_check_report(result, std::cout);
+      return result.ready ? 0 : kExitFailure;
     }
     if (*replay_cmd) {
-      cli::ReplayOptions options;
+      io::ReplayOptions options;
       const io::Config config = config_from(config_path);
       options.differentiator = config.differentiator;
       options.contact = config.contact;
       options.tare_offset = config.offset_mode == io::OffsetMode::kTare;
       options.progress = terminal_progress();
-      const cli::ReplayReport report = cli::replay(in_path, out_path, options);
-      cli::print_summary(report, std::cerr);
+      const io::ReplayReport result = io::replay(in_path, out_path, options);
+      io::print_summary(result, std::cerr);
       return 0;
     }
     if (*generate_cmd) {
-      gen.trajectory = cli::parse_trajectory_kind(trajectory);
+      gen.trajectory = sim::parse_trajectory_kind(trajectory);
       gen.ft_noise = !ft_exact;
       if (!gen_config_path.empty()) {
         const io::Config config = io::load_config(gen_config_path);
@@ -240,19 +239,18 @@ int main(int argc, char** argv) {
         gen.reading = config.contact.compensation.reading;
         gen.ft_range = config.contact.sensor_range;
       }
-      const std::uint64_t rows = cli::generate_log(gen, gen_out);
+      const std::uint64_t rows = sim::generate_log(gen, gen_out);
       std::cerr << "generate: " << rows << " rows of " << trajectory << " -> " << gen_out << "\n";
       return 0;
     }
     if (*demo_cmd) {
       const io::Config config = config_from(demo_config_path);
-      demo.differentiator = config.differentiator;
-      demo.contact = config.contact;
-      demo.tare_offset = config.offset_mode == io::OffsetMode::kTare;
-      report.replay = demo;
-      const cli::ReportResult result = cli::run_report(report, std::cout);
+      demo_report.replay.differentiator = config.differentiator;
+      demo_report.replay.contact = config.contact;
+      demo_report.replay.tare_offset = config.offset_mode == io::OffsetMode::kTare;
+      const demo::ReportResult result = demo::run_report(demo_report, std::cout);
       std::cout << "\n";
-      cli::print_report_summary(result, std::cout);
+      demo::print_report_summary(result, std::cout);
       return result.passed() ? 0 : kExitFailure;
     }
     if (*excite_cmd) {
@@ -269,8 +267,8 @@ int main(int argc, char** argv) {
       if (!excite_rotation.empty())
         excite.excitation.q_center = Eigen::Quaterniond(excite_rotation[0], excite_rotation[1],
                                                         excite_rotation[2], excite_rotation[3]);
-      const cli::ExciteReport result = cli::write_excitation(excite, excite_out);
-      cli::print_excitation_summary(result, excite, std::cout);
+      const identification::ExciteReport result = identification::write_excitation(excite, excite_out);
+      identification::print_excitation_summary(result, excite, std::cout);
       std::cout << "excite: " << result.rows << " rows -> " << excite_out << "\n";
       return 0;
     }
@@ -280,8 +278,8 @@ int main(int argc, char** argv) {
       ident.identification.reading = config.contact.compensation.reading;
       ident.g_base = config.gravity_base;
       ident.sensor_range = config.contact.sensor_range;
-      const cli::IdentifyReport result = cli::identify(ident_in, ident);
-      cli::print_identification_summary(result, ident, std::cout);
+      const identification::IdentifyReport result = identification::identify_log(ident_in, ident);
+      identification::print_identification_summary(result, ident, std::cout);
       if (!result.ok()) {
         std::cerr << "loadcomp identify: " << ident_in << ": "
                   << identification::to_string(result.result.status) << " (condition number "
@@ -289,11 +287,11 @@ int main(int argc, char** argv) {
                   << "\n";
         return kExitBadData;
       }
-      cli::write_load_yaml(result, ident, ident_out);
+      identification::write_load_yaml(result, ident, ident_out);
       std::cout << "identify: the load section -> " << ident_out << "\n";
       return 0;
     }
-  } catch (const cli::CsvError& e) {
+  } catch (const io::CsvError& e) {
     std::cerr << "loadcomp: malformed input: " << e.what() << "\n";
     return kExitMalformed;
   } catch (const std::exception& e) {

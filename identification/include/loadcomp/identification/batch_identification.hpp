@@ -137,4 +137,19 @@ ConsistentParameters make_consistent(const Vector10d& phi, double min_mass, doub
 /// weights; infinity when a column is zero (e.g. the inertia columns without rotation).
 double stacked_condition_number(const std::vector<SensorMotion>& motions, bool with_offset);
 
+/// The centre of mass and the inertia about it, derived from Φ = [m, h, I] (I about the sensor
+/// origin, sensor axes):  c = h/m,  I_c = I − (‖h‖²·1 − h·hᵀ)/m  (parallel axis theorem).
+/// J = ∂(c, I_c)/∂Φ (9×10; rows c_x c_y c_z, then I_c's xx xy xz yy yz zz), m ≠ 0:
+///   ∂c/∂m = −h/m²,  ∂c/∂h = 1/m;  ∂I_c/∂I = 1,  ∂I_c,ab/∂m = (‖h‖²δ_ab − h_a·h_b)/m²,
+///   ∂I_c,ab/∂h_j = −(2h_j·δ_ab − δ_aj·h_b − h_a·δ_bj)/m.
+Eigen::Matrix<double, 9, 10> derived_jacobian(const Vector10d& phi);
+
+/// σ of c (m) and of I_c's xx xy xz yy yz zz (kg·m²) by first-order propagation of Φ's
+/// covariance: √diag(J·Σ_Φ·Jᵀ), J = derived_jacobian(Φ).
+struct DerivedStd {
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();
+  Vector6d inertia_com = Vector6d::Zero();
+};
+DerivedStd derived_std(const Vector10d& phi, const Eigen::Matrix<double, 10, 10>& covariance);
+
 }  // namespace loadcomp::identification

@@ -1,0 +1,574 @@
+#include "loadcomp/io/replay.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <iomanip>
+#include <memory>
+#include <mutex>
+#include <semaphore>
+#include <ostream>
+#include <span>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include "loadcomp/io/csv.hpp"
+
+namespace loadcomp::io {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+constexpr std::size_t kRowsPerBlock = 4096;
+constexpr std::size_t kBlocksPerStage = 4;
+/// s after the first row during which a refused offset window just restarts: the
+/// differentiator's start-up transient (up to ~5 m/s² of â in the first 0.1 s with the paper's
+/// tuning and pose noise) exceeds the at-rest thresholds. Later refusals abort the replay.
+constexpr double kStartupGrace = 0.1;
+
+constexpr std::size_t kPoseValues = 2 * kEstimateColumns.size();
+/// nc … human (6 each), then saturated and offset_ready.
+constexpr std::size_t kContactValues = 6 * kContactOutputs.size() + 2;
+constexpr std::size_t kOutputValues = kPoseValues + kContactValues;
+constexpr std::size_t kInputValues = kPoseColumns.size() + kWrenchColumns.size();
+
+struct InputRow {
+  std::uint64_t line = 0;
+  std::array<double, kInputValues> values{};  ///< t, p, q as in kPoseColumns, then the wrench
+};
+struct OutputRow {
+  double t = 0.0;
+  /// estimates then their σ, then (with the wrench columns) the contact outputs, as in the header
+  std::array<double, kOutputValues> values{};
+};
+
+void count_rejection(std::vector<RejectedRows>& rejected, std::string_view reason,
+                     std::uint64_t line) {
+  auto it = std::find_if(rejected.begin(), rejected.end(),
+                         [&](const RejectedRows& r) { return r.reason == reason; });
+  if (it == rejected.end()) {
+    rejected.push_back({std::string(reason), 0, {}});
+    it = rejected.end() - 1;
+  }
+  ++it->count;
+  if (it->first_lines.size() < RejectedRows::kLinesKept) it->first_lines.push_back(line);
+}
+
+void fill(OutputRow& row, const estimation::PoseDerivatives& e) {
+  row.t = e.t;
+  const Eigen::Vector3d* blocks[] = {&e.v_base_sensor,     &e.a_base_sensor,
+                                     &e.omega_sensor,      &e.domega_sensor,
+                                     &e.v_base_sensor_std, &e.a_base_sensor_std,
+                                     &e.omega_sensor_std,  &e.domega_sensor_std};
+  std::size_t k = 0;
+  for (const Eigen::Vector3d* b : blocks)
+    for (int i = 0; i < 3; ++i) row.values[k++] = (*b)(i);
+}
+
+void fill(OutputRow& row, const contact::ContactEstimate& e) {
+  std::size_t k = kPoseValues;
+  for (const Vector6d* w : {&e.nc, &e.contact, &e.filtered, &e.threshold, &e.human})
+    for (int i = 0; i < 6; ++i) row.values[k++] = (*w)(i);
+  row.values[k++] = e.saturated ? 1.0 : 0.0;
+  row.values[k++] = e.offset_ready ? 1.0 : 0.0;
+}
+
+/// Which input columns the log has: the pose, and the wrench if all six are there.
+std::vector<std::string> input_columns(const std::string& in_path) {
+  std::vector<std::string> columns(kPoseColumns.begin(), kPoseColumns.end());
+  const CsvReader probe(in_path, columns);
+  const std::vector<std::string>& header = probe.header();
+  auto has = [&](std::string_view name) {
+    return std::find(header.begin(), header.end(), name) != header.end();
+  };
+  const auto present = std::count_if(kWrenchColumns.begin(), kWrenchColumns.end(), has);
+  if (present == 0) return columns;
+  for (const auto name : kWrenchColumns)
+    if (!has(name))
+      throw CsvError(in_path, 1, std::string(name),
+                     "missing: the F/T reading needs all of fx, fy, fz, tx, ty, tz (or none)");
+  columns.insert(columns.end(), kWrenchColumns.begin(), kWrenchColumns.end());
+  return columns;
+}
+
+/// Why the offset window was refused at this row: the threshold the estimator says was
+/// exceeded, with its configuration key.
+std::string not_at_rest(const std::string& in_path, std::uint64_t line, double t,
+                        const contact::OffsetEstimatorParams& p,
+                        const contact::OffsetRefusal& refusal, bool saturated) {
+  std::ostringstream what;
+  what << in_path << ":" << line << ": contact offset estimation needs the robot at rest, with "
+       << "nothing touching the load, for the first " << p.duration + kStartupGrace
+       << " s of the log (contact.offset.window = " << p.duration << " s after a "
+       << kStartupGrace << " s start-up), but at t = " << t << " s ";
+  struct Quantity {
+    const char* name;
+    const char* unit;
+  };
+  using Reason = contact::OffsetRefusal::Reason;
+  const auto quantity = [](Reason reason) -> Quantity {
+    switch (reason) {
+      case contact::OffsetRefusal::kSpeed: return {"|v|", "m/s"};
+      case contact::OffsetRefusal::kAcceleration: return {"|a|", "m/s^2"};
+      case contact::OffsetRefusal::kAngularSpeed: return {"|w|", "rad/s"};
+      case contact::OffsetRefusal::kAngularAcceleration: return {"|dw|", "rad/s^2"};
+      default: return {nullptr, nullptr};
+    }
+  };
+  if (saturated) {
+    what << "the sensor saturated (sensor.range)";
+  } else if (refusal.reason == contact::OffsetRefusal::kResidualSpread) {
+    const int i = refusal.component;
+    what << "the standard deviation of the " << kWrenchColumns[static_cast<std::size_t>(i)]
+         << " residual (reading - load model) over the window = " << refusal.value
+         << (i < 3 ? " N" : " N*m") << " exceeded contact.offset.max_residual_std[" << i
+         << "] = " << refusal.limit << " (the load moved or was touched)";
+  } else if (const Quantity q = quantity(refusal.reason); q.name != nullptr) {
+    what << "the estimated " << q.name << " = " << refusal.value << " " << q.unit
+         << " exceeded contact.offset." << contact::to_string(refusal.reason) << " = "
+         << refusal.limit << " " << q.unit;
+  } else {
+    what << "the window was refused";
+  }
+  what << ". Record a longer rest at the start, or set contact.offset.mode to tare or fixed.";
+  return what.str();
+}
+
+/// The filtering of one row after another: differentiator, contact estimator, the report's
+/// counters. Nothing is allocated per row (but for the first row of a rejection reason).
+class RowFilter {
+ public:
+  RowFilter(const ReplayOptions& options, bool with_contact, ReplayReport& report)
+      : options_(options), differentiator_(options.differentiator), report_(report) {
+    if (with_contact) estimator_ = std::make_unique<contact::ContactEstimator>(options.contact);
+  }
+
+  /// Fills out from in; false when the row is rejected (counted in the report). Throws
+  /// std::runtime_error when the offset window is refused after the start-up.
+  bool filter(const InputRow& in, OutputRow& out) {
+    const auto& v = in.values;
+    estimation::FlangePoseSample sample;
+    sample.t = v[0];
+    sample.p_base_flange = Eigen::Vector3d(v[1], v[2], v[3]);
+    sample.q_base_flange = Eigen::Quaterniond(v[4], v[5], v[6], v[7]);
+    ++report_.rows_read;
+
+    const auto t0 = Clock::now();
+    const Status status = differentiator_.update(sample);
+    const double step = std::chrono::duration<double>(Clock::now() - t0).count();
+    step_time_sum_ += step;
+    report_.step_time_max = std::max(report_.step_time_max, step);
+
+    if (!accepted(status)) {
+      count_rejection(report_.rejected, to_string(status), in.line);
+      return false;
+    }
+    if (status == Status::kInitialized) ++report_.initializations;
+    if (have_previous_ && sample.q_base_flange.dot(q_previous_) < 0.0) ++report_.sign_flips;
+    q_previous_ = sample.q_base_flange;
+    have_previous_ = true;
+
+    fill(out, differentiator_.estimate());
+    if (!std::all_of(out.values.begin(), out.values.begin() + kPoseValues,
+                     [](double x) { return std::isfinite(x); })) {
+      count_rejection(report_.rejected, "non-finite estimate", in.line);
+      return false;
+    }
+    if (estimator_ && !filter_contact(in, sample.t, out)) return false;
+    ++report_.rows_written;
+    return true;
+  }
+
+  /// The report's means, once every row is filtered.
+  void finish() {
+    if (report_.rows_read > 0)
+      report_.step_time_mean = step_time_sum_ / static_cast<double>(report_.rows_read);
+    if (report_.rows_written > 0)
+      report_.contact_time_mean = contact_time_sum_ / static_cast<double>(report_.rows_written);
+  }
+
+ private:
+  bool filter_contact(const InputRow& in, double t, OutputRow& out) {
+    const Vector6d reading = Eigen::Map<const Vector6d>(in.values.data() + kPoseColumns.size());
+    const estimation::PoseDerivatives& motion = differentiator_.estimate();
+    const bool estimate_offset = options_.contact.estimate_offset;
+    if (options_.tare_offset && !estimate_offset && !tared_) {
+      estimator_->set_tared_at(motion.q_base_sensor);
+      tared_ = true;
+    }
+    if (!have_first_) t_first_ = t, have_first_ = true;
+    const auto c0 = Clock::now();
+    const Status status = estimator_->update(t, reading, motion);
+    contact_time_sum_ += std::chrono::duration<double>(Clock::now() - c0).count();
+    if (status == Status::kNonFinite) {
+      count_rejection(report_.rejected, "non-finite wrench", in.line);
+      return false;
+    }
+    const contact::ContactEstimate& e = estimator_->estimate();
+    // A refusal during the differentiator's start-up just restarts the window.
+    if (estimate_offset && !report_.offset_known &&
+        (status == Status::kSaturated ||
+         (status == Status::kNotAtRest && t >= t_first_ + kStartupGrace)))
+      throw std::runtime_error(not_at_rest(report_.in_path, in.line, t,
+                                           options_.contact.offset_estimation,
+                                           estimator_->offset_estimator().refusal(),
+                                           e.saturated));
+    if (e.offset_ready && !report_.offset_known) {
+      report_.offset_known = true;
+      report_.offset_time = t;
+      report_.offset = estimator_->compensation().offset();
+    }
+    if (!e.offset_ready) ++report_.rows_before_offset;
+    if (e.saturated) ++report_.rows_saturated;
+    fill(out, e);
+    return true;
+  }
+
+  const ReplayOptions& options_;
+  estimation::PoseDifferentiator differentiator_;
+  std::unique_ptr<contact::ContactEstimator> estimator_;
+  ReplayReport& report_;
+  double step_time_sum_ = 0.0, contact_time_sum_ = 0.0;
+  bool tared_ = false, have_first_ = false, have_previous_ = false;
+  double t_first_ = 0.0;
+  Eigen::Quaterniond q_previous_ = Eigen::Quaterniond::Identity();
+};
+
+void write_row(CsvWriter& writer, const OutputRow& row, std::size_t value_count) {
+  writer.exact(row.t);
+  for (std::size_t k = 0; k < value_count; ++k) writer.number(row.values[k]);
+  writer.end_row();
+}
+
+// ---------------------------------------------------------------------------------------------
+// Three threads: read and parse, filter, format and write.
+
+struct InputBlock {
+  std::array<InputRow, kRowsPerBlock> rows;
+  std::size_t size = 0;
+  std::uint64_t bytes_done = 0;  ///< input bytes consumed after this block
+};
+struct OutputBlock {
+  std::array<OutputRow, kRowsPerBlock> rows;
+  std::size_t size = 0;
+};
+
+/// A FIFO of block pointers between threads. It holds at most `capacity` blocks, so push never
+/// waits; pop waits for a block and returns nullptr once the channel is closed and empty.
+template <class Block>
+class Channel {
+ public:
+  explicit Channel(std::size_t capacity) : ring_(capacity) {}
+  void push(Block* block) {
+    {
+      const std::lock_guard lock(mutex_);
+      ring_[(head_ + count_) % ring_.size()] = block;
+      ++count_;
+    }
+    ready_.notify_one();
+  }
+  Block* pop() {
+    std::unique_lock lock(mutex_);
+    ready_.wait(lock, [this] { return count_ > 0 || closed_; });
+    if (count_ == 0) return nullptr;
+    Block* block = ring_[head_];
+    head_ = (head_ + 1) % ring_.size();
+    --count_;
+    return block;
+  }
+  void close() {
+    {
+      const std::lock_guard lock(mutex_);
+      closed_ = true;
+    }
+    ready_.notify_all();
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable ready_;
+  std::vector<Block*> ring_;
+  std::size_t head_ = 0, count_ = 0;
+  bool closed_ = false;
+};
+
+/// The blocks of one stage boundary: the free ones and the filled ones.
+template <class Block>
+struct Stage {
+  Stage() : free(kBlocksPerStage), full(kBlocksPerStage), blocks(kBlocksPerStage) {
+    for (auto& b : blocks) free.push(&b);
+  }
+  Channel<Block> free, full;
+  std::vector<Block> blocks;
+};
+
+void run_threaded(CsvReader& reader, RowFilter& filter, CsvWriter& writer,
+                  std::size_t value_count, const ReplayOptions& options) {
+  const std::size_t input_count = reader.columns().size();
+  auto input = std::make_unique<Stage<InputBlock>>();
+  auto output = std::make_unique<Stage<OutputBlock>>();
+  std::atomic<bool> stop{false};
+  std::exception_ptr reader_error, writer_error;
+
+  std::thread reading([&] {
+    try {
+      for (;;) {
+        InputBlock* block = input->free.pop();
+        if (block == nullptr || stop) break;
+        block->size = 0;
+        while (block->size < kRowsPerBlock) {
+          InputRow& row = block->rows[block->size];
+          if (!reader.next(std::span<double>(row.values.data(), input_count))) break;
+          row.line = reader.line_number();
+          ++block->size;
+        }
+        block->bytes_done = reader.bytes_consumed();
+        const bool last = block->size < kRowsPerBlock;
+        input->full.push(block);
+        if (last) break;
+      }
+    } catch (...) {
+      reader_error = std::current_exception();
+    }
+    input->full.close();
+  });
+
+  std::thread writing([&] {
+    while (OutputBlock* block = output->full.pop()) {  // a write error shows at close()
+      for (std::size_t r = 0; r < block->size; ++r) write_row(writer, block->rows[r], value_count);
+      output->free.push(block);
+    }
+    try {
+      writer.close();
+    } catch (...) {
+      writer_error = std::current_exception();
+    }
+  });
+
+  OutputBlock* out = nullptr;
+  std::exception_ptr filter_error;
+  try {
+    while (InputBlock* block = input->full.pop()) {
+      for (std::size_t r = 0; r < block->size; ++r) {
+        if (out == nullptr) {
+          out = output->free.pop();
+          out->size = 0;
+        }
+        if (!filter.filter(block->rows[r], out->rows[out->size])) continue;
+        if (++out->size == kRowsPerBlock) {
+          output->full.push(out);
+          out = nullptr;
+        }
+      }
+      const std::uint64_t bytes_done = block->bytes_done;
+      input->free.push(block);
+      if (options.progress) options.progress(bytes_done, reader.file_size());
+    }
+  } catch (...) {
+    filter_error = std::current_exception();
+  }
+  if (out != nullptr) output->full.push(out);
+  stop = true;
+  input->free.close();
+  output->full.close();
+  reading.join();
+  writing.join();
+  for (const auto& error : {reader_error, filter_error, writer_error})
+    if (error) std::rethrow_exception(error);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Two threads: read and filter, format and write.
+
+/// A ring of N blocks handed from one producer thread to one consumer thread; two semaphores
+/// count the free and the filled ones.
+template <class Block, std::size_t N>
+class BlockRing {
+ public:
+  Block& next_free() {  // producer
+    free_.acquire();
+    return blocks_[produced_++ % N];
+  }
+  void publish() { filled_.release(); }  // producer
+  Block& next_filled() {  // consumer
+    filled_.acquire();
+    return blocks_[consumed_++ % N];
+  }
+  void recycle() { free_.release(); }  // consumer
+
+ private:
+  std::array<Block, N> blocks_{};
+  std::counting_semaphore<N> free_{N}, filled_{0};
+  std::size_t produced_ = 0, consumed_ = 0;
+};
+
+struct RowBlock {
+  std::array<OutputRow, kRowsPerBlock> rows;
+  std::size_t size = 0;
+  bool last = false;  ///< the end of the stream
+};
+
+void run_two_threads(CsvReader& reader, RowFilter& filter, CsvWriter& writer,
+                     std::size_t value_count, const ReplayOptions& options) {
+  const std::size_t input_count = reader.columns().size();
+  auto ring = std::make_unique<BlockRing<RowBlock, kBlocksPerStage>>();
+  std::exception_ptr writer_error;
+  std::thread writing([&] {
+    for (;;) {  // after an error, blocks are still taken (and dropped) up to the last one
+      RowBlock& block = ring->next_filled();
+      if (!writer_error) {
+        try {
+          for (std::size_t r = 0; r < block.size; ++r) write_row(writer, block.rows[r], value_count);
+          if (block.last) writer.close();
+        } catch (...) {
+          writer_error = std::current_exception();
+        }
+      }
+      const bool last = block.last;
+      ring->recycle();
+      if (last) return;
+    }
+  });
+
+  std::exception_ptr filter_error;
+  InputRow in;
+  RowBlock* block = &ring->next_free();
+  block->size = 0;
+  block->last = false;
+  try {
+    for (std::uint64_t rows = 1;; ++rows) {
+      if (!reader.next(std::span<double>(in.values.data(), input_count))) break;
+      in.line = reader.line_number();
+      if (filter.filter(in, block->rows[block->size]) && ++block->size == kRowsPerBlock) {
+        ring->publish();
+        block = &ring->next_free();
+        block->size = 0;
+        block->last = false;
+      }
+      if (options.progress && rows % kRowsPerBlock == 0)
+        options.progress(reader.bytes_consumed(), reader.file_size());
+    }
+  } catch (...) {
+    filter_error = std::current_exception();
+  }
+  block->last = true;
+  ring->publish();
+  writing.join();
+  for (const auto& error : {filter_error, writer_error})
+    if (error) std::rethrow_exception(error);
+}
+
+// ---------------------------------------------------------------------------------------------
+// One thread.
+
+void run_sequential(CsvReader& reader, RowFilter& filter, CsvWriter& writer,
+                    std::size_t value_count, const ReplayOptions& options) {
+  const std::size_t input_count = reader.columns().size();
+  InputRow in;
+  OutputRow out;
+  for (std::uint64_t rows = 1;; ++rows) {
+    if (!reader.next(std::span<double>(in.values.data(), input_count))) break;
+    in.line = reader.line_number();
+    if (filter.filter(in, out)) write_row(writer, out, value_count);
+    if (options.progress && rows % kRowsPerBlock == 0)
+      options.progress(reader.bytes_consumed(), reader.file_size());
+  }
+  writer.close();
+}
+
+}  // namespace
+
+std::uint64_t ReplayReport::rows_rejected() const noexcept {
+  std::uint64_t n = 0;
+  for (const auto& r : rejected) n += r.count;
+  return n;
+}
+
+ReplayReport replay(const std::string& in_path, const std::string& out_path,
+                    const ReplayOptions& options) {
+  const auto start = Clock::now();
+  ReplayReport report;
+  report.in_path = in_path;
+  report.out_path = out_path;
+  CsvReader reader(in_path, input_columns(in_path));
+  report.contact = reader.columns().size() == kInputValues;
+  RowFilter filter(options, report.contact, report);
+  const std::size_t value_count = report.contact ? kOutputValues : kPoseValues;
+  std::error_code same_error;
+  if (std::filesystem::equivalent(in_path, out_path, same_error))
+    throw std::runtime_error(out_path + ": output would overwrite the input");
+
+  auto writer = std::make_unique<CsvWriter>(out_path);
+  try {
+    writer->text("t");
+    for (const auto name : kEstimateColumns) writer->text(name);
+    for (const auto name : kEstimateColumns) writer->text(std::string(name) + "_std");
+    if (report.contact) {
+      for (const auto output : kContactOutputs)
+        for (const auto axis : kWrenchColumns)
+          writer->text(std::string(output) + "_" + std::string(axis));
+      writer->text("saturated");
+      writer->text("offset_ready");
+    }
+    writer->end_row();
+    if (options.threads == 3)
+      run_threaded(reader, filter, *writer, value_count, options);
+    else if (options.threads == 2)
+      run_two_threads(reader, filter, *writer, value_count, options);
+    else
+      run_sequential(reader, filter, *writer, value_count, options);
+  } catch (...) {
+    writer.reset();
+    std::remove(out_path.c_str());
+    throw;
+  }
+  filter.finish();
+  report.elapsed = std::chrono::duration<double>(Clock::now() - start).count();
+  if (options.progress) options.progress(reader.file_size(), reader.file_size());
+  return report;
+}
+
+void print_summary(const ReplayReport& report, std::ostream& out) {
+  const auto flags = out.flags();
+  out << "replay " << report.in_path << " -> " << report.out_path << "\n"
+      << "  rows read        " << report.rows_read << "\n"
+      << "  rows written     " << report.rows_written << "\n"
+      << "  rows rejected    " << report.rows_rejected() << "\n";
+  for (const auto& r : report.rejected) {
+    out << "    " << std::left << std::setw(22) << r.reason << std::right << r.count
+        << " (line";
+    if (r.first_lines.size() > 1) out << "s";
+    for (std::size_t i = 0; i < r.first_lines.size(); ++i)
+      out << (i == 0 ? " " : ", ") << r.first_lines[i];
+    out << (r.count > r.first_lines.size() ? ", ...)" : ")") << "\n";
+  }
+  out << "  filter starts    " << report.initializations
+      << " (the first sample, then one per gap > max_dt)\n"
+      << "  sign flips       " << report.sign_flips << " (q and -q: absorbed by the EKF)\n"
+      << std::fixed << std::setprecision(2) << "  step time        "
+      << report.step_time_mean * 1e6 << " us mean, " << report.step_time_max * 1e6
+      << " us max\n"
+      << std::setprecision(3) << "  elapsed          " << report.elapsed << " s\n";
+  if (report.contact) {
+    if (report.offset_known)
+      out << "  contact          offset known at t = " << report.offset_time << " s (";
+    else
+      out << "  contact          offset NEVER known: the log is shorter than the offset window (";
+    out << report.rows_before_offset << " rows written with zero contact outputs); "
+        << report.rows_saturated << " rows saturated; "
+        << std::setprecision(2) << report.contact_time_mean * 1e6 << " us per step\n"
+        << std::defaultfloat << std::setprecision(4) << "  offset F_o       [" << report.offset.transpose()
+        << "] N, N*m\n";
+  } else {
+    out << "  contact          no fx..tz columns: pose estimates only\n";
+  }
+  out.flags(flags);
+}
+
+}  // namespace loadcomp::io

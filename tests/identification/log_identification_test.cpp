@@ -1,0 +1,176 @@
+// Identification from a log: recovers the load from a simulated log at the paper's noise
+// levels, writes a `load` section that io::parse_config reads back to the fit, and refuses a log
+// without rotation or without the wrench columns.
+
+#include "loadcomp/identification/log_identification.hpp"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "loadcomp/identification/excitation.hpp"
+#include "loadcomp/io/config.hpp"
+#include "loadcomp/io/csv.hpp"
+#include "loadcomp/io/log_format.hpp"
+#include "loadcomp/sim/generate.hpp"
+#include "mounting.hpp"
+#include "loadcomp/sim/ft_sensor.hpp"
+#include "loadcomp/sim/pose_noise.hpp"
+
+namespace loadcomp::identification {
+namespace {
+
+using test::mounting;
+
+using io::CsvWriter;
+using io::kPoseColumns;
+using io::kWrenchColumns;
+using sim::GenerateOptions;
+using sim::TrajectoryKind;
+using sim::generate_log;
+
+std::string temp_path(const std::string& name) {
+  return (std::filesystem::temp_directory_path() /
+          ("loadcomp_identify_test_" + std::to_string(::getpid()) + "_" + name))
+      .string();
+}
+
+/// generate --trajectory excitation --seconds 25 --rest 1 with the mounting and the paper's
+/// noise (pose 10 µm / 1e-5 rad, F/T 0.03 N / 8e-4 N·m and the Mini45's quantisation), once.
+const std::string& excitation_log() {
+  static const std::string path = [] {
+    GenerateOptions g;
+    g.trajectory = TrajectoryKind::kExcitation;
+    g.seconds = 25.0;
+    g.rest = 1.0;
+    g.flange_to_sensor = mounting();
+    g.seed = 5;
+    const std::string p = temp_path("excitation_log.csv");
+    generate_log(g, p);
+    return p;
+  }();
+  return path;
+}
+
+IdentifyOptions options() {
+  IdentifyOptions o;
+  o.differentiator.flange_to_sensor = mounting();
+  return o;
+}
+
+const IdentifyReport& fit() {
+  static const IdentifyReport report = identify_log(excitation_log(), options());
+  return report;
+}
+
+TEST(Identify, RecoversTheLoadFromASimulatedExcitationLog) {
+  const IdentifyReport& r = fit();
+  std::ostringstream summary;
+  print_identification_summary(r, options(), summary);
+  std::printf("%s", summary.str().c_str());
+  ASSERT_TRUE(r.ok()) << summary.str();
+  EXPECT_EQ(r.rows_read, 12500u);
+  EXPECT_EQ(r.rows_used, 12500u);
+  const load::InertialParameters truth = io::default_load();
+  const load::InertialParameters& est = r.result.load;
+  // Measured (seed 5): mass 0.005 %, com 0.006 mm, I_c 1.6 % (Frobenius), cond 3.9.
+  EXPECT_LT(std::abs(est.mass() - truth.mass()) / truth.mass(), 0.005);
+  EXPECT_LT((est.com() - truth.com()).norm(), 1e-3);
+  EXPECT_LT((est.inertia_com() - truth.inertia_com()).norm() / truth.inertia_com().norm(), 0.10);
+  const Vector6d offset = GenerateOptions{}.ft_offset;
+  EXPECT_LT((r.result.offset - offset).head<3>().cwiseAbs().maxCoeff(), 0.05);
+  EXPECT_LT((r.result.offset - offset).tail<3>().cwiseAbs().maxCoeff(), 2e-3);
+  EXPECT_TRUE(r.result.data_consistent);
+  EXPECT_LT(r.result.condition_number, 10.0);
+  EXPECT_LT(r.result.residual_rms.head<3>().maxCoeff(), 0.06);  // sensor σ 0.035 N
+  EXPECT_TRUE((r.derived.com.array() > 0.0).all() && r.derived.com.allFinite());
+  EXPECT_TRUE((r.derived.inertia_com.array() > 0.0).all() && r.derived.inertia_com.allFinite());
+  EXPECT_NE(summary.str().find("residual RMS"), std::string::npos);
+  EXPECT_NE(summary.str().find("physically consistent"), std::string::npos);
+}
+
+TEST(Identify, WrittenLoadSectionParsesBackToTheFit) {
+  const IdentifyReport& r = fit();
+  ASSERT_TRUE(r.ok());
+  const IdentifyOptions o = options();
+  const std::string path = temp_path("load.yaml");
+  write_load_yaml(r, o, path);
+  const io::Config config = io::load_config(path);
+  const load::InertialParameters& parsed = config.contact.compensation.load;
+  const Vector10d& phi = r.result.load.vector();
+  for (int j = 0; j < 10; ++j)
+    EXPECT_NEAR(parsed.vector()(j), phi(j), 1e-12 * std::max(std::abs(phi(j)), 1e-3)) << j;
+  EXPECT_EQ(config.contact.threshold.load_relative, 0.0);
+  for (int j = 0; j < 10; ++j)
+    EXPECT_DOUBLE_EQ(config.contact.threshold.load_absolute(j),
+                     o.sigma_factor * r.result.phi_std(j))
+        << j;
+  // Only the load section: everything else keeps its default.
+  const io::Config defaults;
+  EXPECT_EQ(config.rate, defaults.rate);
+  EXPECT_EQ(config.contact.compensation.reading, defaults.contact.compensation.reading);
+  std::filesystem::remove(path);
+}
+
+TEST(Identify, ALogWithoutRotationIsReportedBadlyConditioned) {
+  ExcitationParams p;
+  p.max_angle = 0.0;
+  p.candidates = 2;
+  const ExcitationTrajectory traj(p);
+  sim::FtSensorParams sp;
+  sp.offset = GenerateOptions{}.ft_offset;
+  sim::FtSensor sensor(sp, io::default_load());
+  sim::PoseNoise noise(1e-5, 1e-5, 9);
+  const std::string path = temp_path("translation_only.csv");
+  {
+    CsvWriter out(path);
+    for (const auto c : kPoseColumns) out.text(c);
+    for (const auto c : kWrenchColumns) out.text(c);
+    out.end_row();
+    for (int k = 0; k <= 500 * traj.duration(); ++k) {
+      const trajectory::TrajectoryPoint x = traj.at(k / 500.0);
+      const Eigen::Vector3d pos = noise.position(x.p_base);
+      const Eigen::Quaterniond q = noise.orientation(x.q_base);
+      const Vector6d w = sensor.read(x);
+      out.exact(x.t);
+      for (const double v : {pos.x(), pos.y(), pos.z(), q.w(), q.x(), q.y(), q.z()}) out.number(v);
+      for (int i = 0; i < 6; ++i) out.number(w(i));
+      out.end_row();
+    }
+    out.close();
+  }
+  const IdentifyReport r = identify_log(path, IdentifyOptions{});
+  std::ostringstream summary;
+  print_identification_summary(r, IdentifyOptions{}, summary);
+  std::printf("%s", summary.str().c_str());
+  EXPECT_FALSE(r.ok());
+  EXPECT_TRUE(r.result.status == IdentificationStatus::kNotExcited ||
+              r.result.status == IdentificationStatus::kIllConditioned);
+  EXPECT_NE(summary.str().find("BADLY CONDITIONED"), std::string::npos);
+  EXPECT_THROW(load_yaml(r, IdentifyOptions{}), std::logic_error);
+  std::filesystem::remove(path);
+}
+
+TEST(Identify, MissingWrenchColumnsAreMalformedInput) {
+  const std::string path = temp_path("no_wrench.csv");
+  {
+    CsvWriter out(path);
+    for (const auto c : kPoseColumns) out.text(c);
+    out.end_row();
+    out.close();
+  }
+  EXPECT_THROW(identify_log(path, IdentifyOptions{}), io::CsvError);
+  IdentifyOptions bad;
+  bad.sigma_factor = 0.0;
+  EXPECT_THROW(identify_log(path, bad), std::invalid_argument);
+  std::filesystem::remove(path);
+}
+
+}  // namespace
+}  // namespace loadcomp::identification

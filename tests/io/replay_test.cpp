@@ -1,0 +1,333 @@
+#include "loadcomp/io/replay.hpp"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "loadcomp/io/csv.hpp"
+#include "loadcomp/sim/generate.hpp"
+
+namespace loadcomp::io {
+namespace {
+
+using sim::GenerateOptions;
+using sim::TrajectoryKind;
+using sim::generate_log;
+
+std::string temp_path(const std::string& name) {
+  return (std::filesystem::temp_directory_path() /
+          ("loadcomp_replay_test_" + std::to_string(::getpid()) + "_" + name))
+      .string();
+}
+
+std::string temp_file(const std::string& name, const std::string& contents) {
+  const auto path = temp_path(name);
+  std::ofstream(path, std::ios::binary) << contents;
+  return path;
+}
+
+std::vector<std::string> read_lines(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+/// A pose row of a slow rotation about z and a translation along x: "t,px,py,pz,qw,qx,qy,qz".
+std::string pose_row(double t) {
+  std::ostringstream s;
+  s.precision(17);
+  const double angle = 0.3 * t;
+  s << t << "," << 0.5 + 0.1 * t << ",0,0.4," << std::cos(angle / 2) << ",0,0,"
+    << std::sin(angle / 2);
+  return s.str();
+}
+
+TEST(Replay, OutputHasOneRowPerInputRowWithTheNamedColumns) {
+  std::string log = "t,px,py,pz,qw,qx,qy,qz\n";
+  for (int i = 0; i < 1000; ++i) log += pose_row(i * 0.002) + "\n";
+  const auto in = temp_file("shape.csv", log), out = temp_path("shape_out.csv");
+  const ReplayReport report = replay(in, out);
+  EXPECT_EQ(report.rows_read, 1000u);
+  EXPECT_EQ(report.rows_written, 1000u);
+  EXPECT_EQ(report.rows_rejected(), 0u);
+  EXPECT_EQ(report.initializations, 1u);
+  const auto lines = read_lines(out);
+  ASSERT_EQ(lines.size(), 1001u);
+  EXPECT_EQ(lines[0],
+            "t,vx,vy,vz,ax,ay,az,wx,wy,wz,dwx,dwy,dwz,vx_std,vy_std,vz_std,ax_std,ay_std,az_std,"
+            "wx_std,wy_std,wz_std,dwx_std,dwy_std,dwz_std");
+  EXPECT_EQ(lines[2].substr(0, 6), "0.002,");
+  // After convergence: v = (0.1, 0, 0) m/s, ω = (0, 0, 0.3) rad/s.
+  CsvReader reader(out, {"t", "vx", "vy", "wz", "wx"});
+  std::array<double, 5> v{};
+  while (reader.next(v)) {}
+  EXPECT_NEAR(v[1], 0.1, 1e-3);
+  EXPECT_NEAR(v[2], 0.0, 1e-3);
+  EXPECT_NEAR(v[3], 0.3, 1e-3);
+  EXPECT_NEAR(v[4], 0.0, 1e-3);
+  std::filesystem::remove(in);
+  std::filesystem::remove(out);
+}
+
+TEST(Replay, ColumnsAreFoundByNameAmongExtraAndReorderedOnes) {
+  std::string plain = "t,px,py,pz,qw,qx,qy,qz\n";
+  std::string shuffled = "qz,note,t,qy,py,extra,px,qx,pz,qw\n";
+  for (int i = 0; i < 200; ++i) {
+    const std::string row = pose_row(i * 0.002);
+    plain += row + "\n";
+    std::vector<std::string> f;
+    std::stringstream ss(row);
+    for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
+    // f: t px py pz qw qx qy qz
+    shuffled += f[7] + ",hi," + f[0] + "," + f[6] + "," + f[2] + ",42," + f[1] + "," + f[5] +
+                "," + f[3] + "," + f[4] + "\n";
+  }
+  const auto a = temp_file("plain.csv", plain), b = temp_file("shuffled.csv", shuffled);
+  const auto a_out = temp_path("plain_out.csv"), b_out = temp_path("shuffled_out.csv");
+  replay(a, a_out);
+  replay(b, b_out);
+  EXPECT_EQ(read_lines(a_out), read_lines(b_out));
+  for (const auto& p : {a, b, a_out, b_out}) std::filesystem::remove(p);
+}
+
+TEST(Replay, RejectedRowsAreCountedWithTheirLinesAndNotWritten) {
+  std::string log = "t,px,py,pz,qw,qx,qy,qz\n";  // line 1
+  for (int i = 0; i < 100; ++i) {                // lines 2…101, with bad rows among them
+    const double t = i * 0.002;
+    if (i == 10) log += "0.02,nan,0,0.4,1,0,0,0\n";            // line 12: non-finite
+    else if (i == 20) log += "0.04,0.5,0,0.4,0.9,0,0,0\n";      // line 22: |q| = 0.9
+    else if (i == 30) log += "0.0,0.5,0,0.4,1,0,0,0\n";         // line 32: time goes back
+    else if (i == 31) log += "0.06,0.5,0,0.4,1,0,0,0\n";        // line 33: time repeats (i=30's)
+    else log += pose_row(t) + "\n";
+  }
+  const auto in = temp_file("rejected.csv", log), out = temp_path("rejected_out.csv");
+  const ReplayReport report = replay(in, out);
+  EXPECT_EQ(report.rows_read, 100u);
+  EXPECT_EQ(report.rows_rejected(), 3u);
+  EXPECT_EQ(report.rows_written, 97u);
+  auto find = [&](std::string_view reason) -> const RejectedRows* {
+    for (const auto& r : report.rejected)
+      if (r.reason == reason) return &r;
+    return nullptr;
+  };
+  const RejectedRows* non_finite = find(to_string(Status::kNonFinite));
+  const RejectedRows* bad_q = find(to_string(Status::kBadQuaternion));
+  const RejectedRows* time = find(to_string(Status::kTimeNotIncreasing));
+  ASSERT_TRUE(non_finite && bad_q && time);
+  EXPECT_EQ(non_finite->first_lines, std::vector<std::uint64_t>{12});
+  EXPECT_EQ(bad_q->first_lines, std::vector<std::uint64_t>{22});
+  EXPECT_EQ(time->first_lines, std::vector<std::uint64_t>{32});
+  // Line 33 (t = 0.06 after t = 0.058) is accepted: only line 32 went back in time.
+
+  const auto lines = read_lines(out);
+  ASSERT_EQ(lines.size(), 98u);
+  for (const auto& line : lines) {
+    EXPECT_EQ(line.find("nan"), std::string::npos) << line;
+    EXPECT_EQ(line.find("inf"), std::string::npos) << line;
+  }
+  std::ostringstream summary;
+  print_summary(report, summary);
+  EXPECT_NE(summary.str().find("quaternion not unit"), std::string::npos) << summary.str();
+  EXPECT_NE(summary.str().find("(line 22)"), std::string::npos) << summary.str();
+  std::filesystem::remove(in);
+  std::filesystem::remove(out);
+}
+
+TEST(Replay, MalformedRowThrowsNamingTheLineAndLeavesNoOutput) {
+  std::string log = "t,px,py,pz,qw,qx,qy,qz\n";
+  for (int i = 0; i < 10000; ++i) log += (i == 9000 ? std::string("0.5,0.5,0,oops,1,0,0,0")
+                                                    : pose_row(i * 0.002)) + "\n";
+  const auto in = temp_file("malformed.csv", log), out = temp_path("malformed_out.csv");
+  try {
+    replay(in, out);
+    FAIL() << "no error";
+  } catch (const CsvError& e) {
+    EXPECT_EQ(e.line(), 9002u);
+    EXPECT_EQ(e.column(), "pz");
+  }
+  EXPECT_FALSE(std::filesystem::exists(out));
+  std::filesystem::remove(in);
+}
+
+TEST(Replay, MissingColumnThrowsNamingIt) {
+  const auto in = temp_file("missing.csv", "t,px,py,pz,qw,qx,qy\n0,0,0,0,1,0,0\n");
+  const auto out = temp_path("missing_out.csv");
+  try {
+    replay(in, out);
+    FAIL() << "no error";
+  } catch (const CsvError& e) {
+    EXPECT_EQ(e.column(), "qz");
+  }
+  EXPECT_FALSE(std::filesystem::exists(out));
+  std::filesystem::remove(in);
+}
+
+/// A minimum-jerk log with the wrench columns (default: 1 s rest, untared sensor).
+std::string contact_log(const std::string& name, GenerateOptions gen = {}) {
+  gen.seconds = 6.0;
+  const auto log = temp_path(name);
+  generate_log(gen, log);
+  return log;
+}
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> fields;
+  std::stringstream ss(line);
+  for (std::string f; std::getline(ss, f, ',');) fields.push_back(f);
+  return fields;
+}
+
+TEST(ReplayContact, WritesEveryContactColumnAndNearZeroContactInFreeMotion) {
+  const auto log = contact_log("contact.csv"), out = temp_path("contact_out.csv");
+  const ReplayReport report = replay(log, out);  // default options: the paper's cylinder
+  EXPECT_TRUE(report.contact);
+  EXPECT_EQ(report.rows_written, 3000u);
+  EXPECT_TRUE(report.offset_known);
+  EXPECT_NEAR(report.offset_time, 0.5, 0.05);
+  EXPECT_LT((report.offset - GenerateOptions{}.ft_offset).head<3>().cwiseAbs().maxCoeff(), 0.02);
+
+  const auto lines = read_lines(out);
+  ASSERT_EQ(lines.size(), 3001u);
+  const auto header = split(lines[0]);
+  ASSERT_EQ(header.size(), 25u + 30u + 2u);
+  EXPECT_EQ(header[25], "nc_fx");
+  for (const char* name : {"contact_fx", "filtered_ty", "threshold_tz", "human_fx", "human_tz",
+                           "saturated", "offset_ready"})
+    EXPECT_NE(std::find(header.begin(), header.end(), name), header.end()) << name;
+  for (const auto& line : lines) {
+    ASSERT_EQ(line.find("nan"), std::string::npos) << line;
+    ASSERT_EQ(line.find("inf"), std::string::npos) << line;
+  }
+
+  CsvReader reader(out, {"t", "offset_ready", "contact_fx", "contact_fy", "contact_fz",
+                         "contact_tx", "contact_ty", "contact_tz", "human_fx", "human_tz",
+                         "nc_fz", "saturated"});
+  std::array<double, 12> v{};
+  Vector6d sum_sq = Vector6d::Zero();
+  int n = 0, before = 0;
+  while (reader.next(v)) {
+    EXPECT_EQ(v[11], 0.0);
+    if (v[1] == 0.0) {  // before the offset: zero outputs, nc computed (≈ +m·g at rest)
+      ++before;
+      for (int i = 2; i < 10; ++i) ASSERT_EQ(v[i], 0.0);
+      if (v[0] > 0.1) {
+        EXPECT_NEAR(v[10], 1.042 * 9.81, 0.5);
+      }
+      continue;
+    }
+    for (int i = 0; i < 6; ++i) sum_sq(i) += v[2 + i] * v[2 + i];
+    ++n;
+    ASSERT_EQ(v[8], 0.0) << "t = " << v[0];  // no false detection with exact parameters
+    ASSERT_EQ(v[9], 0.0) << "t = " << v[0];
+  }
+  EXPECT_EQ(static_cast<std::uint64_t>(before), report.rows_before_offset);
+  const Vector6d rms = (sum_sq / n).cwiseSqrt();
+  EXPECT_LT(rms.head<3>().maxCoeff(), 0.2) << rms.transpose();  // free-motion test: ≈ 0.14 N
+  EXPECT_LT(rms.tail<3>().maxCoeff(), 0.008) << rms.transpose();
+  std::filesystem::remove(log);
+  std::filesystem::remove(out);
+}
+
+TEST(ReplayContact, EveryThreadingWritesTheSameFileAndFailsTheSameWay) {
+  GenerateOptions gen;
+  gen.push_every = 3.0;
+  const auto log = contact_log("threads.csv", gen);
+  std::vector<std::vector<std::string>> outputs;
+  for (const int threads : {1, 2, 3}) {
+    ReplayOptions options;
+    options.threads = threads;
+    const auto out = temp_path("threads_out.csv");
+    EXPECT_EQ(replay(log, out, options).rows_written, 3000u) << threads;
+    outputs.push_back(read_lines(out));
+    std::filesystem::remove(out);
+  }
+  EXPECT_EQ(outputs[0], outputs[1]);
+  EXPECT_EQ(outputs[0], outputs[2]);
+
+  std::string bad = "t,px,py,pz,qw,qx,qy,qz\n";
+  for (int i = 0; i < 20000; ++i)
+    bad += (i == 15000 ? std::string("0.5,0.5,0,oops,1,0,0,0") : pose_row(i * 0.002)) + "\n";
+  const auto in = temp_file("threads_bad.csv", bad), out = temp_path("threads_bad_out.csv");
+  for (const int threads : {1, 2, 3}) {
+    ReplayOptions options;
+    options.threads = threads;
+    EXPECT_THROW(replay(in, out, options), CsvError) << threads;
+    EXPECT_FALSE(std::filesystem::exists(out)) << threads;
+  }
+  for (const auto& p : {log, in}) std::filesystem::remove(p);
+}
+
+TEST(ReplayContact, PartialWrenchColumnsAreAnErrorNamingTheMissingOne) {
+  std::string log = "t,px,py,pz,qw,qx,qy,qz,fx,fy,fz,tx,tz\n";
+  for (int i = 0; i < 10; ++i) log += pose_row(i * 0.002) + ",0,0,10,0,0\n";
+  const auto in = temp_file("partial.csv", log), out = temp_path("partial_out.csv");
+  try {
+    replay(in, out);
+    FAIL() << "no error";
+  } catch (const CsvError& e) {
+    EXPECT_EQ(e.column(), "ty");
+    EXPECT_EQ(e.line(), 1u);
+  }
+  EXPECT_FALSE(std::filesystem::exists(out));
+  std::filesystem::remove(in);
+}
+
+TEST(ReplayContact, MovingOffsetWindowIsRefusedWithAClearMessage) {
+  GenerateOptions gen;
+  gen.trajectory = TrajectoryKind::kSinusoid;
+  gen.rest = 0.0;
+  const auto log = contact_log("moving.csv", gen), out = temp_path("moving_out.csv");
+  try {
+    replay(log, out);
+    FAIL() << "no error";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("needs the robot at rest"), std::string::npos) << what;
+    EXPECT_NE(what.find("for the first 0.6 s"), std::string::npos) << what;
+    EXPECT_NE(what.find("exceeded contact.offset.max_speed = 0.01 m/s"), std::string::npos)
+        << what;
+    EXPECT_NE(what.find("contact.offset.mode to tare or fixed"), std::string::npos) << what;
+  }
+  EXPECT_FALSE(std::filesystem::exists(out));
+
+  // A push: the motion limits relaxed, the residual spread gives it away.
+  gen = GenerateOptions{};
+  gen.push_every = 4.0;  // the first push starts at rest + ramp = 2 s
+  const auto pushed = contact_log("pushed.csv", gen);
+  ReplayOptions late;
+  late.contact.offset_estimation.duration = 2.6;
+  late.contact.offset_estimation.max_speed = 10.0;
+  late.contact.offset_estimation.max_acceleration = 100.0;
+  late.contact.offset_estimation.max_angular_speed = 10.0;
+  late.contact.offset_estimation.max_angular_acceleration = 100.0;
+  try {
+    replay(pushed, out, late);
+    FAIL() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("exceeded contact.offset.max_residual_std[0] = 0.25"),
+              std::string::npos)
+        << e.what();
+  }
+
+  // The same moving log is fine when the offset is given (fixed) or the sensor was tared.
+  ReplayOptions fixed;
+  fixed.contact.estimate_offset = false;
+  fixed.contact.compensation.offset = GenerateOptions{}.ft_offset;
+  EXPECT_EQ(replay(log, out, fixed).rows_before_offset, 0u);
+  ReplayOptions tare;
+  tare.contact.estimate_offset = false;
+  tare.tare_offset = true;
+  EXPECT_EQ(replay(log, out, tare).rows_written, 3000u);
+  for (const auto& p : {log, pushed, out}) std::filesystem::remove(p);
+}
+
+}  // namespace
+}  // namespace loadcomp::io
