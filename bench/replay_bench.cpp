@@ -1,7 +1,7 @@
 // End-to-end replay throughput: a one-hour 500 Hz log (1.8 M rows, with the wrench and truth
 // columns of sim::generate_log) is written once to a temporary file, then replayed file to file
-// by io::replay, on three threads (reading, filtering, writing) and on one. Target: under 5 s on
-// a 2-core machine. Wall time is what counts (UseRealTime).
+// by io::replay (reading and filtering on one thread, formatting and writing on another).
+// Target: under 5 s on a 2-core machine. Wall time is what counts (UseRealTime).
 // And the cost of one output number: io::format_g9 against std::to_chars with precision 9,
 // which writes the same text (tests/io/csv_test.cpp).
 
@@ -49,14 +49,11 @@ const HourLog& hour_log() {
   return log;
 }
 
-/// state.range(0): threads (io::ReplayOptions::threads).
 void BM_ReplayOneHourLog(benchmark::State& state) {
   const HourLog& log = hour_log();
-  loadcomp::io::ReplayOptions options;
-  options.threads = static_cast<int>(state.range(0));
   std::uint64_t written = 0;
   for (auto _ : state) {
-    const loadcomp::io::ReplayReport report = loadcomp::io::replay(log.in, log.out, options);
+    const loadcomp::io::ReplayReport report = loadcomp::io::replay(log.in, log.out);
     written = report.rows_written;
     benchmark::DoNotOptimize(written);
   }
@@ -66,8 +63,7 @@ void BM_ReplayOneHourLog(benchmark::State& state) {
       static_cast<double>(log.rows) * static_cast<double>(state.iterations()),
       benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_ReplayOneHourLog)->ArgName("threads")->Arg(3)->Arg(2)->Arg(1)->Unit(benchmark::kSecond)
-    ->UseRealTime()->Iterations(3);
+BENCHMARK(BM_ReplayOneHourLog)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(3);
 
 /// Values like the replay's: normal, scaled by 10^−4 … 10^2.
 const std::vector<double>& sample_values() {

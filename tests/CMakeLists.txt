@@ -63,7 +63,7 @@ if(TARGET loadcomp_app)
            COMMAND loadcomp_app demo --quick --out-dir ${CMAKE_CURRENT_BINARY_DIR}/demo_report)
   set_tests_properties(loadcomp_cli_end_to_end loadcomp_demo PROPERTIES TIMEOUT 120)
   set_tests_properties(loadcomp_demo PROPERTIES FIXTURES_SETUP demo_report)
-  add_executable(demo_report_test demo/demo_report_test.cpp)
+  add_executable(demo_report_test demo/report_test.cpp)
   target_link_libraries(demo_report_test PRIVATE loadcomp::io GTest::gtest_main loadcomp_warnings)
   target_compile_definitions(demo_report_test PRIVATE
                              LOADCOMP_DEMO_REPORT_DIR="${CMAKE_CURRENT_BINARY_DIR}/demo_report")

@@ -1,17 +1,14 @@
 #include "loadcomp/io/replay.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
-#include <condition_variable>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
 #include <iomanip>
 #include <memory>
-#include <mutex>
-#include <semaphore>
 #include <ostream>
+#include <semaphore>
 #include <span>
 #include <sstream>
 #include <stdexcept>
@@ -26,7 +23,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 constexpr std::size_t kRowsPerBlock = 4096;
-constexpr std::size_t kBlocksPerStage = 4;
+constexpr std::size_t kBlocks = 4;
 /// s after the first row during which a refused offset window just restarts: the
 /// differentiator's start-up transient (up to ~5 m/s² of â in the first 0.1 s with the paper's
 /// tuning and pose noise) exceeds the at-rest thresholds. Later refusals abort the replay.
@@ -246,146 +243,6 @@ void write_row(CsvWriter& writer, const OutputRow& row, std::size_t value_count)
   writer.end_row();
 }
 
-// ---------------------------------------------------------------------------------------------
-// Three threads: read and parse, filter, format and write.
-
-struct InputBlock {
-  std::array<InputRow, kRowsPerBlock> rows;
-  std::size_t size = 0;
-  std::uint64_t bytes_done = 0;  ///< input bytes consumed after this block
-};
-struct OutputBlock {
-  std::array<OutputRow, kRowsPerBlock> rows;
-  std::size_t size = 0;
-};
-
-/// A FIFO of block pointers between threads. It holds at most `capacity` blocks, so push never
-/// waits; pop waits for a block and returns nullptr once the channel is closed and empty.
-template <class Block>
-class Channel {
- public:
-  explicit Channel(std::size_t capacity) : ring_(capacity) {}
-  void push(Block* block) {
-    {
-      const std::lock_guard lock(mutex_);
-      ring_[(head_ + count_) % ring_.size()] = block;
-      ++count_;
-    }
-    ready_.notify_one();
-  }
-  Block* pop() {
-    std::unique_lock lock(mutex_);
-    ready_.wait(lock, [this] { return count_ > 0 || closed_; });
-    if (count_ == 0) return nullptr;
-    Block* block = ring_[head_];
-    head_ = (head_ + 1) % ring_.size();
-    --count_;
-    return block;
-  }
-  void close() {
-    {
-      const std::lock_guard lock(mutex_);
-      closed_ = true;
-    }
-    ready_.notify_all();
-  }
-
- private:
-  std::mutex mutex_;
-  std::condition_variable ready_;
-  std::vector<Block*> ring_;
-  std::size_t head_ = 0, count_ = 0;
-  bool closed_ = false;
-};
-
-/// The blocks of one stage boundary: the free ones and the filled ones.
-template <class Block>
-struct Stage {
-  Stage() : free(kBlocksPerStage), full(kBlocksPerStage), blocks(kBlocksPerStage) {
-    for (auto& b : blocks) free.push(&b);
-  }
-  Channel<Block> free, full;
-  std::vector<Block> blocks;
-};
-
-void run_threaded(CsvReader& reader, RowFilter& filter, CsvWriter& writer,
-                  std::size_t value_count, const ReplayOptions& options) {
-  const std::size_t input_count = reader.columns().size();
-  auto input = std::make_unique<Stage<InputBlock>>();
-  auto output = std::make_unique<Stage<OutputBlock>>();
-  std::atomic<bool> stop{false};
-  std::exception_ptr reader_error, writer_error;
-
-  std::thread reading([&] {
-    try {
-      for (;;) {
-        InputBlock* block = input->free.pop();
-        if (block == nullptr || stop) break;
-        block->size = 0;
-        while (block->size < kRowsPerBlock) {
-          InputRow& row = block->rows[block->size];
-          if (!reader.next(std::span<double>(row.values.data(), input_count))) break;
-          row.line = reader.line_number();
-          ++block->size;
-        }
-        block->bytes_done = reader.bytes_consumed();
-        const bool last = block->size < kRowsPerBlock;
-        input->full.push(block);
-        if (last) break;
-      }
-    } catch (...) {
-      reader_error = std::current_exception();
-    }
-    input->full.close();
-  });
-
-  std::thread writing([&] {
-    while (OutputBlock* block = output->full.pop()) {  // a write error shows at close()
-      for (std::size_t r = 0; r < block->size; ++r) write_row(writer, block->rows[r], value_count);
-      output->free.push(block);
-    }
-    try {
-      writer.close();
-    } catch (...) {
-      writer_error = std::current_exception();
-    }
-  });
-
-  OutputBlock* out = nullptr;
-  std::exception_ptr filter_error;
-  try {
-    while (InputBlock* block = input->full.pop()) {
-      for (std::size_t r = 0; r < block->size; ++r) {
-        if (out == nullptr) {
-          out = output->free.pop();
-          out->size = 0;
-        }
-        if (!filter.filter(block->rows[r], out->rows[out->size])) continue;
-        if (++out->size == kRowsPerBlock) {
-          output->full.push(out);
-          out = nullptr;
-        }
-      }
-      const std::uint64_t bytes_done = block->bytes_done;
-      input->free.push(block);
-      if (options.progress) options.progress(bytes_done, reader.file_size());
-    }
-  } catch (...) {
-    filter_error = std::current_exception();
-  }
-  if (out != nullptr) output->full.push(out);
-  stop = true;
-  input->free.close();
-  output->full.close();
-  reading.join();
-  writing.join();
-  for (const auto& error : {reader_error, filter_error, writer_error})
-    if (error) std::rethrow_exception(error);
-}
-
-// ---------------------------------------------------------------------------------------------
-// Two threads: read and filter, format and write.
-
 /// A ring of N blocks handed from one producer thread to one consumer thread; two semaphores
 /// count the free and the filled ones.
 template <class Block, std::size_t N>
@@ -414,10 +271,12 @@ struct RowBlock {
   bool last = false;  ///< the end of the stream
 };
 
-void run_two_threads(CsvReader& reader, RowFilter& filter, CsvWriter& writer,
-                     std::size_t value_count, const ReplayOptions& options) {
+/// Reads and filters on the calling thread; formats and writes on another, which gets the rows
+/// in blocks through a ring of kBlocks.
+void run(CsvReader& reader, RowFilter& filter, CsvWriter& writer, std::size_t value_count,
+         const ReplayOptions& options) {
   const std::size_t input_count = reader.columns().size();
-  auto ring = std::make_unique<BlockRing<RowBlock, kBlocksPerStage>>();
+  auto ring = std::make_unique<BlockRing<RowBlock, kBlocks>>();
   std::exception_ptr writer_error;
   std::thread writing([&] {
     for (;;) {  // after an error, blocks are still taken (and dropped) up to the last one
@@ -464,24 +323,6 @@ void run_two_threads(CsvReader& reader, RowFilter& filter, CsvWriter& writer,
     if (error) std::rethrow_exception(error);
 }
 
-// ---------------------------------------------------------------------------------------------
-// One thread.
-
-void run_sequential(CsvReader& reader, RowFilter& filter, CsvWriter& writer,
-                    std::size_t value_count, const ReplayOptions& options) {
-  const std::size_t input_count = reader.columns().size();
-  InputRow in;
-  OutputRow out;
-  for (std::uint64_t rows = 1;; ++rows) {
-    if (!reader.next(std::span<double>(in.values.data(), input_count))) break;
-    in.line = reader.line_number();
-    if (filter.filter(in, out)) write_row(writer, out, value_count);
-    if (options.progress && rows % kRowsPerBlock == 0)
-      options.progress(reader.bytes_consumed(), reader.file_size());
-  }
-  writer.close();
-}
-
 }  // namespace
 
 std::uint64_t ReplayReport::rows_rejected() const noexcept {
@@ -517,12 +358,7 @@ ReplayReport replay(const std::string& in_path, const std::string& out_path,
       writer->text("offset_ready");
     }
     writer->end_row();
-    if (options.threads == 3)
-      run_threaded(reader, filter, *writer, value_count, options);
-    else if (options.threads == 2)
-      run_two_threads(reader, filter, *writer, value_count, options);
-    else
-      run_sequential(reader, filter, *writer, value_count, options);
+    run(reader, filter, *writer, value_count, options);
   } catch (...) {
     writer.reset();
     std::remove(out_path.c_str());

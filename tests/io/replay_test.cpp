@@ -236,35 +236,6 @@ TEST(ReplayContact, WritesEveryContactColumnAndNearZeroContactInFreeMotion) {
   std::filesystem::remove(out);
 }
 
-TEST(ReplayContact, EveryThreadingWritesTheSameFileAndFailsTheSameWay) {
-  GenerateOptions gen;
-  gen.push_every = 3.0;
-  const auto log = contact_log("threads.csv", gen);
-  std::vector<std::vector<std::string>> outputs;
-  for (const int threads : {1, 2, 3}) {
-    ReplayOptions options;
-    options.threads = threads;
-    const auto out = temp_path("threads_out.csv");
-    EXPECT_EQ(replay(log, out, options).rows_written, 3000u) << threads;
-    outputs.push_back(read_lines(out));
-    std::filesystem::remove(out);
-  }
-  EXPECT_EQ(outputs[0], outputs[1]);
-  EXPECT_EQ(outputs[0], outputs[2]);
-
-  std::string bad = "t,px,py,pz,qw,qx,qy,qz\n";
-  for (int i = 0; i < 20000; ++i)
-    bad += (i == 15000 ? std::string("0.5,0.5,0,oops,1,0,0,0") : pose_row(i * 0.002)) + "\n";
-  const auto in = temp_file("threads_bad.csv", bad), out = temp_path("threads_bad_out.csv");
-  for (const int threads : {1, 2, 3}) {
-    ReplayOptions options;
-    options.threads = threads;
-    EXPECT_THROW(replay(in, out, options), CsvError) << threads;
-    EXPECT_FALSE(std::filesystem::exists(out)) << threads;
-  }
-  for (const auto& p : {log, in}) std::filesystem::remove(p);
-}
-
 TEST(ReplayContact, PartialWrenchColumnsAreAnErrorNamingTheMissingOne) {
   std::string log = "t,px,py,pz,qw,qx,qy,qz,fx,fy,fz,tx,tz\n";
   for (int i = 0; i < 10; ++i) log += pose_row(i * 0.002) + ",0,0,10,0,0\n";

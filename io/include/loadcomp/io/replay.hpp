@@ -2,9 +2,9 @@
 /// @file The replay of a log: a logged flange-pose trajectory through the PoseDifferentiator
 /// (and, with the F/T reading, the ContactEstimator) into a table of estimates.
 ///
-/// Input: a CSV log (csv.hpp, log_format.hpp) with the columns `t` (s), `px, py, pz` (m), `qw, qx, qy, qz`
-/// — the flange pose in the robot base frame, quaternion of either sign — in any order, among
-/// any others.
+/// Input: a CSV log (csv.hpp, log_format.hpp) with the columns `t` (s), `px, py, pz` (m),
+/// `qw, qx, qy, qz` — the flange pose in the robot base frame, quaternion of either sign — in
+/// any order, among any others.
 /// Output: one row per accepted input row with the same `t` (written exactly), then
 /// `vx vy vz` (m/s) and `ax ay az` (m/s²) of the sensor origin in base axes, `wx wy wz` (rad/s)
 /// and `dwx dwy dwz` (rad/s²) of the sensor frame in sensor axes, then `<name>_std` of each of
@@ -33,8 +33,8 @@
 /// must rest and which threshold the row exceeded (contact::OffsetEstimator::refusal(); no
 /// output file is left behind).
 ///
-/// Reading and parsing, filtering, and formatting and writing run as three stages on their own
-/// threads, handing over preallocated blocks of rows: nothing is allocated per row.
+/// Reading, parsing and filtering run on the calling thread, formatting and writing on a second
+/// one; the rows go across in preallocated blocks: nothing is allocated per row.
 
 #include <array>
 #include <cstdint>
@@ -60,12 +60,9 @@ struct ReplayOptions {
   /// Without contact.estimate_offset: true = the sensor was tared at the pose of the first
   /// accepted row (io::OffsetMode::kTare), false = contact.compensation.offset (kFixed).
   bool tare_offset = false;
-  /// Called from the filtering thread after every block of rows (a few thousand) and once at
-  /// the end with (input bytes done, input file size). Optional.
+  /// Called from the calling thread after every few thousand rows and once at the end with
+  /// (input bytes done, input file size). Optional.
   std::function<void(std::uint64_t bytes_done, std::uint64_t bytes_total)> progress;
-  /// 3: reading, filtering and writing on three threads; 2: reading and filtering on the
-  /// calling thread, writing on another; 1: everything on the calling thread.
-  int threads = 3;
 };
 
 /// Rows skipped for one reason.
