@@ -312,10 +312,10 @@ constexpr std::array<std::pair<std::string_view, load::ReadingConvention>, 2> kR
     {"sensor_on_load", load::ReadingConvention::kSensorOnLoad},
     {"load_on_sensor", load::ReadingConvention::kLoadOnSensor},
 }};
-constexpr std::array<std::pair<std::string_view, OffsetMode>, 3> kOffsetModes = {{
-    {"estimate", OffsetMode::kEstimate},
-    {"tare", OffsetMode::kTare},
-    {"fixed", OffsetMode::kFixed},
+constexpr std::array<std::pair<std::string_view, contact::OffsetMode>, 3> kOffsetModes = {{
+    {"estimate", contact::OffsetMode::kEstimate},
+    {"tare", contact::OffsetMode::kTare},
+    {"fixed", contact::OffsetMode::kFixed},
 }};
 
 /// What a block's std::invalid_argument says after its "field: " prefix.
@@ -381,10 +381,9 @@ void read_sensor(Section& section, contact::ContactEstimatorParams& params) {
   section.read("range", params.sensor_range, Bound::kPositive);
 }
 
-void read_contact(Section& section, Config& config) {
-  contact::ContactEstimatorParams& p = config.contact;
-  section.section("offset", [&](Section& offset) {
-    offset.read("mode", config.offset_mode, kOffsetModes);
+void read_contact(Section& section, contact::ContactEstimatorParams& p) {
+  section.section("offset", [&p](Section& offset) {
+    offset.read("mode", p.offset_mode, kOffsetModes);
     offset.read("window", p.offset_estimation.duration, Bound::kPositive);
     offset.read("max_speed", p.offset_estimation.max_speed, Bound::kPositive);
     offset.read("max_acceleration", p.offset_estimation.max_acceleration, Bound::kPositive);
@@ -449,14 +448,13 @@ void read_config(Section& root, Config& config) {
   });
   root.section("load", [&config](Section& section) { read_load(section, config.contact); });
   root.section("sensor", [&config](Section& section) { read_sensor(section, config.contact); });
-  root.section("contact", [&config](Section& section) { read_contact(section, config); });
+  root.section("contact", [&config](Section& section) { read_contact(section, config.contact); });
   root.section("admittance",
                [&config](Section& section) { read_admittance(section, config.admittance); });
   root.section("pipeline", [&config](Section& section) { read_pipeline(section, config); });
   config.differentiator.nominal_dt = 1.0 / config.rate;
   config.contact.compensation.g_base = config.gravity_base;
   config.contact.low_pass.sample_rate = config.rate;
-  config.contact.estimate_offset = config.offset_mode == OffsetMode::kEstimate;
 }
 
 }  // namespace

@@ -20,26 +20,33 @@ ContactEstimator::ContactEstimator(const Params& params)
       threshold_(params.threshold, params.compensation.load),
       low_pass_(params.low_pass),
       offset_estimator_(params.offset_estimation),
-      offset_ready_(!params.estimate_offset) {}
+      offset_ready_(params.offset_mode == OffsetMode::kFixed),
+      tare_pending_(params.offset_mode == OffsetMode::kTare) {}
 
 void ContactEstimator::reset() noexcept {
   low_pass_.reset();
   started_ = false;
-  if (params_.estimate_offset) {
-    offset_estimator_.reset();
-    offset_ready_ = false;
-  }
+  if (params_.offset_mode == OffsetMode::kEstimate) offset_ready_ = false;
+  if (estimating_offset()) offset_estimator_.reset();
   estimate_ = ContactEstimate{};
 }
 
 void ContactEstimator::set_offset(const Vector6d& offset) noexcept {
   compensation_.set_offset(offset);
   offset_ready_ = true;
+  tare_pending_ = false;
 }
 
 void ContactEstimator::set_tared_at(const Eigen::Quaterniond& q_base_sensor_init) noexcept {
   compensation_.set_tared_at(q_base_sensor_init.normalized().toRotationMatrix());
   offset_ready_ = true;
+  tare_pending_ = false;
+}
+
+void ContactEstimator::restart_offset_estimation() noexcept {
+  offset_estimator_.reset();
+  offset_ready_ = false;
+  tare_pending_ = false;
 }
 
 Status ContactEstimator::update(double t, const Vector6d& reading_sensor,
@@ -65,7 +72,11 @@ Status ContactEstimator::update(double t, const Vector6d& reading_sensor,
                                      motion.omega_sensor_std, motion.domega_sensor_std);
 
   Status status = Status::kOk;
-  if (!offset_ready_) {
+  if (tare_pending_) {
+    set_tared_at(motion.q_base_sensor);
+    low_pass_.reset();
+    status = Status::kInitialized;
+  } else if (!offset_ready_) {
     if (e.saturated) {
       offset_estimator_.reset();
       status = Status::kSaturated;

@@ -184,7 +184,7 @@ TEST(Replay, GeneratedLogRoundTripTracksTheTruth) {
   demo.in_path = log;
   demo.out_dir = temp_path("generated_report");
   demo.differentiator.flange_to_sensor = gen.flange_to_sensor;
-  demo.contact.estimate_offset = false;
+  demo.contact.offset_mode = contact::OffsetMode::kFixed;
   demo.contact.compensation.offset = gen.ft_offset;
   std::ostringstream progress;
   const DemoResult result = run_demo(demo, progress);
@@ -361,12 +361,11 @@ TEST(ReplayContact, MovingOffsetWindowIsRefusedWithAClearMessage) {
 
   // The same moving log is fine when the offset is given (fixed) or the sensor was tared.
   ReplayOptions fixed;
-  fixed.contact.estimate_offset = false;
+  fixed.contact.offset_mode = contact::OffsetMode::kFixed;
   fixed.contact.compensation.offset = GenerateOptions{}.ft_offset;
   EXPECT_EQ(replay(log, out, fixed).rows_before_offset, 0u);
   ReplayOptions tare;
-  tare.contact.estimate_offset = false;
-  tare.tare_offset = true;
+  tare.contact.offset_mode = contact::OffsetMode::kTare;
   EXPECT_EQ(replay(log, out, tare).rows_written, 3000u);
   for (const auto& p : {log, pushed, out}) std::filesystem::remove(p);
 }

@@ -49,6 +49,14 @@ sim::FtSensorParams sensor_params(load::ReadingConvention reading) {
   return p;
 }
 
+/// The sensor of sensor_params(kSensorOnLoad) without noise and quantisation.
+sim::FtSensor noiseless_sensor() {
+  sim::FtSensorParams sp = sensor_params(load::ReadingConvention::kSensorOnLoad);
+  sp.noise_std.setZero();
+  sp.resolution.setZero();
+  return sim::FtSensor(sp, cylinder());
+}
+
 TEST(ContactEstimator, ValidatesParams) {
   ContactEstimatorParams p;  // no load
   try {
@@ -131,7 +139,7 @@ TEST(ContactEstimator, RefusesAnOffsetWindowWhileMoving) {
 
 TEST(ContactEstimator, SaturationNonFiniteAndTime) {
   ContactEstimatorParams p = default_params();
-  p.estimate_offset = false;
+  p.offset_mode = OffsetMode::kFixed;
   ContactEstimator est(p);
   trajectory::TrajectoryPoint rest;
   sim::FtSensorParams sp = sensor_params(load::ReadingConvention::kSensorOnLoad);
@@ -179,12 +187,9 @@ TEST(ContactEstimator, SaturationNonFiniteAndTime) {
 TEST(ContactEstimator, TareAtRestMatchesKnownOffset) {
   // The sensor's own tare at a tilted rest, then set_tared_at(): contact ≈ 0 at another pose.
   ContactEstimatorParams p = default_params();
-  p.estimate_offset = false;
+  p.offset_mode = OffsetMode::kFixed;
   ContactEstimator est(p);
-  sim::FtSensorParams sp = sensor_params(load::ReadingConvention::kSensorOnLoad);
-  sp.noise_std.setZero();
-  sp.resolution.setZero();
-  sim::FtSensor sensor(sp, cylinder());
+  sim::FtSensor sensor = noiseless_sensor();
   trajectory::TrajectoryPoint init;
   init.q_base = Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 1, 0).normalized()));
   const Vector6d tare = sensor.read(init);
@@ -215,6 +220,63 @@ TEST(ContactEstimator, UpdateDoesNotAllocate) {
   est.set_offset(Vector6d::Zero());
   EXPECT_EQ(c.count(), 0u);
   EXPECT_EQ(initialized, 1);
+}
+
+TEST(ContactEstimator, TareModeTaresAtTheFirstSampleAndKeepsItOverAReset) {
+  ContactEstimatorParams p = default_params();
+  p.offset_mode = OffsetMode::kTare;
+  ContactEstimator est(p);
+  sim::FtSensor sensor = noiseless_sensor();
+  trajectory::TrajectoryPoint init, other;
+  init.q_base = Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 1, 0).normalized()));
+  other.q_base = Eigen::Quaterniond(Eigen::AngleAxisd(-1.2, Eigen::Vector3d::UnitY()));
+  const Vector6d tare = sensor.read(init);  // the sensor zeroed itself here
+  EXPECT_FALSE(est.estimating_offset());
+  ASSERT_EQ(est.update(0.0, sensor.read(init) - tare, exact(init)), Status::kInitialized);
+  EXPECT_TRUE(est.estimate().offset_ready);
+  EXPECT_NEAR(est.estimate().contact.norm(), 0.0, 1e-12);
+  ASSERT_EQ(est.update(0.002, sensor.read(other) - tare, exact(other)), Status::kOk);
+  EXPECT_NEAR(est.estimate().contact.norm(), 0.0, 1e-10);
+  est.reset();  // the tare belongs to the sensor: kept
+  ASSERT_EQ(est.update(0.0, sensor.read(other) - tare, exact(other)), Status::kOk);
+  EXPECT_NEAR(est.estimate().contact.norm(), 0.0, 1e-10);
+}
+
+TEST(ContactEstimator, RestartedEstimationReplacesADriftedOffsetInEveryMode) {
+  for (const OffsetMode mode : {OffsetMode::kEstimate, OffsetMode::kTare, OffsetMode::kFixed}) {
+    ContactEstimatorParams p = default_params();
+    p.offset_mode = mode;
+    ContactEstimator est(p);
+    sim::FtSensorParams sp = sensor_params(load::ReadingConvention::kSensorOnLoad);
+    sim::FtSensor sensor(sp, cylinder());
+    trajectory::TrajectoryPoint rest;
+    double t = 0.0;
+    for (int k = 0; k < 400; ++k, t += 0.002) est.update(t, sensor.read(rest), exact(rest));
+    ASSERT_TRUE(est.estimate().offset_ready);
+    const Vector6d before = est.compensation().offset();
+    // The offset drifts by 2 N on x.
+    sp.offset(0) += 2.0;
+    sim::FtSensor drifted(sp, cylinder());
+    est.restart_offset_estimation();
+    EXPECT_TRUE(est.estimating_offset());
+    Status s = Status::kNotReady;
+    int samples = 0;
+    while (s != Status::kInitialized && samples < 1000) {
+      s = est.update(t, drifted.read(rest), exact(rest));
+      t += 0.002;
+      ++samples;
+      if (s != Status::kInitialized) {
+        ASSERT_FALSE(est.estimate().offset_ready);
+        ASSERT_EQ(est.estimate().human.norm(), 0.0);
+        ASSERT_EQ(est.compensation().offset(), before);  // kept until the new one is known
+      }
+    }
+    ASSERT_EQ(s, Status::kInitialized) << static_cast<int>(mode);
+    EXPECT_FALSE(est.estimating_offset());
+    EXPECT_NEAR(samples * 0.002, p.offset_estimation.duration, 0.005);
+    EXPECT_NEAR(est.compensation().offset()(0) - sp.offset(0), 0.0, 0.02) << static_cast<int>(mode);
+    EXPECT_NEAR(est.estimate().contact(0), 0.0, 0.2);
+  }
 }
 
 }  // namespace

@@ -51,9 +51,8 @@ void expect_same(const Config& actual, const Config& expected) {
   EXPECT_EQ(c.offset_estimation.max_angular_acceleration,
             d.offset_estimation.max_angular_acceleration);
   EXPECT_EQ(c.offset_estimation.max_residual_std, d.offset_estimation.max_residual_std);
-  EXPECT_EQ(c.estimate_offset, d.estimate_offset);
+  EXPECT_EQ(c.offset_mode, d.offset_mode);
   EXPECT_EQ(c.sensor_range, d.sensor_range);
-  EXPECT_EQ(actual.offset_mode, expected.offset_mode);
   const control::AdmittanceControllerParams& aa = actual.admittance;
   const control::AdmittanceControllerParams& ae = expected.admittance;
   EXPECT_EQ(aa.inertia, ae.inertia);
@@ -140,7 +139,7 @@ TEST(Config, DefaultsAreThePapersSetup) {
   EXPECT_EQ(config.contact.compensation.g_base, config.gravity_base);
   EXPECT_EQ(config.contact.low_pass.sample_rate, config.rate);
   EXPECT_EQ(config.contact.offset_estimation.duration, 0.5);
-  EXPECT_TRUE(config.contact.estimate_offset);
+  EXPECT_EQ(config.contact.offset_mode, contact::OffsetMode::kEstimate);
   EXPECT_NO_THROW(config.contact.validate());
 }
 
@@ -178,8 +177,7 @@ contact:
   EXPECT_EQ(c.compensation.reading, load::ReadingConvention::kLoadOnSensor);
   EXPECT_EQ(c.compensation.g_base, Eigen::Vector3d(0, 0, -9.8));
   EXPECT_EQ(c.sensor_range(2), 200.0);
-  EXPECT_EQ(config.offset_mode, OffsetMode::kFixed);
-  EXPECT_FALSE(c.estimate_offset);
+  EXPECT_EQ(c.offset_mode, contact::OffsetMode::kFixed);
   EXPECT_EQ(c.compensation.offset(5), 0.3);
   EXPECT_EQ(c.offset_estimation.duration, 1.0);
   EXPECT_EQ(c.offset_estimation.max_speed, 0.02);
@@ -192,7 +190,11 @@ contact:
   EXPECT_EQ(c.low_pass.sample_rate, 1000.0);
   EXPECT_EQ(c.threshold.f_min(0), 1.0);
   EXPECT_EQ(c.threshold.confidence, 3.0);
-  EXPECT_EQ(parse_config("contact: {offset: {mode: tare}}").offset_mode, OffsetMode::kTare);
+  EXPECT_EQ(parse_config("contact: {offset: {mode: tare}}").contact.offset_mode,
+            contact::OffsetMode::kTare);
+  // The mode reaches the pipeline: a tared sensor is tared there too.
+  EXPECT_EQ(parse_config("contact: {offset: {mode: tare}}").pipeline_params().contact.offset_mode,
+            contact::OffsetMode::kTare);
 }
 
 TEST(Config, ReadsTheAdmittanceAndPipelineKeys) {

@@ -106,7 +106,6 @@ DemoResult run_demo(const DemoOptions& options, std::ostream& progress) {
   ReplayOptions replay_options;
   replay_options.differentiator = options.differentiator;
   replay_options.contact = options.contact;
-  replay_options.tare_offset = options.tare_offset;
   int last_percent = -1;
   replay_options.progress = [&](std::uint64_t done, std::uint64_t total) {
     const int percent = total > 0 ? static_cast<int>(100 * done / total) : 100;

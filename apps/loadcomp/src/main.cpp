@@ -223,7 +223,6 @@ int main(int argc, char** argv) {
       const io::Config config = config_from(config_path);
       options.differentiator = config.differentiator;
       options.contact = config.contact;
-      options.tare_offset = config.offset_mode == io::OffsetMode::kTare;
       options.progress = terminal_progress();
       const cli::ReplayReport report = cli::replay(in_path, out_path, options);
       cli::print_summary(report, std::cerr);
@@ -248,7 +247,6 @@ int main(int argc, char** argv) {
       const io::Config config = config_from(demo_config_path);
       demo.differentiator = config.differentiator;
       demo.contact = config.contact;
-      demo.tare_offset = config.offset_mode == io::OffsetMode::kTare;
       report.replay = demo;
       const cli::ReportResult result = cli::run_report(report, std::cout);
       std::cout << "\n";

@@ -300,7 +300,7 @@ ReplayReport replay(const std::string& in_path, const std::string& out_path,
   report.out_path = out_path;
   report.contact = with_contact;
   double step_time_sum = 0.0, contact_time_sum = 0.0;
-  bool offset_ready = false, tared = false, have_first = false;
+  bool offset_ready = false, have_first = false;
   double t_first = 0.0;
   WindowSpread window;
   bool have_previous = false;
@@ -347,10 +347,6 @@ ReplayReport replay(const std::string& in_path, const std::string& out_path,
         if (with_contact) {
           const Vector6d reading = Eigen::Map<const Vector6d>(v.data() + kPoseColumns.size());
           const estimation::PoseDerivatives& motion = differentiator.estimate();
-          if (options.tare_offset && !options.contact.estimate_offset && !tared) {
-            estimator->set_tared_at(motion.q_base_sensor);
-            tared = true;
-          }
           if (!have_first) t_first = sample.t, have_first = true;
           const auto c0 = Clock::now();
           const Status contact_status = estimator->update(sample.t, reading, motion);
@@ -360,7 +356,7 @@ ReplayReport replay(const std::string& in_path, const std::string& out_path,
             continue;
           }
           const contact::ContactEstimate& e = estimator->estimate();
-          if (!offset_ready && options.contact.estimate_offset) {
+          if (!offset_ready && options.contact.offset_mode == contact::OffsetMode::kEstimate) {
             window.add(reading - estimator->compensation().sign() * e.nc);
             if (contact_status == Status::kNotAtRest && sample.t < t_first + kStartupGrace) {
               window = WindowSpread{};  // the differentiator's start-up: the window restarts

@@ -14,14 +14,20 @@
 
 namespace loadcomp::contact {
 
+/// Where the F/T sensor's offset F_o (Eq. 30) comes from.
+enum class OffsetMode {
+  kEstimate,  ///< estimated over the first rest window (offset_estimation); outputs zero until then
+  kTare,      ///< the sensor was zeroed at rest, without contact, at the pose of the first sample
+              ///< (the paper's F_g_init): F_o = −s·F_g_init at that sample's orientation
+  kFixed,     ///< compensation.offset, as given
+};
+
 struct ContactEstimatorParams {
   load::CompensationParams compensation;  ///< load Φ (must be set), gravity, reading sign, F_o
   UncertaintyThresholdParams threshold;   ///< Eq. 31–32
   ButterworthParams low_pass;             ///< 4th order, 2.5 Hz, 500 Hz by default
   OffsetEstimatorParams offset_estimation;
-  /// true: estimate F_o from the first rest window (the outputs are zero until then);
-  /// false: use compensation.offset (or set_offset() / set_tared_at()) from the first sample.
-  bool estimate_offset = true;
+  OffsetMode offset_mode = OffsetMode::kEstimate;
   /// N ×3, N·m ×3: |reading_i| ≥ range_i is saturation. Default: ATI Mini45 (±145 N x, y,
   /// ±290 N z, ±5 N·m).
   Vector6d sensor_range = (Vector6d() << 145.0, 145.0, 290.0, 5.0, 5.0, 5.0).finished();
@@ -55,9 +61,13 @@ struct ContactEstimate {
 /// estimated motion of the same instant (MotionEstimate: R̂ = q_base_sensor, â_base with σ in
 /// base axes, ω̂, ω̂̇ with σ in sensor axes; an estimation::PoseDerivatives is one). The low-pass assumes samples at low_pass.sample_rate.
 ///
-/// Offset: with estimate_offset, the first samples go to an OffsetEstimator: the status is
+/// Offset, by offset_mode: kEstimate — the first samples go to an OffsetEstimator: the status is
 /// kNotReady while it collects and kNotAtRest when it refuses a window (it then starts again);
 /// the sample that completes it returns kInitialized and the outputs start (filter at zero).
+/// kTare — the first sample sets F_o = −s·F_g_init at its orientation and returns kInitialized.
+/// kFixed — compensation.offset from the first sample. restart_offset_estimation() runs the
+/// estimation again in any mode (the outputs are zero until it completes, the previous F_o is
+/// kept until then); set_offset() and set_tared_at() end any estimation.
 ///
 /// Statuses: kOk; kInitialized (offset just estimated); kNotReady / kNotAtRest (offset still
 /// unknown; nc and threshold are computed, the other outputs zero); kSaturated: some |F_s^i| ≥
@@ -77,12 +87,19 @@ class ContactEstimator {
   Status update(double t, const Vector6d& reading_sensor,
                 const MotionEstimate& motion) noexcept;
 
-  /// Forgets the filter state and time; with estimate_offset, also the offset.
+  /// Forgets the filter state and time; with kEstimate, also the offset (estimated again). With
+  /// kTare and kFixed the offset is kept: it belongs to the sensor, not to this run (an
+  /// estimation under way restarts its window).
   void reset() noexcept;
   /// Sets F_o (reading sign) and stops any offset estimation.
   void set_offset(const Vector6d& offset) noexcept;
   /// The sensor was tared at rest with this orientation (paper's F_g_init); stops estimation.
   void set_tared_at(const Eigen::Quaterniond& q_base_sensor_init) noexcept;
+  /// Estimates F_o again from the next rest window (offset_estimation), whatever offset_mode:
+  /// the outputs are zero until it completes (kInitialized). Real-time safe.
+  void restart_offset_estimation() noexcept;
+  /// F_o is being estimated (at start with kEstimate, or after restart_offset_estimation()).
+  bool estimating_offset() const noexcept { return !offset_ready_ && !tare_pending_; }
 
   const ContactEstimate& estimate() const noexcept { return estimate_; }
   const load::Compensation& compensation() const noexcept { return compensation_; }
@@ -96,6 +113,7 @@ class ContactEstimator {
   ButterworthFilter<6> low_pass_;
   OffsetEstimator offset_estimator_;
   bool offset_ready_ = false;
+  bool tare_pending_ = false;  ///< kTare: the next sample's orientation sets F_o
   bool started_ = false;
   double t_last_ = 0.0;
   ContactEstimate estimate_;

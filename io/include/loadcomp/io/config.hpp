@@ -14,13 +14,6 @@
 
 namespace loadcomp::io {
 
-/// Where the F/T sensor's offset F_o (Eq. 30) comes from (`contact.offset.mode`).
-enum class OffsetMode {
-  kEstimate,  ///< estimated over the initial rest window (contact.offset_estimation)
-  kTare,      ///< the sensor was zeroed at rest at the first sample's pose (paper's F_g_init)
-  kFixed,     ///< contact.compensation.offset, as given
-};
-
 /// The default load: the paper's aluminium cylinder (1.042 kg, 11.5 cm diameter, 3.6 cm high)
 /// with its centre of mass 3.8 cm along the sensor's z (a 2 cm adapter plus half the height,
 /// as in tests/contact/free_motion_test.cpp), about the sensor origin in sensor axes.
@@ -37,9 +30,8 @@ struct Config {
   estimation::PoseDifferentiatorParams differentiator;
   /// m/s², base frame; also contact.compensation.g_base (one source for gravity).
   Eigen::Vector3d gravity_base = Eigen::Vector3d(0.0, 0.0, -9.81);
-  /// Keys `load`, `sensor` and `contact`. estimate_offset == (offset_mode == kEstimate).
+  /// Keys `load`, `sensor` and `contact` (`contact.offset.mode` is contact.offset_mode).
   contact::ContactEstimatorParams contact = default_contact_params();
-  OffsetMode offset_mode = OffsetMode::kEstimate;  ///< `contact.offset.mode`
   /// Key `admittance`: Λ_d, D_d, compliance axes, limits, axis locks, workspace box.
   control::AdmittanceControllerParams admittance;
   /// s, `pipeline.max_input_age`: a pose or reading older than this at a step is stale.

@@ -18,7 +18,6 @@ struct DemoOptions {
   double convergence_time = 1.0;   ///< s after the first row before errors are counted
   estimation::PoseDifferentiatorParams differentiator;
   contact::ContactEstimatorParams contact = io::default_contact_params();  ///< as ReplayOptions
-  bool tare_offset = false;                                               ///< as ReplayOptions
   /// Sanity bounds: an RMS error on any axis above these fails the demo. About 3× what the
   /// paper's tuning reaches on the bundled log at the paper's noise, so they catch a broken
   /// filter, not a retuned one.

@@ -27,7 +27,7 @@
 /// `saturated` and `offset_ready` (0 or 1). Some but not all six columns: CsvError naming the
 /// first missing one. Rows before the offset is known are written with nc_* and threshold_*
 /// computed and contact_* … human_* zero (offset_ready 0). With offset estimation
-/// (contact.estimate_offset), the first contact.offset_estimation.duration seconds must be at
+/// (contact.offset_mode kEstimate), the first contact.offset_estimation.duration seconds must be at
 /// rest without contact: otherwise replay throws std::runtime_error saying how long the robot
 /// must rest and which threshold the row exceeded (no output file is left behind).
 ///
@@ -66,11 +66,9 @@ inline constexpr std::array<std::string_view, 5> kContactOutputs = {"nc", "conta
 
 struct ReplayOptions {
   estimation::PoseDifferentiatorParams differentiator;  ///< the filters' tuning
-  /// Used when the input has the wrench columns (io::Config::contact).
+  /// Used when the input has the wrench columns (io::Config::contact); with
+  /// contact.offset_mode kTare the sensor was tared at the pose of the first accepted row.
   contact::ContactEstimatorParams contact = io::default_contact_params();
-  /// Without contact.estimate_offset: true = the sensor was tared at the pose of the first
-  /// accepted row (io::OffsetMode::kTare), false = contact.compensation.offset (kFixed).
-  bool tare_offset = false;
   /// Called from the filtering thread after every block of rows (a few thousand) and once at
   /// the end with (input bytes done, input file size). Optional.
   std::function<void(std::uint64_t bytes_done, std::uint64_t bytes_total)> progress;
