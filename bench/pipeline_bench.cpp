@@ -51,6 +51,10 @@ const Stream& stream() {
     Stream out;
     out.dt = 1.0 / scenario.loop.rate;
     out.params = loop.pipeline().params();
+    // The replayed robot does not follow a new pipeline's reference (and the stream runs back
+    // and forth): the tracking check runs, its limits cannot apply.
+    out.params.max_tracking_error_position = loadcomp::control::kNoLimit;
+    out.params.max_tracking_error_orientation = loadcomp::control::kNoLimit;
     loadcomp::sim::Robot robot(scenario.loop.robot);
     const std::size_t n = log.size();
     for (std::size_t j = 0; j < 2 * (n - 1); ++j) {

@@ -79,6 +79,8 @@ contact:
     #           without contact (loadcomp replay refuses the log otherwise);
     # tare:     the sensor was zeroed at rest at the first sample's pose without contact;
     # fixed:    `value` below.
+    # The same in the real-time pipeline, which can also estimate it again during a pause
+    # (Pipeline::request_offset_estimation, with the `window` and `max_*` keys below).
     mode: estimate
     window: 0.5                     # s, length of the rest window; > 0 (mode: estimate)
     # "At rest" during the window (mode: estimate); each > 0. The differentiator's estimates:
@@ -131,3 +133,15 @@ pipeline:
   # s, after a fault: faults clear and the human input zero (inside the dead-zone) this long
   # before motion resumes; >= 0.
   resume_delay: 0.2
+  # After a fault latched: automatic (the rule above) | acknowledge (the rule above, counted
+  # from an acknowledgement given while no fault remains: Pipeline::acknowledge).
+  resume: automatic
+  # m and rad: the reference last sent minus the measured sensor pose above these is a tracking
+  # fault; > 0, .inf disables. Twice the worst lag expected at the default speed limits: the
+  # servo lag 2/λ of a 15 Hz critically damped loop (21 ms) plus ≈ 25 ms of transport delay
+  # (RSI, EGM), i.e. 2 · 0.25 m/s · 46 ms and 2 · 0.5 rad/s · 46 ms. Scale with the speeds.
+  max_tracking_error_position: 0.025
+  max_tracking_error_orientation: 0.05
+  # true: an enabling input (three-position enabling switch, a digital input of the robot)
+  # must be held for motion; releasing it stops and latches like a fault.
+  enabling_input: false

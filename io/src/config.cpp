@@ -103,6 +103,15 @@ class Section {
     fail_at(entry->key, dotted(key), "expected one of " + names + ", got " + describe(entry->value));
   }
 
+  /// Reads true or false if the key is present; returns whether it was.
+  bool read(std::string_view key, bool& value) {
+    const Entry* entry = consume(key);
+    if (entry == nullptr) return false;
+    if (!entry->value.IsScalar() || !YAML::convert<bool>::decode(entry->value, value))
+      fail_at(entry->key, dotted(key), "expected true or false, got " + describe(entry->value));
+    return true;
+  }
+
   /// Reads a sequence of exactly N numbers if the key is present; returns whether it was.
   template <int N>
   bool read(std::string_view key, Eigen::Matrix<double, N, 1>& value, Bound bound) {
@@ -432,9 +441,20 @@ void read_admittance(Section& section, control::AdmittanceControllerParams& p) {
   });
 }
 
-void read_pipeline(Section& section, Config& config) {
-  section.read("max_input_age", config.max_input_age, Bound::kPositive);
-  section.read("resume_delay", config.resume_delay, Bound::kNonNegative);
+constexpr std::array<std::pair<std::string_view, control::ResumeMode>, 2> kResumeModes = {{
+    {"automatic", control::ResumeMode::kAutomatic},
+    {"acknowledge", control::ResumeMode::kAcknowledge},
+}};
+
+void read_pipeline(Section& section, control::PipelineSupervisionParams& p) {
+  section.read("max_input_age", p.max_input_age, Bound::kPositive);
+  section.read("resume_delay", p.resume_delay, Bound::kNonNegative);
+  section.read("resume", p.resume, kResumeModes);
+  section.read("max_tracking_error_position", p.max_tracking_error_position,
+               Bound::kPositiveOrInfinite);
+  section.read("max_tracking_error_orientation", p.max_tracking_error_orientation,
+               Bound::kPositiveOrInfinite);
+  section.read("enabling_input", p.enabling_input);
 }
 
 void read_config(Section& root, Config& config) {
@@ -451,7 +471,8 @@ void read_config(Section& root, Config& config) {
   root.section("contact", [&config](Section& section) { read_contact(section, config.contact); });
   root.section("admittance",
                [&config](Section& section) { read_admittance(section, config.admittance); });
-  root.section("pipeline", [&config](Section& section) { read_pipeline(section, config); });
+  root.section("pipeline",
+               [&config](Section& section) { read_pipeline(section, config.pipeline); });
   config.differentiator.nominal_dt = 1.0 / config.rate;
   config.contact.compensation.g_base = config.gravity_base;
   config.contact.low_pass.sample_rate = config.rate;
@@ -474,11 +495,10 @@ contact::ContactEstimatorParams default_contact_params() {
 
 control::PipelineParams Config::pipeline_params() const {
   control::PipelineParams params;
+  static_cast<control::PipelineSupervisionParams&>(params) = pipeline;
   params.differentiator = differentiator;
   params.contact = contact;
   params.admittance = admittance;
-  params.max_input_age = max_input_age;
-  params.resume_delay = resume_delay;
   return params;
 }
 

@@ -66,6 +66,8 @@ control::PipelineParams ClosedLoop::controller_params(const Params& p,
   c.contact.compensation.g_base = p.sensor.g_base;
   c.contact.compensation.reading = p.sensor.reading;
   c.contact.sensor_range = p.sensor.range;
+  if (p.mode == LoopMode::kOpen)
+    c.max_tracking_error_position = c.max_tracking_error_orientation = control::kNoLimit;
   return c;
 }
 
@@ -120,9 +122,15 @@ bool ClosedLoop::step() {
   if (k_ >= steps_) return false;
   const double dt = 1.0 / params_.rate;
   const double t = k_ * dt;
+  if (active(FaultInjection::kClockStuck, t)) {
+    if (!clock_stuck_) t_clock_stuck_ = t, clock_stuck_ = true;
+  } else {
+    clock_stuck_ = false;
+  }
+  const double t_clock = clock_stuck_ ? t_clock_stuck_ : t;  // what the controller's clock says
 
   // 1. Measurements.
-  estimation::FlangePoseSample pose = robot_.measure(t);
+  estimation::FlangePoseSample pose = robot_.measure(t_clock);
   const estimation::FlangePoseSample* pose_in = &pose;
   if (active(FaultInjection::kPoseStale, t)) {
     if (!pose_frozen_) frozen_pose_ = pose, pose_frozen_ = true;
@@ -132,7 +140,7 @@ bool ClosedLoop::step() {
   }
   if (active(FaultInjection::kPoseMissing, t)) pose_in = nullptr;
 
-  control::WrenchSample wrench{t, sensor_.read_wrench(t, payload_.sensor_on_load())};
+  control::WrenchSample wrench{t_clock, sensor_.read_wrench(t, payload_.sensor_on_load())};
   const control::WrenchSample* wrench_in = &wrench;
   if (active(FaultInjection::kReadingNan, t))
     wrench.reading_sensor.setConstant(std::numeric_limits<double>::quiet_NaN());
@@ -145,7 +153,8 @@ bool ClosedLoop::step() {
   if (active(FaultInjection::kReadingMissing, t)) wrench_in = nullptr;
 
   // 2. Control.
-  const control::PipelineOutput& out = pipeline_.step(t, pose_in, wrench_in);
+  const bool enabled = !active(FaultInjection::kEnablingReleased, t);
+  const control::PipelineOutput& out = pipeline_.step(t_clock, pose_in, wrench_in, enabled);
 
   // 3. Record.
   StepRecord r;
@@ -167,7 +176,14 @@ bool ClosedLoop::step() {
   // 4. Plant to t + dt.
   const int n = params_.substeps;
   const double h = dt / n;
-  const Pose target = (params_.mode == LoopMode::kClosed && out.ready) ? out.base_sensor_ref : reference_;
+  if (active(FaultInjection::kRobotHeld, t)) {
+    if (!robot_held_) held_ = {robot_.motion().p_base, robot_.motion().q_base}, robot_held_ = true;
+  } else {
+    robot_held_ = false;
+  }
+  const Pose target = robot_held_                                           ? held_
+                      : (params_.mode == LoopMode::kClosed && out.ready) ? out.base_sensor_ref
+                                                                          : reference_;
   const Eigen::Quaterniond q_from = reference_.q;
   const Eigen::Quaterniond q_to = math::same_hemisphere(target.q, q_from);
   for (int j = 1; j <= n; ++j) {

@@ -102,11 +102,13 @@ TEST(ClosedLoop, StandsStillWithoutAnOperator) {
   EXPECT_EQ(human, 0);
 }
 
-// A push along x from 1 s to 5 s, a fault at [2.5, 2.7) s, a second push from 6.5 s.
+// A push along x from 1 s to 5 s, a fault from 2.5 s, a second push from 6.5 s.
 struct FaultCase {
   FaultInjection::Kind kind;
   const char* name;
   std::uint32_t expected;  // a Fault bit the pipeline must raise
+  double latency = 0.03;   // s, from the injection to the first fault
+  double duration = 0.2;   // s, of the injection
 };
 
 class ClosedLoopFault : public ::testing::TestWithParam<FaultCase> {};
@@ -118,54 +120,78 @@ TEST_P(ClosedLoopFault, StopsWithinLimitsAndResumesOnlyAfterReleaseAtZero) {
   sc.loop.human = {};
   sc.loop.human.pushes = {{1.0, 4.0, 0.3, Eigen::Vector3d(8, 0, 0), Eigen::Vector3d(0, 0, 0.038)},
                           {6.5, 2.0, 0.3, Eigen::Vector3d(8, 0, 0), Eigen::Vector3d(0, 0, 0.038)}};
+  sc.loop.pipeline.enabling_input = fc.kind == FaultInjection::kEnablingReleased;
   FaultInjection f;
   f.kind = fc.kind;
   f.start = 2.5;
-  f.end = fc.kind == FaultInjection::kSaturation ? 2.515 : 2.7;
+  f.end = f.start + fc.duration;
   sc.loop.faults = {f};
   ClosedLoop loop = make_closed_loop(sc);
   const Log& log = loop.run();
 
   std::uint32_t seen = 0;
-  double t_first = -1.0, t_stopped = -1.0, t_resumed = -1.0;
-  for (const StepRecord& r : log) {
+  std::size_t first = 0, stopped = 0, resumed = 0;
+  for (std::size_t k = 0; k < log.size(); ++k) {
+    const StepRecord& r = log[k];
     seen |= r.faults;
-    if (r.faults != 0 && t_first < 0) t_first = r.t;
-    if (t_first >= 0 && t_stopped < 0 && r.reference_twist.norm() == 0.0) t_stopped = r.t;
-    if (t_stopped >= 0 && t_resumed < 0 && !r.latched) t_resumed = r.t;
+    if (r.faults != 0 && first == 0) first = k;
+    if (first > 0 && stopped == 0 && r.reference_twist.norm() == 0.0) stopped = k;
+    if (stopped > 0 && resumed == 0 && !r.latched) resumed = k;
   }
+  ASSERT_GT(stopped, 0u);
+  ASSERT_GT(resumed, 0u);
+  const double t_first = log[first].t, t_stopped = log[stopped].t, t_resumed = log[resumed].t;
   const double a_max = peak(log, 0.0, 100.0, ref_accel);
   const double alpha_max = peak(log, 0.0, 100.0, ref_angular_accel);
-  const double moved_latched =
-      (ref_position(log, std::min(t_resumed, 6.4)) - ref_position(log, t_stopped)).norm();
+  // Once stopped, the reference moves only to the robot (at rest: once, by its measurement
+  // noise, or to where an obstacle held it); once it has settled (0.1 s, ten time constants of
+  // its 15 Hz loop) and the fault is over, the robot does not move.
+  double moved_latched = 0.0, robot_latched = 0.0;
+  const std::size_t calm = index_at(log, std::max(t_stopped + 0.1, f.end));
+  for (std::size_t k = stopped + 1; k < resumed; ++k)
+    moved_latched += (log[k].reference.p - log[k - 1].reference.p).norm();
+  for (std::size_t k = calm; k <= resumed; ++k)
+    robot_latched = std::max(robot_latched, (log[k].truth.p_base - log[calm].truth.p_base).norm());
+  const double jump = (log[resumed].reference.p - log[resumed].truth.p_base).norm();
   const double moved_after = (ref_position(log, 9.0) - ref_position(log, 6.5)).x();
   std::printf("%s: faults 0x%x first %.3f stopped %.3f resumed %.3f; a_max %.4f, alpha_max %.4f; "
-              "moved while latched %.3g m, second push %.4f m\n",
+              "reference moved while latched %.3g m, robot %.3g m after the fault, restart %.3g m "
+              "from the robot; second push %.4f m\n",
               fc.name, seen, t_first, t_stopped, t_resumed, a_max, alpha_max, moved_latched,
-              moved_after);
+              robot_latched, jump, moved_after);
   EXPECT_NE(seen & fc.expected, 0u);
   EXPECT_GE(t_first, 2.5);
-  EXPECT_LT(t_first, 2.53);
+  EXPECT_LT(t_first, 2.5 + fc.latency);
   // v ≤ 0.25 m/s stops at 1 m/s² within 0.25 s (ω ≤ 0.5 rad/s at 2 rad/s²).
-  ASSERT_GT(t_stopped, 0.0);
   EXPECT_LT(t_stopped - t_first, 0.26);
   EXPECT_LE(a_max, 1.0 + 1e-6);
   EXPECT_LE(alpha_max, 2.0 + 1e-6);
   // Still pushed after the fault clears: stays stopped until the push is released.
   EXPECT_GT(t_resumed, 5.0);
   EXPECT_LT(t_resumed, 6.4);
-  EXPECT_EQ(moved_latched, 0.0);
+  if (fc.kind != FaultInjection::kRobotHeld) {
+    EXPECT_LT(moved_latched, 1e-4);
+  }
+  EXPECT_LT(robot_latched, 1e-4);
+  EXPECT_LT(jump, 1e-4);
   EXPECT_GT(moved_after, 0.1);
 }
 
 INSTANTIATE_TEST_SUITE_P(
     Faults, ClosedLoopFault,
-    ::testing::Values(FaultCase{FaultInjection::kPoseMissing, "pose_missing", control::kFaultPoseMissing},
-                      FaultCase{FaultInjection::kPoseStale, "pose_stale", control::kFaultPoseStale},
-                      FaultCase{FaultInjection::kReadingMissing, "reading_missing", control::kFaultWrenchMissing},
-                      FaultCase{FaultInjection::kReadingStale, "reading_stale", control::kFaultWrenchStale},
-                      FaultCase{FaultInjection::kReadingNan, "reading_nan", control::kFaultWrenchInvalid},
-                      FaultCase{FaultInjection::kSaturation, "saturation", control::kFaultSaturated}),
+    ::testing::Values(
+        FaultCase{FaultInjection::kPoseMissing, "pose_missing", control::kFaultPoseMissing},
+        FaultCase{FaultInjection::kPoseStale, "pose_stale", control::kFaultPoseStale},
+        FaultCase{FaultInjection::kReadingMissing, "reading_missing", control::kFaultWrenchMissing},
+        FaultCase{FaultInjection::kReadingStale, "reading_stale", control::kFaultWrenchStale},
+        FaultCase{FaultInjection::kReadingNan, "reading_nan", control::kFaultWrenchInvalid},
+        FaultCase{FaultInjection::kSaturation, "saturation", control::kFaultSaturated, 0.03, 0.015},
+        FaultCase{FaultInjection::kClockStuck, "clock_stuck", control::kFaultTime},
+        FaultCase{FaultInjection::kEnablingReleased, "enabling_released",
+                  control::kFaultNotEnabled},
+        // Held for 1 s, beyond the stop: the reference must not stay ahead of it.
+        FaultCase{FaultInjection::kRobotHeld, "robot_held", control::kFaultTrackingPosition, 0.15,
+                  1.0}),
     [](const ::testing::TestParamInfo<FaultCase>& info) { return std::string(info.param.name); });
 
 }  // namespace

@@ -65,8 +65,14 @@ void expect_same(const Config& actual, const Config& expected) {
   EXPECT_EQ(aa.axis_enabled, ae.axis_enabled);
   EXPECT_EQ(aa.workspace_min, ae.workspace_min);
   EXPECT_EQ(aa.workspace_max, ae.workspace_max);
-  EXPECT_EQ(actual.max_input_age, expected.max_input_age);
-  EXPECT_EQ(actual.resume_delay, expected.resume_delay);
+  const control::PipelineSupervisionParams& pa = actual.pipeline;
+  const control::PipelineSupervisionParams& pe = expected.pipeline;
+  EXPECT_EQ(pa.max_input_age, pe.max_input_age);
+  EXPECT_EQ(pa.resume_delay, pe.resume_delay);
+  EXPECT_EQ(pa.resume, pe.resume);
+  EXPECT_EQ(pa.max_tracking_error_position, pe.max_tracking_error_position);
+  EXPECT_EQ(pa.max_tracking_error_orientation, pe.max_tracking_error_orientation);
+  EXPECT_EQ(pa.enabling_input, pe.enabling_input);
 }
 
 /// The message of the std::invalid_argument that parsing yaml throws, or "" if it does not.
@@ -218,6 +224,10 @@ admittance:
 pipeline:
   max_input_age: 0.01
   resume_delay: 0
+  resume: acknowledge
+  max_tracking_error_position: 0.04
+  max_tracking_error_orientation: .inf
+  enabling_input: true
 )");
   const control::AdmittanceControllerParams& a = config.admittance;
   EXPECT_EQ(a.inertia, (Vector6d() << 5, 6, 7, 0.1, 0.2, 0.3).finished().asDiagonal().toDenseMatrix());
@@ -232,11 +242,19 @@ pipeline:
   EXPECT_EQ(a.axis_enabled, (std::array<bool, 6>{true, true, false, false, false, true}));
   EXPECT_EQ(a.workspace_min, Eigen::Vector3d(0.2, -0.5, -control::kNoLimit));
   EXPECT_EQ(a.workspace_max, Eigen::Vector3d(0.8, 0.5, 1.0));
-  EXPECT_EQ(config.max_input_age, 0.01);
-  EXPECT_EQ(config.resume_delay, 0.0);
+  EXPECT_EQ(config.pipeline.max_input_age, 0.01);
+  EXPECT_EQ(config.pipeline.resume_delay, 0.0);
+  EXPECT_EQ(config.pipeline.resume, control::ResumeMode::kAcknowledge);
+  EXPECT_EQ(config.pipeline.max_tracking_error_position, 0.04);
+  EXPECT_EQ(config.pipeline.max_tracking_error_orientation, control::kNoLimit);
+  EXPECT_TRUE(config.pipeline.enabling_input);
   // The pipeline is assembled from the sections, each value from its one source.
   const control::PipelineParams p = config.pipeline_params();
   EXPECT_EQ(p.max_input_age, 0.01);
+  EXPECT_EQ(p.resume, control::ResumeMode::kAcknowledge);
+  EXPECT_EQ(p.max_tracking_error_position, 0.04);
+  EXPECT_EQ(p.max_tracking_error_orientation, control::kNoLimit);
+  EXPECT_TRUE(p.enabling_input);
   EXPECT_EQ(p.admittance.damping, a.damping);
   EXPECT_EQ(p.differentiator.nominal_dt, config.differentiator.nominal_dt);
   EXPECT_EQ(p.contact.low_pass.sample_rate, config.rate);
@@ -248,6 +266,11 @@ TEST(Config, DefaultPipelineIsTheCoresDefault) {
   const control::PipelineParams core;
   EXPECT_EQ(p.max_input_age, core.max_input_age);
   EXPECT_EQ(p.resume_delay, core.resume_delay);
+  EXPECT_EQ(p.resume, core.resume);
+  EXPECT_EQ(p.max_tracking_error_position, core.max_tracking_error_position);
+  EXPECT_EQ(p.max_tracking_error_orientation, core.max_tracking_error_orientation);
+  EXPECT_EQ(p.enabling_input, core.enabling_input);
+  EXPECT_EQ(p.contact.offset_mode, core.contact.offset_mode);
   EXPECT_EQ(p.admittance.inertia, core.admittance.inertia);
   EXPECT_EQ(p.admittance.damping, core.admittance.damping);
   EXPECT_NO_THROW(p.validate());
@@ -482,7 +505,21 @@ INSTANTIATE_TEST_SUITE_P(
                   "cfg.yaml:2: pipeline.resume_delay: must be non-negative"},
         Rejection{"pipeline:\n  rate: 500\n",
                   "cfg.yaml:2: pipeline.rate: unknown key (expected one of: max_input_age, "
-                  "resume_delay)"},
+                  "resume_delay, resume, max_tracking_error_position, "
+                  "max_tracking_error_orientation, enabling_input)"},
+        Rejection{"pipeline:\n  resume: manual\n",
+                  "cfg.yaml:2: pipeline.resume: expected one of automatic, acknowledge, got "
+                  "'manual'"},
+        Rejection{"pipeline:\n  max_tracking_error_position: 0\n",
+                  "cfg.yaml:2: pipeline.max_tracking_error_position: must be positive (or .inf "
+                  "for no limit), got 0"},
+        Rejection{"pipeline:\n  max_tracking_error_orientation: -.inf\n",
+                  "cfg.yaml:2: pipeline.max_tracking_error_orientation: must be finite"},
+        Rejection{"pipeline:\n  enabling_input: 1.5\n",
+                  "cfg.yaml:2: pipeline.enabling_input: expected true or false, got '1.5'"},
+        Rejection{"rate: 40\n",
+                  "cfg.yaml: pipeline.max_input_age: must exceed the loop period "
+                  "differentiator.nominal_dt"},
         // What the blocks' validate() rejects, wrapped with the source.
         Rejection{"rate: 4\ndifferentiator:\n  max_dt: 1\n",
                   "cfg.yaml: contact.low_pass.cutoff: must be below half the sample rate"},

@@ -112,6 +112,10 @@ RtCheckReport run_rt_check(const RtCheckOptions& options) {
   RtCheckOptions at_rate = options;
   at_rate.pipeline.differentiator.nominal_dt = 1.0 / options.rate;
   at_rate.pipeline.contact.low_pass.sample_rate = options.rate;
+  // The recorded robot does not follow this pipeline's reference (and the stream runs back and
+  // forth): the tracking check runs, its limits cannot apply.
+  at_rate.pipeline.max_tracking_error_position = control::kNoLimit;
+  at_rate.pipeline.max_tracking_error_orientation = control::kNoLimit;
   at_rate.pipeline.validate();
 
   const Stream stream = record_stream(at_rate);

@@ -34,10 +34,8 @@ struct Config {
   contact::ContactEstimatorParams contact = default_contact_params();
   /// Key `admittance`: Λ_d, D_d, compliance axes, limits, axis locks, workspace box.
   control::AdmittanceControllerParams admittance;
-  /// s, `pipeline.max_input_age`: a pose or reading older than this at a step is stale.
-  double max_input_age = control::PipelineParams{}.max_input_age;
-  /// s, `pipeline.resume_delay`: faults clear and human input zero this long before resuming.
-  double resume_delay = control::PipelineParams{}.resume_delay;
+  /// Key `pipeline`: input age, resume rule and delay, tracking limits, enabling input.
+  control::PipelineSupervisionParams pipeline;
 
   /// The pipeline of these sections (differentiator, contact, admittance, pipeline); each
   /// value has its one source above.

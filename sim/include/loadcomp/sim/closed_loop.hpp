@@ -42,6 +42,9 @@ struct FaultInjection {
     kReadingStale,    ///< the reading's timestamp and value freeze
     kReadingNan,      ///< the reading is NaN
     kSaturation,      ///< a huge impact: a half-sine of `force_base` peak on the load's origin
+    kRobotHeld,       ///< the robot ignores the reference and holds the pose it had at `start`
+    kClockStuck,      ///< the step's time and every timestamp freeze at their value at `start`
+    kEnablingReleased,  ///< the enabling input is released (pipeline.enabling_input)
   };
   Kind kind = kPoseMissing;
   double start = 0.0, end = 0.0;  ///< s
@@ -68,7 +71,8 @@ struct ClosedLoopParams {
   /// The controller. ClosedLoop overwrites: differentiator.nominal_dt = 1/rate,
   /// differentiator.flange_to_sensor = robot.flange_to_sensor, contact.low_pass.sample_rate =
   /// rate, contact.compensation.load = perturbed(load), contact.compensation.g_base and
-  /// .reading and contact.sensor_range from sensor.
+  /// .reading and contact.sensor_range from sensor; in open loop (the robot does not track the
+  /// reference) the tracking limits are disabled.
   control::PipelineParams pipeline;
 
   /// Throws std::invalid_argument naming the offending field.
@@ -94,7 +98,8 @@ struct StepRecord {
 
 /// Per loop period at t_k = k/rate:
 ///   1. the robot reports its flange pose and the sensor its reading (faults applied);
-///   2. control::Pipeline::step(t_k, pose*, reading*) gives the reference;
+///   2. control::Pipeline::step(t_k, pose*, reading*, enabled) gives the reference (the
+///      enabling input is held except under kEnablingReleased);
 ///   3. the record is appended;
 ///   4. the plant advances to t_{k+1} in `substeps` steps: closed loop, the Robot tracks the
 ///      reference (first-order hold); open loop, it follows the script; the Payload integrates
@@ -141,6 +146,10 @@ class ClosedLoop {
   estimation::FlangePoseSample frozen_pose_;
   control::WrenchSample frozen_wrench_;
   bool pose_frozen_ = false, wrench_frozen_ = false;
+  Pose held_;  ///< kRobotHeld: what the robot tracks instead of the reference
+  bool robot_held_ = false;
+  double t_clock_stuck_ = 0.0;  ///< kClockStuck: the frozen clock
+  bool clock_stuck_ = false;
   std::vector<StepRecord> log_;
 };
 
