@@ -103,6 +103,15 @@ class Section {
     fail_at(entry->key, dotted(key), "expected one of " + names + ", got " + describe(entry->value));
   }
 
+  /// Reads true or false if the key is present; returns whether it was.
+  bool read(std::string_view key, bool& value) {
+    const Entry* entry = consume(key);
+    if (entry == nullptr) return false;
+    if (!entry->value.IsScalar() || !YAML::convert<bool>::decode(entry->value, value))
+      fail_at(entry->key, dotted(key), "expected true or false, got " + describe(entry->value));
+    return true;
+  }
+
   /// Reads a sequence of exactly N numbers if the key is present; returns whether it was.
   template <int N>
   bool read(std::string_view key, Eigen::Matrix<double, N, 1>& value, Bound bound) {
@@ -312,10 +321,10 @@ constexpr std::array<std::pair<std::string_view, load::ReadingConvention>, 2> kR
     {"sensor_on_load", load::ReadingConvention::kSensorOnLoad},
     {"load_on_sensor", load::ReadingConvention::kLoadOnSensor},
 }};
-constexpr std::array<std::pair<std::string_view, OffsetMode>, 3> kOffsetModes = {{
-    {"estimate", OffsetMode::kEstimate},
-    {"tare", OffsetMode::kTare},
-    {"fixed", OffsetMode::kFixed},
+constexpr std::array<std::pair<std::string_view, contact::OffsetMode>, 3> kOffsetModes = {{
+    {"estimate", contact::OffsetMode::kEstimate},
+    {"tare", contact::OffsetMode::kTare},
+    {"fixed", contact::OffsetMode::kFixed},
 }};
 
 /// What a block's std::invalid_argument says after its "field: " prefix.
@@ -381,10 +390,9 @@ void read_sensor(Section& section, contact::ContactEstimatorParams& params) {
   section.read("range", params.sensor_range, Bound::kPositive);
 }
 
-void read_contact(Section& section, Config& config) {
-  contact::ContactEstimatorParams& p = config.contact;
-  section.section("offset", [&](Section& offset) {
-    offset.read("mode", config.offset_mode, kOffsetModes);
+void read_contact(Section& section, contact::ContactEstimatorParams& p) {
+  section.section("offset", [&p](Section& offset) {
+    offset.read("mode", p.offset_mode, kOffsetModes);
     offset.read("window", p.offset_estimation.duration, Bound::kPositive);
     offset.read("max_speed", p.offset_estimation.max_speed, Bound::kPositive);
     offset.read("max_acceleration", p.offset_estimation.max_acceleration, Bound::kPositive);
@@ -433,9 +441,20 @@ void read_admittance(Section& section, control::AdmittanceControllerParams& p) {
   });
 }
 
-void read_pipeline(Section& section, Config& config) {
-  section.read("max_input_age", config.max_input_age, Bound::kPositive);
-  section.read("resume_delay", config.resume_delay, Bound::kNonNegative);
+constexpr std::array<std::pair<std::string_view, control::ResumeMode>, 2> kResumeModes = {{
+    {"automatic", control::ResumeMode::kAutomatic},
+    {"acknowledge", control::ResumeMode::kAcknowledge},
+}};
+
+void read_pipeline(Section& section, control::PipelineSupervisionParams& p) {
+  section.read("max_input_age", p.max_input_age, Bound::kPositive);
+  section.read("resume_delay", p.resume_delay, Bound::kNonNegative);
+  section.read("resume", p.resume, kResumeModes);
+  section.read("max_tracking_error_position", p.max_tracking_error_position,
+               Bound::kPositiveOrInfinite);
+  section.read("max_tracking_error_orientation", p.max_tracking_error_orientation,
+               Bound::kPositiveOrInfinite);
+  section.read("enabling_input", p.enabling_input);
 }
 
 void read_config(Section& root, Config& config) {
@@ -449,14 +468,14 @@ void read_config(Section& root, Config& config) {
   });
   root.section("load", [&config](Section& section) { read_load(section, config.contact); });
   root.section("sensor", [&config](Section& section) { read_sensor(section, config.contact); });
-  root.section("contact", [&config](Section& section) { read_contact(section, config); });
+  root.section("contact", [&config](Section& section) { read_contact(section, config.contact); });
   root.section("admittance",
                [&config](Section& section) { read_admittance(section, config.admittance); });
-  root.section("pipeline", [&config](Section& section) { read_pipeline(section, config); });
+  root.section("pipeline",
+               [&config](Section& section) { read_pipeline(section, config.pipeline); });
   config.differentiator.nominal_dt = 1.0 / config.rate;
   config.contact.compensation.g_base = config.gravity_base;
   config.contact.low_pass.sample_rate = config.rate;
-  config.contact.estimate_offset = config.offset_mode == OffsetMode::kEstimate;
 }
 
 }  // namespace
@@ -476,11 +495,10 @@ contact::ContactEstimatorParams default_contact_params() {
 
 control::PipelineParams Config::pipeline_params() const {
   control::PipelineParams params;
+  static_cast<control::PipelineSupervisionParams&>(params) = pipeline;
   params.differentiator = differentiator;
   params.contact = contact;
   params.admittance = admittance;
-  params.max_input_age = max_input_age;
-  params.resume_delay = resume_delay;
   return params;
 }
 

@@ -194,11 +194,7 @@ class RowFilter {
   bool filter_contact(const InputRow& in, double t, OutputRow& out) {
     const Vector6d reading = Eigen::Map<const Vector6d>(in.values.data() + kPoseColumns.size());
     const estimation::PoseDerivatives& motion = differentiator_.estimate();
-    const bool estimate_offset = options_.contact.estimate_offset;
-    if (options_.tare_offset && !estimate_offset && !tared_) {
-      estimator_->set_tared_at(motion.q_base_sensor);
-      tared_ = true;
-    }
+    const bool estimate_offset = options_.contact.offset_mode == contact::OffsetMode::kEstimate;
     if (!have_first_) t_first_ = t, have_first_ = true;
     const auto c0 = Clock::now();
     const Status status = estimator_->update(t, reading, motion);
@@ -232,7 +228,7 @@ class RowFilter {
   std::unique_ptr<contact::ContactEstimator> estimator_;
   ReplayReport& report_;
   double step_time_sum_ = 0.0, contact_time_sum_ = 0.0;
-  bool tared_ = false, have_first_ = false, have_previous_ = false;
+  bool have_first_ = false, have_previous_ = false;
   double t_first_ = 0.0;
   Eigen::Quaterniond q_previous_ = Eigen::Quaterniond::Identity();
 };

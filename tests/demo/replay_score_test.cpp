@@ -53,7 +53,7 @@ TEST(ReplayScore, GeneratedLogRoundTripTracksTheTruth) {
   demo.in_path = log;
   demo.out_dir = temp_path("generated_report");
   demo.differentiator.flange_to_sensor = gen.flange_to_sensor;
-  demo.contact.estimate_offset = false;
+  demo.contact.offset_mode = contact::OffsetMode::kFixed;
   demo.contact.compensation.offset = gen.ft_offset;
   std::ostringstream progress;
   const ReplayScore result = score_replay(demo, progress);

@@ -51,9 +51,8 @@ void expect_same(const Config& actual, const Config& expected) {
   EXPECT_EQ(c.offset_estimation.max_angular_acceleration,
             d.offset_estimation.max_angular_acceleration);
   EXPECT_EQ(c.offset_estimation.max_residual_std, d.offset_estimation.max_residual_std);
-  EXPECT_EQ(c.estimate_offset, d.estimate_offset);
+  EXPECT_EQ(c.offset_mode, d.offset_mode);
   EXPECT_EQ(c.sensor_range, d.sensor_range);
-  EXPECT_EQ(actual.offset_mode, expected.offset_mode);
   const control::AdmittanceControllerParams& aa = actual.admittance;
   const control::AdmittanceControllerParams& ae = expected.admittance;
   EXPECT_EQ(aa.inertia, ae.inertia);
@@ -66,8 +65,14 @@ void expect_same(const Config& actual, const Config& expected) {
   EXPECT_EQ(aa.axis_enabled, ae.axis_enabled);
   EXPECT_EQ(aa.workspace_min, ae.workspace_min);
   EXPECT_EQ(aa.workspace_max, ae.workspace_max);
-  EXPECT_EQ(actual.max_input_age, expected.max_input_age);
-  EXPECT_EQ(actual.resume_delay, expected.resume_delay);
+  const control::PipelineSupervisionParams& pa = actual.pipeline;
+  const control::PipelineSupervisionParams& pe = expected.pipeline;
+  EXPECT_EQ(pa.max_input_age, pe.max_input_age);
+  EXPECT_EQ(pa.resume_delay, pe.resume_delay);
+  EXPECT_EQ(pa.resume, pe.resume);
+  EXPECT_EQ(pa.max_tracking_error_position, pe.max_tracking_error_position);
+  EXPECT_EQ(pa.max_tracking_error_orientation, pe.max_tracking_error_orientation);
+  EXPECT_EQ(pa.enabling_input, pe.enabling_input);
 }
 
 /// The message of the std::invalid_argument that parsing yaml throws, or "" if it does not.
@@ -140,7 +145,7 @@ TEST(Config, DefaultsAreThePapersSetup) {
   EXPECT_EQ(config.contact.compensation.g_base, config.gravity_base);
   EXPECT_EQ(config.contact.low_pass.sample_rate, config.rate);
   EXPECT_EQ(config.contact.offset_estimation.duration, 0.5);
-  EXPECT_TRUE(config.contact.estimate_offset);
+  EXPECT_EQ(config.contact.offset_mode, contact::OffsetMode::kEstimate);
   EXPECT_NO_THROW(config.contact.validate());
 }
 
@@ -178,8 +183,7 @@ contact:
   EXPECT_EQ(c.compensation.reading, load::ReadingConvention::kLoadOnSensor);
   EXPECT_EQ(c.compensation.g_base, Eigen::Vector3d(0, 0, -9.8));
   EXPECT_EQ(c.sensor_range(2), 200.0);
-  EXPECT_EQ(config.offset_mode, OffsetMode::kFixed);
-  EXPECT_FALSE(c.estimate_offset);
+  EXPECT_EQ(c.offset_mode, contact::OffsetMode::kFixed);
   EXPECT_EQ(c.compensation.offset(5), 0.3);
   EXPECT_EQ(c.offset_estimation.duration, 1.0);
   EXPECT_EQ(c.offset_estimation.max_speed, 0.02);
@@ -192,7 +196,11 @@ contact:
   EXPECT_EQ(c.low_pass.sample_rate, 1000.0);
   EXPECT_EQ(c.threshold.f_min(0), 1.0);
   EXPECT_EQ(c.threshold.confidence, 3.0);
-  EXPECT_EQ(parse_config("contact: {offset: {mode: tare}}").offset_mode, OffsetMode::kTare);
+  EXPECT_EQ(parse_config("contact: {offset: {mode: tare}}").contact.offset_mode,
+            contact::OffsetMode::kTare);
+  // The mode reaches the pipeline: a tared sensor is tared there too.
+  EXPECT_EQ(parse_config("contact: {offset: {mode: tare}}").pipeline_params().contact.offset_mode,
+            contact::OffsetMode::kTare);
 }
 
 TEST(Config, ReadsTheAdmittanceAndPipelineKeys) {
@@ -216,6 +224,10 @@ admittance:
 pipeline:
   max_input_age: 0.01
   resume_delay: 0
+  resume: acknowledge
+  max_tracking_error_position: 0.04
+  max_tracking_error_orientation: .inf
+  enabling_input: true
 )");
   const control::AdmittanceControllerParams& a = config.admittance;
   EXPECT_EQ(a.inertia, (Vector6d() << 5, 6, 7, 0.1, 0.2, 0.3).finished().asDiagonal().toDenseMatrix());
@@ -230,11 +242,19 @@ pipeline:
   EXPECT_EQ(a.axis_enabled, (std::array<bool, 6>{true, true, false, false, false, true}));
   EXPECT_EQ(a.workspace_min, Eigen::Vector3d(0.2, -0.5, -control::kNoLimit));
   EXPECT_EQ(a.workspace_max, Eigen::Vector3d(0.8, 0.5, 1.0));
-  EXPECT_EQ(config.max_input_age, 0.01);
-  EXPECT_EQ(config.resume_delay, 0.0);
+  EXPECT_EQ(config.pipeline.max_input_age, 0.01);
+  EXPECT_EQ(config.pipeline.resume_delay, 0.0);
+  EXPECT_EQ(config.pipeline.resume, control::ResumeMode::kAcknowledge);
+  EXPECT_EQ(config.pipeline.max_tracking_error_position, 0.04);
+  EXPECT_EQ(config.pipeline.max_tracking_error_orientation, control::kNoLimit);
+  EXPECT_TRUE(config.pipeline.enabling_input);
   // The pipeline is assembled from the sections, each value from its one source.
   const control::PipelineParams p = config.pipeline_params();
   EXPECT_EQ(p.max_input_age, 0.01);
+  EXPECT_EQ(p.resume, control::ResumeMode::kAcknowledge);
+  EXPECT_EQ(p.max_tracking_error_position, 0.04);
+  EXPECT_EQ(p.max_tracking_error_orientation, control::kNoLimit);
+  EXPECT_TRUE(p.enabling_input);
   EXPECT_EQ(p.admittance.damping, a.damping);
   EXPECT_EQ(p.differentiator.nominal_dt, config.differentiator.nominal_dt);
   EXPECT_EQ(p.contact.low_pass.sample_rate, config.rate);
@@ -246,6 +266,11 @@ TEST(Config, DefaultPipelineIsTheCoresDefault) {
   const control::PipelineParams core;
   EXPECT_EQ(p.max_input_age, core.max_input_age);
   EXPECT_EQ(p.resume_delay, core.resume_delay);
+  EXPECT_EQ(p.resume, core.resume);
+  EXPECT_EQ(p.max_tracking_error_position, core.max_tracking_error_position);
+  EXPECT_EQ(p.max_tracking_error_orientation, core.max_tracking_error_orientation);
+  EXPECT_EQ(p.enabling_input, core.enabling_input);
+  EXPECT_EQ(p.contact.offset_mode, core.contact.offset_mode);
   EXPECT_EQ(p.admittance.inertia, core.admittance.inertia);
   EXPECT_EQ(p.admittance.damping, core.admittance.damping);
   EXPECT_NO_THROW(p.validate());
@@ -480,7 +505,21 @@ INSTANTIATE_TEST_SUITE_P(
                   "cfg.yaml:2: pipeline.resume_delay: must be non-negative"},
         Rejection{"pipeline:\n  rate: 500\n",
                   "cfg.yaml:2: pipeline.rate: unknown key (expected one of: max_input_age, "
-                  "resume_delay)"},
+                  "resume_delay, resume, max_tracking_error_position, "
+                  "max_tracking_error_orientation, enabling_input)"},
+        Rejection{"pipeline:\n  resume: manual\n",
+                  "cfg.yaml:2: pipeline.resume: expected one of automatic, acknowledge, got "
+                  "'manual'"},
+        Rejection{"pipeline:\n  max_tracking_error_position: 0\n",
+                  "cfg.yaml:2: pipeline.max_tracking_error_position: must be positive (or .inf "
+                  "for no limit), got 0"},
+        Rejection{"pipeline:\n  max_tracking_error_orientation: -.inf\n",
+                  "cfg.yaml:2: pipeline.max_tracking_error_orientation: must be finite"},
+        Rejection{"pipeline:\n  enabling_input: 1.5\n",
+                  "cfg.yaml:2: pipeline.enabling_input: expected true or false, got '1.5'"},
+        Rejection{"rate: 40\n",
+                  "cfg.yaml: pipeline.max_input_age: must exceed the loop period "
+                  "differentiator.nominal_dt"},
         // What the blocks' validate() rejects, wrapped with the source.
         Rejection{"rate: 4\ndifferentiator:\n  max_dt: 1\n",
                   "cfg.yaml: contact.low_pass.cutoff: must be below half the sample rate"},

@@ -222,7 +222,6 @@ int main(int argc, char** argv) {
       const io::Config config = config_from(config_path);
       options.differentiator = config.differentiator;
       options.contact = config.contact;
-      options.tare_offset = config.offset_mode == io::OffsetMode::kTare;
       options.progress = terminal_progress();
       const io::ReplayReport result = io::replay(in_path, out_path, options);
       io::print_summary(result, std::cerr);
@@ -247,7 +246,6 @@ int main(int argc, char** argv) {
       const io::Config config = config_from(demo_config_path);
       demo_report.replay.differentiator = config.differentiator;
       demo_report.replay.contact = config.contact;
-      demo_report.replay.tare_offset = config.offset_mode == io::OffsetMode::kTare;
       const demo::ReportResult result = demo::run_report(demo_report, std::cout);
       std::cout << "\n";
       demo::print_report_summary(result, std::cout);
