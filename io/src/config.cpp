@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <iterator>
 #include <sstream>
 #include <stdexcept>
@@ -13,6 +14,8 @@
 #include <system_error>
 #include <utility>
 #include <vector>
+
+#include <arpa/inet.h>
 
 #include <Eigen/Cholesky>
 #include <yaml-cpp/yaml.h>
@@ -54,9 +57,11 @@ std::string describe(const YAML::Node& node) {
 ///   root.section("linear", [&](Section& s) { s.read("velocity_std", v, Bound::kPositive); });
 class Section {
  public:
-  /// node is a map, or null (an empty document, or `key:` with nothing after) for an empty one.
-  Section(const YAML::Node& node, std::string path, std::string source)
-      : path_(std::move(path)), source_(std::move(source)) {
+  /// node is a map, or null (an empty document, or `key:` with nothing after) for an empty one;
+  /// opened_at is the key that holds it (null at the top level), for errors about the map itself.
+  Section(const YAML::Node& node, std::string path, std::string source,
+          YAML::Node opened_at = YAML::Node())
+      : path_(std::move(path)), source_(std::move(source)), opened_at_(std::move(opened_at)) {
     for (const auto& key_value : node) {
       const YAML::Node key = key_value.first;
       if (!key.IsScalar()) fail_at(key, path_, "keys must be names, got " + describe(key));
@@ -84,6 +89,34 @@ class Section {
       fail_at(entry->key, dotted(key), "expected an integer, got " + entry->value.Scalar());
     value = static_cast<int>(x);
     return true;
+  }
+
+  /// Reads a string if the key is present (a scalar; YAML's quotes are optional); returns whether
+  /// it was.
+  bool read(std::string_view key, std::string& value) {
+    const Entry* entry = consume(key);
+    if (entry == nullptr) return false;
+    if (!entry->value.IsScalar())
+      fail_at(entry->key, dotted(key), "expected a string, got " + describe(entry->value));
+    value = entry->value.Scalar();
+    return true;
+  }
+
+  /// Reads true or false if the key is present; returns whether it was.
+  bool read(std::string_view key, bool& value) {
+    const Entry* entry = consume(key);
+    if (entry == nullptr) return false;
+    if (!entry->value.IsScalar() || !YAML::convert<bool>::decode(entry->value, value))
+      fail_at(entry->key, dotted(key), "expected true or false, got " + describe(entry->value));
+    return true;
+  }
+
+  bool has(std::string_view key) const { return lookup(key) != nullptr; }
+
+  /// Throws "source:line: path: missing key `key` (what)" at the line of the key that opened
+  /// this map.
+  [[noreturn]] void fail_missing(std::string_view key, const std::string& what) const {
+    fail_at(opened_at_, path_, "missing key `" + std::string(key) + "` (" + what + ")");
   }
 
   /// Reads one of the names in choices (pairs of name and value) if the key is present.
@@ -195,7 +228,7 @@ class Section {
     if (entry == nullptr) return false;
     if (!entry->value.IsMap() && !entry->value.IsNull())
       fail_at(entry->key, dotted(key), "expected a map, got " + describe(entry->value));
-    Section nested(entry->value, dotted(key), source_);
+    Section nested(entry->value, dotted(key), source_, entry->key);
     read_body(nested);
     nested.finish();
     return true;
@@ -272,6 +305,7 @@ class Section {
 
   std::string path_;    ///< dotted path of this map, empty at the top level
   std::string source_;  ///< file name for the messages
+  YAML::Node opened_at_;  ///< the key holding this map (null at the top level)
   std::vector<Entry> entries_;
   std::vector<std::string> known_;
 };
@@ -438,6 +472,113 @@ void read_pipeline(Section& section, Config& config) {
   section.read("resume_delay", config.resume_delay, Bound::kNonNegative);
 }
 
+constexpr std::array<std::pair<std::string_view, RobotDriver>, 1> kRobotDrivers = {{
+    {"kuka_rsi", RobotDriver::kKukaRsi},
+}};
+constexpr std::array<std::pair<std::string_view, SensorDriver>, 1> kSensorDrivers = {{
+    {"ati_netft", SensorDriver::kAtiNetFt},
+}};
+constexpr std::array<std::pair<std::string_view, RsiCorrection>, 2> kRsiCorrections = {{
+    {"absolute", RsiCorrection::kAbsolute},
+    {"relative", RsiCorrection::kRelative},
+}};
+constexpr std::array<std::pair<std::string_view, double>, 2> kRsiCycles = {{
+    {"ipo_fast", 0.004},
+    {"ipo", 0.012},
+}};
+constexpr std::array<std::pair<std::string_view, NetFtStreaming>, 2> kNetFtStreaming = {{
+    {"realtime", NetFtStreaming::kRealtime},
+    {"buffered", NetFtStreaming::kBuffered},
+}};
+
+/// A dotted IPv4 address ("192.168.1.1"; "0.0.0.0" listens on every interface).
+void read_address(Section& section, std::string_view key, std::string& address) {
+  if (!section.read(key, address)) return;
+  in_addr parsed{};
+  if (::inet_pton(AF_INET, address.c_str(), &parsed) != 1)
+    section.fail(key, "expected an IPv4 address such as 192.168.1.10, got '" + address + "'");
+}
+
+void read_port(Section& section, std::string_view key, int& port) {
+  if (section.read(key, port, Bound::kPositive) && port > 65535)
+    section.fail(key, "must be a UDP port, 1 to 65535, got " + std::to_string(port));
+}
+
+/// An XML name for an element or attribute loadcomp writes: letters, digits, '_', not starting
+/// with a digit; with `dotted`, one '.' may split element and attribute ("Stop.S") and the name
+/// may be empty (none).
+void read_xml_name(Section& section, std::string_view key, std::string& name, bool dotted) {
+  if (!section.read(key, name) || (dotted && name.empty())) return;
+  bool ok = true;
+  int dots = 0;
+  bool part_start = true;
+  for (const char c : name) {
+    const bool letter = (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || c == '_';
+    const bool digit = c >= '0' && c <= '9';
+    if (c == '.' && dotted && !part_start && ++dots == 1) {
+      part_start = true;
+      continue;
+    }
+    if (!(letter || (digit && !part_start))) ok = false;
+    part_start = false;
+  }
+  if (!ok || part_start)
+    section.fail(key, std::string("expected a name of letters, digits and '_'") +
+                          (dotted ? " (or Element.Attribute)" : "") + ", got '" + name + "'");
+}
+
+void read_kuka_rsi(Section& s, KukaRsiConfig& c) {
+  read_address(s, "address", c.address);
+  read_port(s, "port", c.port);
+  if (c.port == 0) s.fail_missing("port", "the PORT of the robot's ETHERNET configuration");
+  s.read("correction", c.correction, kRsiCorrections);
+  s.read("cycle", c.cycle, kRsiCycles);
+  read_xml_name(s, "sen_type", c.sen_type, false);
+  read_xml_name(s, "correction_tag", c.correction_tag, false);
+  read_xml_name(s, "stop_tag", c.stop_tag, true);
+  if (s.read("precision", c.precision, Bound::kPositive) && c.precision > 9)
+    s.fail("precision", "must be 1 to 9 decimals, got " + std::to_string(c.precision));
+  s.read("max_correction", c.max_correction, Bound::kPositive);
+  s.read("timeout", c.timeout, Bound::kPositive);
+  s.read("connect_timeout", c.connect_timeout, Bound::kPositive);
+}
+
+void read_netft(Section& s, NetFtConfig& c) {
+  read_address(s, "address", c.address);
+  if (c.address.empty()) s.fail_missing("address", "the sensor's IPv4 address");
+  read_port(s, "port", c.port);
+  s.read("counts_per_force", c.counts_per_force, Bound::kPositive);
+  s.read("counts_per_torque", c.counts_per_torque, Bound::kPositive);
+  if (c.counts_per_force == 0.0)
+    s.fail_missing("counts_per_force", "counts per N of the active calibration, cfgcpf");
+  if (c.counts_per_torque == 0.0)
+    s.fail_missing("counts_per_torque", "counts per N*m of the active calibration, cfgcpt");
+  s.read("streaming", c.streaming, kNetFtStreaming);
+  s.read("start_attempts", c.start_attempts, Bound::kPositive);
+  s.read("start_wait", c.start_wait, Bound::kPositive);
+  s.read("bias_at_start", c.bias_at_start);
+}
+
+void read_drivers(Section& section, Config& config) {
+  DriversConfig& d = config.drivers;
+  section.section("robot", [&d](Section& robot) {
+    if (!robot.read("type", d.robot, kRobotDrivers))
+      robot.fail_missing("type", "one of: kuka_rsi");
+    read_kuka_rsi(robot, d.kuka_rsi);
+  });
+  section.section("sensor", [&d](Section& sensor) {
+    if (!sensor.read("type", d.sensor, kSensorDrivers))
+      sensor.fail_missing("type", "one of: ati_netft");
+    read_netft(sensor, d.ati_netft);
+  });
+  section.read("max_tracking_error", d.max_tracking_error, Bound::kPositive);
+  section.read("max_tracking_angle", d.max_tracking_angle, Bound::kPositive);
+  section.read("stop_timeout", d.stop_timeout, Bound::kPositive);
+  if (section.read("priority", d.priority, Bound::kPositive) && d.priority > 99)
+    section.fail("priority", "must be a SCHED_FIFO priority, 1 to 99, got " +
+                                 std::to_string(d.priority));
+}
+
 void read_config(Section& root, Config& config) {
   root.read("rate", config.rate, Bound::kPositive);
   root.read("gravity", config.gravity_base, Bound::kAny);
@@ -453,6 +594,19 @@ void read_config(Section& root, Config& config) {
   root.section("admittance",
                [&config](Section& section) { read_admittance(section, config.admittance); });
   root.section("pipeline", [&config](Section& section) { read_pipeline(section, config); });
+  root.section("drivers", [&config, &root](Section& section) {
+    read_drivers(section, config);
+    // The robot paces the loop: the filters' nominal step is its cycle.
+    const double cycle = config.drivers.kuka_rsi.cycle;
+    if (config.drivers.robot == RobotDriver::kKukaRsi && std::abs(config.rate * cycle - 1.0) > 1e-9) {
+      std::ostringstream what;
+      what << "the robot's cycle of " << cycle * 1e3 << " ms (drivers.robot.cycle) needs rate: "
+           << std::setprecision(9) << 1.0 / cycle;
+      if (root.has("rate")) root.fail("rate", what.str());
+      what << " (rate is " << config.rate << ")";
+      section.fail("robot", what.str());
+    }
+  });
   config.differentiator.nominal_dt = 1.0 / config.rate;
   config.contact.compensation.g_base = config.gravity_base;
   config.contact.low_pass.sample_rate = config.rate;

@@ -68,6 +68,8 @@ void expect_same(const Config& actual, const Config& expected) {
   EXPECT_EQ(aa.workspace_max, ae.workspace_max);
   EXPECT_EQ(actual.max_input_age, expected.max_input_age);
   EXPECT_EQ(actual.resume_delay, expected.resume_delay);
+  EXPECT_EQ(actual.drivers.robot, expected.drivers.robot);
+  EXPECT_EQ(actual.drivers.sensor, expected.drivers.sensor);
 }
 
 /// The message of the std::invalid_argument that parsing yaml throws, or "" if it does not.
@@ -484,7 +486,150 @@ INSTANTIATE_TEST_SUITE_P(
         // What the blocks' validate() rejects, wrapped with the source.
         Rejection{"rate: 4\ndifferentiator:\n  max_dt: 1\n",
                   "cfg.yaml: contact.low_pass.cutoff: must be below half the sample rate"},
-        Rejection{"rate: 1\n", "cfg.yaml: differentiator.max_dt: must be at least nominal_dt"}));
+        Rejection{"rate: 1\n", "cfg.yaml: differentiator.max_dt: must be at least nominal_dt"},
+        // drivers.
+        Rejection{"rate: 250\ndrivers:\n  robot:\n    port: 59152\n",
+                  "cfg.yaml:3: drivers.robot: missing key `type` (one of: kuka_rsi)"},
+        Rejection{"rate: 250\ndrivers:\n  robot:\n    type: abb_egm\n",
+                  "cfg.yaml:4: drivers.robot.type: expected one of kuka_rsi, got 'abb_egm'"},
+        Rejection{"rate: 250\ndrivers:\n  robot:\n    type: kuka_rsi\n",
+                  "cfg.yaml:3: drivers.robot: missing key `port` (the PORT of the robot's "
+                  "ETHERNET configuration)"},
+        Rejection{"rate: 250\ndrivers:\n  robot: {type: kuka_rsi, port: 70000}\n",
+                  "cfg.yaml:3: drivers.robot.port: must be a UDP port, 1 to 65535, got 70000"},
+        Rejection{"rate: 250\ndrivers:\n  robot: {type: kuka_rsi, port: 1.5}\n",
+                  "cfg.yaml:3: drivers.robot.port: expected an integer, got 1.5"},
+        Rejection{"rate: 250\ndrivers:\n  robot:\n    type: kuka_rsi\n    port: 1\n"
+                  "    address: 192.168.1\n",
+                  "cfg.yaml:6: drivers.robot.address: expected an IPv4 address such as "
+                  "192.168.1.10, got '192.168.1'"},
+        Rejection{"rate: 250\ndrivers:\n  robot: {type: kuka_rsi, port: 1, correction: incremental}\n",
+                  "cfg.yaml:3: drivers.robot.correction: expected one of absolute, relative, got "
+                  "'incremental'"},
+        Rejection{"rate: 250\ndrivers:\n  robot: {type: kuka_rsi, port: 1, sen_type: \"Im Free\"}\n",
+                  "cfg.yaml:3: drivers.robot.sen_type: expected a name of letters, digits and '_', "
+                  "got 'Im Free'"},
+        Rejection{"rate: 250\ndrivers:\n  robot: {type: kuka_rsi, port: 1, correction_tag: 1Korr}\n",
+                  "cfg.yaml:3: drivers.robot.correction_tag: expected a name"},
+        Rejection{"rate: 250\ndrivers:\n  robot: {type: kuka_rsi, port: 1, stop_tag: Stop.S.T}\n",
+                  "cfg.yaml:3: drivers.robot.stop_tag: expected a name of letters, digits and '_' "
+                  "(or Element.Attribute), got 'Stop.S.T'"},
+        Rejection{"rate: 250\ndrivers:\n  robot: {type: kuka_rsi, port: 1, precision: 10}\n",
+                  "cfg.yaml:3: drivers.robot.precision: must be 1 to 9 decimals, got 10"},
+        Rejection{"rate: 250\ndrivers:\n  robot: {type: kuka_rsi, port: 1, "
+                  "max_correction: [0.1, 0.1, 0.1, 0.1, 0.1, 0]}\n",
+                  "cfg.yaml:3: drivers.robot.max_correction[5]: must be positive, got 0"},
+        Rejection{"rate: 250\ndrivers:\n  robot: {type: kuka_rsi, port: 1, host: robot}\n",
+                  "cfg.yaml:3: drivers.robot.host: unknown key (expected one of: type, address, "
+                  "port, correction, cycle,"},
+        Rejection{"drivers:\n  robot: {type: kuka_rsi, port: 1}\n",
+                  "cfg.yaml:2: drivers.robot: the robot's cycle of 4 ms (drivers.robot.cycle) "
+                  "needs rate: 250 (rate is 500)"},
+        Rejection{"rate: 250\ndrivers:\n  robot: {type: kuka_rsi, port: 1, cycle: ipo}\n",
+                  "cfg.yaml:1: rate: the robot's cycle of 12 ms (drivers.robot.cycle) needs rate: 83.3333333"},
+        Rejection{"rate: 250\ndrivers:\n  sensor:\n    type: ati_netft\n",
+                  "cfg.yaml:3: drivers.sensor: missing key `address` (the sensor's IPv4 address)"},
+        Rejection{"rate: 250\ndrivers:\n  sensor: {type: ati_netft, address: 10.0.0.2}\n",
+                  "cfg.yaml:3: drivers.sensor: missing key `counts_per_force` (counts per N of the "
+                  "active calibration, cfgcpf)"},
+        Rejection{"rate: 250\ndrivers:\n  sensor: {type: ati_netft, address: 10.0.0.2, "
+                  "counts_per_force: 1e6}\n",
+                  "cfg.yaml:3: drivers.sensor: missing key `counts_per_torque`"},
+        Rejection{"rate: 250\ndrivers:\n  sensor: {type: ati_netft, address: 10.0.0.2, "
+                  "counts_per_force: 1e6, counts_per_torque: -1}\n",
+                  "cfg.yaml:3: drivers.sensor.counts_per_torque: must be positive, got -1"},
+        Rejection{"rate: 250\ndrivers:\n  sensor: {type: ati_netft, address: 10.0.0.2, "
+                  "counts_per_force: 1, counts_per_torque: 1, bias_at_start: maybe}\n",
+                  "cfg.yaml:3: drivers.sensor.bias_at_start: expected true or false, got 'maybe'"},
+        Rejection{"rate: 250\ndrivers:\n  sensor: {type: ati_netft, address: 10.0.0.2, "
+                  "counts_per_force: 1, counts_per_torque: 1, streaming: fast}\n",
+                  "cfg.yaml:3: drivers.sensor.streaming: expected one of realtime, buffered"},
+        Rejection{"drivers:\n  priority: 100\n",
+                  "cfg.yaml:2: drivers.priority: must be a SCHED_FIFO priority, 1 to 99, got 100"},
+        Rejection{"drivers:\n  max_tracking_error: 0\n",
+                  "cfg.yaml:2: drivers.max_tracking_error: must be positive, got 0"},
+        Rejection{"drivers:\n  robots: {}\n", "cfg.yaml:2: drivers.robots: unknown key"}));
+
+TEST(Config, ReadsTheDriversSection) {
+  const Config config = parse_config(R"(
+rate: 83.33333333333333
+drivers:
+  robot:
+    type: kuka_rsi
+    address: 192.168.1.2
+    port: 59152
+    correction: relative
+    cycle: ipo
+    sen_type: Loadcomp_1
+    correction_tag: Corr
+    stop_tag: Stop.S
+    precision: 5
+    max_correction: [0.1, 0.2, 0.3, 0.4, 0.5, 0.6]
+    timeout: 0.5
+    connect_timeout: 10
+  sensor:
+    type: ati_netft
+    address: 192.168.1.1
+    port: 49153
+    counts_per_force: 1000000
+    counts_per_torque: 1000
+    streaming: buffered
+    start_attempts: 3
+    start_wait: 0.2
+    bias_at_start: true
+  max_tracking_error: 0.02
+  max_tracking_angle: 0.1
+  stop_timeout: 5
+  priority: 90
+)");
+  const DriversConfig& d = config.drivers;
+  ASSERT_EQ(d.robot, RobotDriver::kKukaRsi);
+  ASSERT_EQ(d.sensor, SensorDriver::kAtiNetFt);
+  EXPECT_TRUE(d.present());
+  const KukaRsiConfig& k = d.kuka_rsi;
+  EXPECT_EQ(k.address, "192.168.1.2");
+  EXPECT_EQ(k.port, 59152);
+  EXPECT_EQ(k.correction, RsiCorrection::kRelative);
+  EXPECT_EQ(k.cycle, 0.012);
+  EXPECT_EQ(k.sen_type, "Loadcomp_1");
+  EXPECT_EQ(k.correction_tag, "Corr");
+  EXPECT_EQ(k.stop_tag, "Stop.S");
+  EXPECT_EQ(k.precision, 5);
+  EXPECT_EQ(k.max_correction, (Vector6d() << 0.1, 0.2, 0.3, 0.4, 0.5, 0.6).finished());
+  EXPECT_EQ(k.timeout, 0.5);
+  EXPECT_EQ(k.connect_timeout, 10.0);
+  const NetFtConfig& n = d.ati_netft;
+  EXPECT_EQ(n.address, "192.168.1.1");
+  EXPECT_EQ(n.port, 49153);
+  EXPECT_EQ(n.counts_per_force, 1e6);
+  EXPECT_EQ(n.counts_per_torque, 1e3);
+  EXPECT_EQ(n.streaming, NetFtStreaming::kBuffered);
+  EXPECT_EQ(n.start_attempts, 3);
+  EXPECT_EQ(n.start_wait, 0.2);
+  EXPECT_TRUE(n.bias_at_start);
+  EXPECT_EQ(d.max_tracking_error, 0.02);
+  EXPECT_EQ(d.max_tracking_angle, 0.1);
+  EXPECT_EQ(d.stop_timeout, 5.0);
+  EXPECT_EQ(d.priority, 90);
+}
+
+TEST(Config, WithoutDriversTheCellHasNoHardware) {
+  const DriversConfig d = parse_config("rate: 500\n").drivers;
+  EXPECT_FALSE(d.present());
+  EXPECT_EQ(d.robot, RobotDriver::kNone);
+  EXPECT_EQ(d.sensor, SensorDriver::kNone);
+}
+
+TEST(Config, TheExampleCellLoads) {
+  const Config config = load_config(LOADCOMP_SOURCE_DIR "/config/cell_kuka_ati.yaml");
+  EXPECT_EQ(config.rate, 250.0);
+  EXPECT_EQ(config.drivers.robot, RobotDriver::kKukaRsi);
+  EXPECT_EQ(config.drivers.kuka_rsi.port, 59152);
+  EXPECT_EQ(config.drivers.kuka_rsi.stop_tag, "Stop");
+  EXPECT_EQ(config.drivers.sensor, SensorDriver::kAtiNetFt);
+  EXPECT_EQ(config.drivers.ati_netft.address, "127.0.0.1");
+  EXPECT_EQ(config.differentiator.nominal_dt, 0.004);
+}
 
 TEST(Config, RotationFromADrawingIsNormalised) {
   // Four decimals: the norm is off by 1.4e-5, inside the one quaternion tolerance (1e-3).

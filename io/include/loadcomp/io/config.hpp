@@ -10,6 +10,7 @@
 #include "loadcomp/control/admittance_controller.hpp"
 #include "loadcomp/control/pipeline.hpp"
 #include "loadcomp/estimation/pose_differentiator.hpp"
+#include "loadcomp/io/drivers_config.hpp"
 #include "loadcomp/load/inertial_parameters.hpp"
 
 namespace loadcomp::io {
@@ -46,6 +47,8 @@ struct Config {
   double max_input_age = control::PipelineParams{}.max_input_age;
   /// s, `pipeline.resume_delay`: faults clear and human input zero this long before resuming.
   double resume_delay = control::PipelineParams{}.resume_delay;
+  /// Key `drivers`: the robot and F/T sensor of a cell (no default: absent, no hardware).
+  DriversConfig drivers;
 
   /// The pipeline of these sections (differentiator, contact, admittance, pipeline); each
   /// value has its one source above.
