@@ -13,6 +13,8 @@ option(LOADCOMP_WERROR "Treat warnings as errors" OFF)
 option(LOADCOMP_BUILD_TESTS "Build the tests" ON)
 option(LOADCOMP_BUILD_BENCH "Build the benchmarks" ON)
 option(LOADCOMP_BUILD_APPS "Build the command-line tool" ON)
+option(LOADCOMP_BUILD_DRIVERS "Build the robot and sensor drivers, the cell runner and the emulators" ON)
+option(LOADCOMP_FUZZ "Build the libFuzzer targets of the parsers (needs clang; see fuzz/)" OFF)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -60,6 +62,9 @@ add_subdirectory(io)              # YAML configuration, CSV logs
 add_subdirectory(identification)  # offline payload identification and its excitation
 add_subdirectory(sim)       # test trajectories and the simulator
 add_subdirectory(baseline)  # the paper's KDL numerical-differentiation baseline
+if(LOADCOMP_BUILD_DRIVERS)
+  add_subdirectory(drivers)  # KUKA RSI, ATI Net F/T, the cell runner and their emulators
+endif()
 if(LOADCOMP_BUILD_APPS)
   add_subdirectory(apps)
 endif()
@@ -87,4 +92,8 @@ if(LOADCOMP_BUILD_TESTS)
 endif()
 if(LOADCOMP_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(LOADCOMP_FUZZ)
+  enable_testing()
+  add_subdirectory(fuzz)
 endif()
