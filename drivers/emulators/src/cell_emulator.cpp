@@ -1,0 +1,521 @@
+#include "loadcomp/emulators/cell_emulator.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <random>
+#include <stdexcept>
+
+#include "loadcomp/core/validate.hpp"
+#include "loadcomp/drivers/kuka_frames.hpp"
+#include "loadcomp/drivers/netft_protocol.hpp"
+#include "loadcomp/drivers/udp.hpp"
+#include "loadcomp/sim/ft_sensor.hpp"
+#include "loadcomp/sim/human.hpp"
+#include "loadcomp/sim/payload.hpp"
+#include "loadcomp/sim/robot.hpp"
+
+namespace loadcomp::emulators {
+namespace {
+
+namespace netft = drivers::netft;
+namespace rsi = drivers::rsi;
+
+constexpr double kDegree = M_PI / 180.0;
+constexpr std::uint32_t kSaturationStatus = netft::kStatusErrorSummary | netft::kStatusSaturation;
+
+/// The flange pose of a sensor pose: P_base_flange = P_base_sensor ⊗ P_flange_sensor⁻¹.
+Pose flange_of(const Pose& sensor, const Pose& flange_to_sensor) {
+  Pose f;
+  f.q = (sensor.q * flange_to_sensor.q.conjugate()).normalized();
+  f.p = sensor.p - f.q * flange_to_sensor.p;
+  return f;
+}
+
+Pose sensor_of(const Pose& flange, const Pose& flange_to_sensor) {
+  return {flange.p + flange.q * flange_to_sensor.p, (flange.q * flange_to_sensor.q).normalized()};
+}
+
+double angle_between(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
+  const Eigen::Quaterniond d = a * b.conjugate();
+  return 2.0 * std::atan2(d.vec().norm(), std::abs(d.w()));
+}
+
+}  // namespace
+
+void RsiRobotEmulatorParams::validate() const {
+  drivers::Endpoint::parse(address, port);
+  require(port > 0, "port", "must be 1 to 65535");
+  require_positive(cycle, "cycle");
+  require(timeout >= 1, "timeout", "must be at least 1");
+  require(precision >= 1 && precision <= 9, "precision", "must be 1 to 9");
+  require_positive(poscorr_limit, "poscorr_limit");
+  require_positive(max_step, "max_step");
+  require_positive(max_angle_step, "max_angle_step");
+}
+
+void NetFtEmulatorParams::validate() const {
+  drivers::Endpoint::parse(address, port);
+  require_positive(rate, "rate");
+  require(buffer_size >= 1 && buffer_size <= static_cast<int>(netft::kMaxRecordsPerDatagram),
+          "buffer_size", "must be 1 to 40");
+  require_positive(counts_per_force, "counts_per_force");
+  require_positive(counts_per_torque, "counts_per_torque");
+  for (const double p : {drop_probability, duplicate_probability, reorder_probability})
+    require(p >= 0.0 && p < 1.0, "drop/duplicate/reorder_probability", "must be in [0, 1)");
+  for (const StatusWindow& w : status) require(w.end > w.start, "status", "needs start < end");
+  for (const Silence& s : silences) require(s.end > s.start, "silences", "needs start < end");
+}
+
+void CellEmulatorParams::validate() const {
+  try {
+    robot.validate();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("robot.") + e.what());
+  }
+  try {
+    sensor.validate();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("sensor.") + e.what());
+  }
+  try {
+    world.validate();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("world.") + e.what());
+  }
+  require(std::isfinite(program_delay) && program_delay >= 0.0, "program_delay",
+          "must be non-negative");
+  require_positive(duration, "duration");
+}
+
+const char* to_string(EmulatorStop stop) noexcept {
+  switch (stop) {
+    case EmulatorStop::kDuration: return "duration reached (RSI_OFF)";
+    case EmulatorStop::kStopRequested: return "stop requested by the reply (RSI_MOVECORR ended)";
+    case EmulatorStop::kTimeout: return "RSI timeout: too many late replies";
+    case EmulatorStop::kJump: return "commanded jump: the robot stopped";
+    case EmulatorStop::kInterrupted: return "interrupted";
+  }
+  return "unknown";
+}
+
+struct CellEmulator::State {
+  explicit State(const CellEmulatorParams& p)
+      : params(p),
+        robot_socket("0.0.0.0", 0),
+        loadcomp(drivers::Endpoint::parse(p.robot.address, p.robot.port)),
+        sensor_socket(p.sensor.address, p.sensor.port),
+        robot(p.world.robot),
+        ft(p.world.sensor, p.world.load),
+        payload(p.world.load, p.world.mount, p.world.sensor.g_base),
+        human(p.world.human),
+        rng(p.sensor.seed) {
+    const double step = std::min(0.5e-3, 1.0 / p.sensor.rate);
+    substeps = static_cast<int>(std::ceil(p.robot.cycle / step - 1e-9));
+    h = p.robot.cycle / substeps;
+    cycle_ms = static_cast<std::uint64_t>(std::llround(p.robot.cycle * 1e3));
+    const Pose start = program_at(0.0);
+    robot.reset(start);
+    payload.reset(robot.motion());
+    command_previous = command = start;
+  }
+
+  Pose program_at(double t) const {
+    if (!params.program) return params.world.start;
+    const double tau = std::clamp(t - params.program_delay, 0.0, params.program->duration());
+    const trajectory::TrajectoryPoint m = params.program->at(tau);
+    return {m.p_base, m.q_base.normalized()};
+  }
+
+  /// The environment's wrench on the load (load origin, load axes): the human and the
+  /// saturating impacts of world.faults.
+  Vector6d env_load(double t) const {
+    const Eigen::Quaterniond& q = payload.q_base_load();
+    Vector6d w = human.wrench_load(t, q);
+    for (const sim::FaultInjection& f : params.world.faults) {
+      if (f.kind != sim::FaultInjection::kSaturation || t <= f.start || t >= f.end) continue;
+      w.head<3>() += q.conjugate() * (std::sin(M_PI * (t - f.start) / (f.end - f.start)) * f.force_base);
+    }
+    return w;
+  }
+
+  bool silent(double t) const {
+    for (const Silence& s : params.sensor.silences)
+      if (t >= s.start && t < s.end) return true;
+    for (const sim::FaultInjection& f : params.world.faults)
+      if (f.kind == sim::FaultInjection::kReadingMissing && t >= f.start && t < f.end) return true;
+    return false;
+  }
+
+  void advance_to(double t) {
+    while (t_plant + h <= t + 1e-12) {
+      const double t_next = t_plant + h;
+      const double s = std::clamp((t_next - t_command) / params.robot.cycle, 0.0, 1.0);
+      const Eigen::Quaterniond q_to = command.q.dot(command_previous.q) < 0.0
+                                          ? Eigen::Quaterniond(-command.q.coeffs())
+                                          : command.q;
+      const Pose target{command_previous.p + s * (command.p - command_previous.p),
+                        command_previous.q.slerp(s, q_to)};
+      const Vector6d env = env_load(t_plant);
+      robot.step(target, h);
+      payload.advance(robot.motion(), env, h);
+      t_plant = t_next;
+    }
+  }
+
+  void send_datagram(const std::uint8_t* data, std::size_t size) {
+    const NetFtEmulatorParams& s = params.sensor;
+    if (s.drop_probability > 0.0 && uniform(rng) < s.drop_probability) {
+      ++report->datagrams_dropped;
+      return;
+    }
+    if (held_size == 0 && s.reorder_probability > 0.0 && uniform(rng) < s.reorder_probability) {
+      std::memcpy(held.data(), data, size);
+      held_size = size;
+      ++report->datagrams_reordered;
+      return;
+    }
+    const std::span<const std::uint8_t> bytes(data, size);
+    sensor_socket.send_to(bytes, client);
+    if (s.duplicate_probability > 0.0 && uniform(rng) < s.duplicate_probability) {
+      sensor_socket.send_to(bytes, client);
+      ++report->datagrams_duplicated;
+    }
+    if (held_size > 0) {
+      sensor_socket.send_to(std::span<const std::uint8_t>(held.data(), held_size), client);
+      held_size = 0;
+    }
+  }
+
+  void record_event(double t) {
+    advance_to(t);
+    const NetFtEmulatorParams& s = params.sensor;
+    const Vector6d value = ft.read_wrench(t, payload.sensor_on_load());
+    std::uint32_t status = ft.saturated() ? kSaturationStatus : 0u;
+    for (const StatusWindow& w : s.status)
+      if (t >= w.start && t < w.end) status |= w.status;
+    for (int i = 0; i < 6; ++i) {
+      const double scale = i < 3 ? s.counts_per_force : s.counts_per_torque;
+      const double c = std::clamp(std::round(value(i) * scale), -2147483648.0, 2147483647.0);
+      raw[static_cast<std::size_t>(i)] = static_cast<std::int64_t>(c);
+    }
+    ++ft_sequence;
+    if (!streaming || silent(t)) return;
+    netft::Record record;
+    record.rdt_sequence = ++rdt_sequence;
+    record.ft_sequence = ft_sequence;
+    record.status = status;
+    for (std::size_t i = 0; i < 6; ++i)
+      record.counts[i] = static_cast<std::int32_t>(
+          std::clamp<std::int64_t>(raw[i] - bias[i], std::numeric_limits<std::int32_t>::min(),
+                                   std::numeric_limits<std::int32_t>::max()));
+    netft::encode_record(record, std::span<std::uint8_t, netft::kRecordSize>(
+                                     batch.data() + batch_records * netft::kRecordSize,
+                                     netft::kRecordSize));
+    ++batch_records;
+    ++report->records_sent;
+    const std::size_t per_datagram = buffered ? static_cast<std::size_t>(s.buffer_size) : 1;
+    if (batch_records >= per_datagram) {
+      send_datagram(batch.data(), batch_records * netft::kRecordSize);
+      batch_records = 0;
+    }
+  }
+
+  void drain_sensor() {
+    drivers::Received r;
+    while (sensor_socket.receive(buffer, r)) {
+      netft::Request request;
+      if (!netft::decode_request(std::span<const std::uint8_t>(buffer.data(), r.size), request))
+        continue;
+      switch (static_cast<netft::Command>(request.command)) {
+        case netft::Command::kStartRealtime:
+        case netft::Command::kStartBuffered:
+          streaming = true;
+          buffered = request.command == static_cast<std::uint16_t>(netft::Command::kStartBuffered);
+          client = r.from;
+          rdt_sequence = 0;
+          batch_records = 0;
+          ++report->start_requests;
+          break;
+        case netft::Command::kStop:
+          streaming = false;
+          ++report->stop_requests;
+          break;
+        case netft::Command::kSetSoftwareBias:
+          bias = raw;
+          ++report->bias_requests;
+          break;
+        default: break;
+      }
+    }
+  }
+
+  /// Reads the replies; one to the last cycle counts when it arrived before t_deadline (s after t0).
+  void drain_robot(double t_deadline) {
+    drivers::Received r;
+    while (robot_socket.receive(buffer, r)) {
+      const std::string_view text(reinterpret_cast<const char*>(buffer.data()), r.size);
+      rsi::SensorMessage m;
+      const bool ok = !r.truncated &&
+                      rsi::parse_sensor_message(text, params.robot.correction_tag,
+                                                params.robot.stop_tag, m) == rsi::ParseError::kNone &&
+                      m.type_text() == params.robot.sen_type && m.has_correction &&
+                      k > 0 && m.ipoc.value == ipoc_of(k - 1);
+      if (!ok) {
+        ++report->bad_replies;
+        continue;
+      }
+      if (r.t_kernel - t0 >= t_deadline) continue;  // too late for its cycle
+      reply_ok = true;
+      reply_value = m.correction;
+      reply_stop = m.has_stop && m.stop;
+    }
+  }
+
+  std::uint64_t ipoc_of(std::uint64_t cycle) const {
+    return params.robot.first_ipoc + cycle * cycle_ms;
+  }
+
+  /// The robot's cycle k; false when the robot stops (report->stop set).
+  bool cycle_event() {
+    const RsiRobotEmulatorParams& rp = params.robot;
+    const double t = static_cast<double>(k) * rp.cycle;
+    advance_to(t);
+    EmulatorSample sample;
+    sample.t = t;
+    if (k > 0) {
+      if (reply_ok) {
+        value = reply_value;
+        late_consecutive = 0;
+        ++report->replies_in_time;
+        sample.reply_in_time = true;
+        if (reply_stop) {
+          report->stop = EmulatorStop::kStopRequested;
+          return false;
+        }
+      } else {
+        ++report->late;
+        ++late_consecutive;
+        report->max_consecutive_late = std::max(report->max_consecutive_late, late_consecutive);
+        if (!rp.holdon) value.fill(0.0);
+        const std::uint64_t count = rp.timeout_consecutive ? late_consecutive : report->late;
+        if (count >= static_cast<std::uint64_t>(rp.timeout)) {
+          report->stop = EmulatorStop::kTimeout;
+          report->reason = "RSI stopped the robot after " + std::to_string(count) +
+                           (rp.timeout_consecutive ? " consecutive" : "") +
+                           " late replies (Timeout " + std::to_string(rp.timeout) + ")";
+          return false;
+        }
+      }
+      reply_ok = false;
+      // The correction in force: POSCORR clamps each component.
+      const Eigen::Vector3d dp = Eigen::Vector3d(value[0], value[1], value[2]) * 1e-3;
+      const Eigen::Vector3d dabc = Eigen::Vector3d(value[3], value[4], value[5]) * kDegree;
+      if (rp.correction == io::RsiCorrection::kAbsolute) {
+        total_p = dp;
+        total_abc = dabc;
+      } else {
+        total_p += dp;
+        total_abc = drivers::zyx_angles(drivers::from_zyx_angles(dabc) *
+                                        drivers::from_zyx_angles(total_abc));
+      }
+      for (int i = 0; i < 3; ++i) {
+        total_p(i) = std::clamp(total_p(i), -rp.poscorr_limit(i), rp.poscorr_limit(i));
+        total_abc(i) = std::clamp(total_abc(i), -rp.poscorr_limit(i + 3), rp.poscorr_limit(i + 3));
+      }
+    }
+    const Pose& flange_to_sensor = params.world.robot.flange_to_sensor;
+    const Pose programmed = program_at(t);
+    const Pose programmed_flange = flange_of(programmed, flange_to_sensor);
+    const Pose commanded_flange{programmed_flange.p + total_p,
+                                (drivers::from_zyx_angles(total_abc) * programmed_flange.q).normalized()};
+    const Pose commanded_sensor = sensor_of(commanded_flange, flange_to_sensor);
+    const double jump = (commanded_sensor.p - command.p).norm();
+    const double turn = angle_between(commanded_sensor.q, command.q);
+    if (jump > rp.max_step || turn > rp.max_angle_step) {
+      report->stop = EmulatorStop::kJump;
+      report->reason = "the commanded TCP moved " + std::to_string(jump * 1e3) + " mm and " +
+                       std::to_string(turn) + " rad in one cycle: robot stopped";
+      return false;
+    }
+    command_previous = command;
+    command = commanded_sensor;
+    t_command = t;
+
+    rsi::RobotMessage m;
+    const estimation::FlangePoseSample measured = robot.measure(t);
+    m.has_rist = true;
+    const drivers::KukaFrame rist =
+        drivers::kuka_from_pose({measured.p_base_flange, measured.q_base_flange});
+    const drivers::KukaFrame rsol = drivers::kuka_from_pose(programmed_flange);
+    std::copy(rist.begin(), rist.end(), m.rist.begin());
+    m.has_rsol = true;
+    std::copy(rsol.begin(), rsol.end(), m.rsol.begin());
+    m.has_delay = true;
+    m.delay = static_cast<std::int64_t>(report->late);
+    m.ipoc = rsi::Ipoc::from_value(ipoc_of(k));
+    const std::size_t n = rsi::encode_robot_message(m, rp.precision, out);
+    robot_socket.send_to(
+        std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(out.data()), n),
+        loadcomp);
+    t_sent = drivers::monotonic_now() - t0;
+    ++report->cycles;
+
+    sample.programmed = programmed;
+    sample.commanded = commanded_sensor;
+    sample.actual = {robot.motion().p_base, robot.motion().q_base};
+    for (int i = 0; i < 3; ++i) {
+      sample.correction[static_cast<std::size_t>(i)] = total_p(i) * 1e3;
+      sample.correction[static_cast<std::size_t>(i + 3)] = total_abc(i) / kDegree;
+    }
+    sample.human_force_base = human.force_base(t);
+    report->log.push_back(sample);
+    ++k;
+    return true;
+  }
+
+  const CellEmulatorParams& params;
+  drivers::UdpSocket robot_socket;
+  drivers::Endpoint loadcomp;
+  drivers::UdpSocket sensor_socket;
+  sim::Robot robot;
+  sim::FtSensor ft;
+  sim::Payload payload;
+  sim::Human human;
+  std::mt19937_64 rng;
+  std::uniform_real_distribution<double> uniform{0.0, 1.0};
+  EmulatorReport* report = nullptr;
+  double t0 = 0.0;      ///< host time of cycle 0
+  double t_sent = 0.0;  ///< s after t0: the last <Rob> handed to the kernel
+
+  int substeps = 8;
+  double h = 0.0005;
+  double t_plant = 0.0;
+  std::uint64_t cycle_ms = 4;
+  std::uint64_t k = 0;  ///< next cycle
+  Pose command_previous, command;  ///< servo targets (sensor frame) at the previous and this cycle
+  double t_command = 0.0;
+  bool reply_ok = false, reply_stop = false;
+  rsi::Cartesian reply_value{}, value{};
+  std::uint64_t late_consecutive = 0;
+  Eigen::Vector3d total_p = Eigen::Vector3d::Zero();    ///< m
+  Eigen::Vector3d total_abc = Eigen::Vector3d::Zero();  ///< rad
+
+  bool streaming = false, buffered = false;
+  drivers::Endpoint client;
+  std::uint32_t rdt_sequence = 0, ft_sequence = 0;
+  std::array<std::int64_t, 6> raw{}, bias{};
+  std::array<std::uint8_t, netft::kMaxDatagramSize> batch{};
+  std::size_t batch_records = 0;
+  std::array<std::uint8_t, netft::kMaxDatagramSize> held{};
+  std::size_t held_size = 0;
+
+  std::array<std::uint8_t, rsi::kMaxDatagramSize> buffer{};
+  std::array<char, 1024> out{};
+};
+
+CellEmulator::CellEmulator(const CellEmulatorParams& params)
+    : params_(validated(params)), state_(std::make_unique<State>(params_)) {}
+
+CellEmulator::~CellEmulator() = default;
+
+int CellEmulator::sensor_port() const noexcept { return state_->sensor_socket.local().port(); }
+
+EmulatorReport CellEmulator::run(const std::atomic<bool>* interrupt) {
+  EmulatorReport report;
+  report.log.reserve(static_cast<std::size_t>(params_.duration / params_.robot.cycle) + 2);
+  State& s = *state_;
+  s.report = &report;
+  s.t0 = drivers::monotonic_now();
+  const std::array<int, 2> sockets = {s.robot_socket.fd(), s.sensor_socket.fd()};
+  std::uint64_t j = 1;  // next record
+  const double cycle = params_.robot.cycle;
+  for (;;) {
+    const double t_cycle = static_cast<double>(s.k) * cycle;
+    const double t_record = static_cast<double>(j) / params_.sensor.rate;
+    // The reply window of the last cycle: until the next cycle, and at least 3/4 of a cycle
+    // after that cycle's datagram left (when this process was late, the answer is not).
+    const double t_deadline = s.k == 0 ? t_cycle : std::max(t_cycle, s.t_sent + 0.75 * cycle);
+    if (t_cycle >= params_.duration) {
+      report.stop = EmulatorStop::kDuration;
+      break;
+    }
+    if (interrupt != nullptr && interrupt->load()) {
+      report.stop = EmulatorStop::kInterrupted;
+      break;
+    }
+    const double next = std::min(t_deadline, t_record);
+    const double now = drivers::monotonic_now() - s.t0;
+    if (now < next) drivers::wait_readable(sockets, next - now);
+    s.drain_sensor();
+    s.drain_robot(t_deadline);
+    if (drivers::monotonic_now() - s.t0 < next) continue;
+    if (t_record < t_deadline) {
+      s.record_event(t_record);
+      ++j;
+    } else if (!s.cycle_event()) {
+      break;
+    }
+  }
+  if (report.reason.empty()) report.reason = to_string(report.stop);
+  s.report = nullptr;
+  return report;
+}
+
+CellEmulatorParams emulator_params(const io::Config& config, const sim::Scenario& scenario) {
+  const io::DriversConfig& d = config.drivers;
+  if (d.robot != io::RobotDriver::kKukaRsi)
+    throw std::invalid_argument("drivers.robot: the emulator plays type: kuka_rsi");
+  if (d.sensor != io::SensorDriver::kAtiNetFt)
+    throw std::invalid_argument("drivers.sensor: the emulator plays type: ati_netft");
+  CellEmulatorParams p;
+  const io::KukaRsiConfig& k = d.kuka_rsi;
+  p.robot.address = k.address == "0.0.0.0" ? "127.0.0.1" : k.address;
+  p.robot.port = k.port;
+  p.robot.cycle = k.cycle;
+  p.robot.correction = k.correction;
+  p.robot.sen_type = k.sen_type;
+  p.robot.correction_tag = k.correction_tag;
+  p.robot.stop_tag = k.stop_tag;
+  p.robot.precision = k.precision;
+  const io::NetFtConfig& n = d.ati_netft;
+  p.sensor.address = n.address;
+  p.sensor.port = n.port;
+  p.sensor.counts_per_force = n.counts_per_force;
+  p.sensor.counts_per_torque = n.counts_per_torque;
+  p.world = scenario.loop;
+  p.world.robot.flange_to_sensor = config.differentiator.flange_to_sensor;
+  p.world.sensor.g_base = config.gravity_base;
+  p.world.sensor.reading = config.contact.compensation.reading;
+  p.world.sensor.range = config.contact.sensor_range;
+  p.world.load = sim::perturbed(config.contact.compensation.load, scenario.loop.parameter_error,
+                                scenario.loop.parameter_seed);
+  if (scenario.loop.mode == sim::LoopMode::kOpen) p.program = scenario.trajectory;
+  p.program_delay = scenario.loop.script_delay;
+  p.duration = scenario.loop.duration;
+  return p;
+}
+
+void print_emulator_report(const EmulatorReport& r, std::FILE* out) {
+  std::fprintf(out, "emulate: %s\n", r.reason.c_str());
+  std::fprintf(out, "  robot: %llu cycles, %llu answered in time, %llu late (at most %llu in a "
+                    "row), %llu bad replies\n",
+               static_cast<unsigned long long>(r.cycles),
+               static_cast<unsigned long long>(r.replies_in_time),
+               static_cast<unsigned long long>(r.late),
+               static_cast<unsigned long long>(r.max_consecutive_late),
+               static_cast<unsigned long long>(r.bad_replies));
+  std::fprintf(out, "  sensor: %llu records sent; %llu start, %llu stop, %llu bias requests; "
+                    "%llu datagrams dropped, %llu duplicated, %llu reordered\n",
+               static_cast<unsigned long long>(r.records_sent),
+               static_cast<unsigned long long>(r.start_requests),
+               static_cast<unsigned long long>(r.stop_requests),
+               static_cast<unsigned long long>(r.bias_requests),
+               static_cast<unsigned long long>(r.datagrams_dropped),
+               static_cast<unsigned long long>(r.datagrams_duplicated),
+               static_cast<unsigned long long>(r.datagrams_reordered));
+}
+
+}  // namespace loadcomp::emulators
