@@ -24,4 +24,11 @@ target_link_libraries(loadcomp_app PRIVATE loadcomp_cli loadcomp::io CLI11::CLI1
 # `loadcomp demo` finds the bundled log here unless --in says otherwise.
 target_compile_definitions(loadcomp_app PRIVATE LOADCOMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+# run and emulate: the cell runner and the emulated cell (drivers/), when built.
+if(TARGET loadcomp::drivers)
+  target_sources(loadcomp_app PRIVATE src/cell_commands.cpp)
+  target_link_libraries(loadcomp_app PRIVATE loadcomp::drivers loadcomp::emulators loadcomp::sim)
+  target_compile_definitions(loadcomp_app PRIVATE LOADCOMP_WITH_DRIVERS)
+endif()
+
 install(TARGETS loadcomp_app RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

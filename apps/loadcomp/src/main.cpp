@@ -7,6 +7,8 @@
 ///   loadcomp excite   [--config FILE] [--seconds 24] [--rate HZ] [limits...] --out TRAJ.csv
 ///   loadcomp identify [--config FILE] --in LOG.csv --out LOAD.yaml
 ///   loadcomp rt-check [--config FILE] [--rate 500] [--seconds 10] [--priority 80]
+///   loadcomp run      --config CELL.yaml [--duration S] [--record FILE.csv] [--dry-run]
+///   loadcomp emulate  --config CELL.yaml [--scenario NAME] [--duration S]
 ///
 /// Exit codes: 0 success; 1 failure (file not readable or writable, invalid configuration or
 /// option, demo outside its bounds); 2 malformed input (missing column, bad row: the message
@@ -31,6 +33,9 @@
 #include "loadcomp/cli/report.hpp"
 #include "loadcomp/cli/rt_check.hpp"
 #include "loadcomp/io/config.hpp"
+#ifdef LOADCOMP_WITH_DRIVERS
+#include "loadcomp/cli/cell_commands.hpp"
+#endif
 
 #ifndef LOADCOMP_SOURCE_DIR
 #define LOADCOMP_SOURCE_DIR "."
@@ -209,9 +214,15 @@ int main(int argc, char** argv) {
   rt_cmd->add_option("--config", rt_config_path, "YAML configuration (default: built-in)")
       ->check(CLI::ExistingFile);
 
+#ifdef LOADCOMP_WITH_DRIVERS
+  cli::CellCommands cell_commands(app);  // run, emulate
+#endif
   CLI11_PARSE(app, argc, argv);
 
   try {
+#ifdef LOADCOMP_WITH_DRIVERS
+    if (const int code = cell_commands.dispatch(); code >= 0) return code;
+#endif
     if (*rt_cmd) {
       rt.pipeline = config_from(rt_config_path).pipeline_params();
       const cli::RtCheckReport report = cli::run_rt_check(rt);
