@@ -73,3 +73,7 @@ if(TARGET loadcomp_app)
                    ${CMAKE_CURRENT_BINARY_DIR}/rt_check_test)
   set_tests_properties(loadcomp_rt_check PROPERTIES TIMEOUT 120)
 endif()
+# Drivers, cell runner and emulators (drivers/).
+if(TARGET loadcomp_drivers)
+  add_subdirectory(drivers)
+endif()
