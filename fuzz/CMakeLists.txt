@@ -1,0 +1,41 @@
+# libFuzzer targets of the parsers of data from sockets and files, in a build of their own:
+#   CC=clang CXX=clang++ cmake -S . -B build-fuzz -DLOADCOMP_FUZZ=ON ...   (or `make fuzz`)
+# Each target compiles the sources it fuzzes with coverage instrumentation and AddressSanitizer /
+# UndefinedBehaviorSanitizer, and is a ctest (label `fuzz`) that runs for LOADCOMP_FUZZ_SECONDS
+# from its committed corpus fuzz/corpus/<target>/ (new inputs go to the build tree, never to the
+# source). Another parser gets a target with one loadcomp_add_fuzzer() line.
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "LOADCOMP_FUZZ needs clang (libFuzzer): configure with CXX=clang++")
+endif()
+set(LOADCOMP_FUZZ_SECONDS 20 CACHE STRING "Seconds each fuzz target runs as a test")
+math(EXPR fuzz_test_timeout "${LOADCOMP_FUZZ_SECONDS} * 3 + 60")
+set(fuzz_flags -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
+
+# loadcomp_add_fuzzer(<name> SOURCES <files>... [INCLUDES <dirs>...] [LIBS <targets>...]):
+# fuzz/<name>_fuzzer.cpp with the sources under test.
+function(loadcomp_add_fuzzer name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;INCLUDES;LIBS" ${ARGN})
+  add_executable(${name}_fuzzer ${name}_fuzzer.cpp ${ARG_SOURCES})
+  target_compile_options(${name}_fuzzer PRIVATE ${fuzz_flags} -Wall -Wextra)
+  target_link_options(${name}_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_include_directories(${name}_fuzzer PRIVATE ${ARG_INCLUDES})
+  target_link_libraries(${name}_fuzzer PRIVATE ${ARG_LIBS})
+  set(found ${CMAKE_CURRENT_BINARY_DIR}/corpus/${name})
+  file(MAKE_DIRECTORY ${found})
+  add_test(NAME fuzz_${name}
+           COMMAND ${name}_fuzzer -max_total_time=${LOADCOMP_FUZZ_SECONDS} -timeout=10
+                   -print_final_stats=1 ${found} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
+  set_tests_properties(fuzz_${name} PROPERTIES LABELS fuzz TIMEOUT ${fuzz_test_timeout})
+  add_dependencies(loadcomp_fuzzers ${name}_fuzzer)
+endfunction()
+
+add_custom_target(loadcomp_fuzzers)
+set(drivers ${PROJECT_SOURCE_DIR}/drivers)
+loadcomp_add_fuzzer(rsi_robot_message SOURCES ${drivers}/src/rsi_protocol.cpp
+                    INCLUDES ${drivers}/include)
+loadcomp_add_fuzzer(rsi_sensor_message SOURCES ${drivers}/src/rsi_protocol.cpp
+                    INCLUDES ${drivers}/include)
+loadcomp_add_fuzzer(rdt_records SOURCES ${drivers}/src/netft_protocol.cpp
+                    INCLUDES ${drivers}/include)
+loadcomp_add_fuzzer(rdt_request SOURCES ${drivers}/src/netft_protocol.cpp
+                    INCLUDES ${drivers}/include)

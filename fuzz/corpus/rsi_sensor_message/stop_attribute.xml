@@ -1,0 +1,1 @@
+<Sen Type="ImFree"><RKorr X="0.00" Y="0.00" Z="0.00" A="0.00" B="0.00" C="0.00" /><Stop S="0" /><IPOC>7</IPOC></Sen>
