@@ -131,3 +131,7 @@ pipeline:
   # s, after a fault: faults clear and the human input zero (inside the dead-zone) this long
   # before motion resumes; >= 0.
   resume_delay: 0.2
+
+# The robot and F/T sensor of a cell (`loadcomp run`) have no default: without a `drivers:`
+# section loadcomp talks to no hardware. Keys: docs/configuration.md; example:
+# config/cell_kuka_ati.yaml.

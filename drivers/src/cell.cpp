@@ -80,34 +80,35 @@ RunReport run_cell(const io::Config& config, const RunOptions& options,
 }
 
 void print_run_report(const RunReport& r, std::FILE* out) {
+  const auto n = [](std::uint64_t x) { return static_cast<unsigned long long>(x); };
   std::fprintf(out, "run: %s: %s\n", to_string(r.result), r.reason.c_str());
   std::fprintf(out, "  %llu cycles; latency (robot datagram in -> reply out) median %.1f us, "
                     "p99 %.1f us, max %.1f us; processing median %.1f us, p99 %.1f us\n",
-               static_cast<unsigned long long>(r.cycles), r.latency.median * 1e6,
+               n(r.cycles), r.latency.median * 1e6,
                r.latency.p99 * 1e6, r.latency.max * 1e6, r.processing.median * 1e6,
                r.processing.p99 * 1e6);
   std::fprintf(out, "  control thread: %s\n", r.realtime.describe().c_str());
   std::fprintf(out, "  robot: %llu replies, %llu malformed (%s), %llu stale, %llu foreign, "
                     "%llu cycles missed, %llu clamped\n",
-               static_cast<unsigned long long>(r.robot.replies),
-               static_cast<unsigned long long>(r.robot.malformed),
+               n(r.robot.replies),
+               n(r.robot.malformed),
                r.robot.malformed > 0 ? r.robot.last_error : "-",
-               static_cast<unsigned long long>(r.robot.stale),
-               static_cast<unsigned long long>(r.robot.foreign),
-               static_cast<unsigned long long>(r.robot.skipped),
-               static_cast<unsigned long long>(r.robot.clamped));
+               n(r.robot.stale),
+               n(r.robot.foreign),
+               n(r.robot.skipped),
+               n(r.robot.clamped));
   std::fprintf(out, "  sensor: %llu samples, %llu lost, %llu duplicated, %llu out of order, "
                     "%llu malformed, %llu unhealthy, %llu start requests\n",
-               static_cast<unsigned long long>(r.sensor.samples),
-               static_cast<unsigned long long>(r.sensor.lost),
-               static_cast<unsigned long long>(r.sensor.duplicated),
-               static_cast<unsigned long long>(r.sensor.out_of_order),
-               static_cast<unsigned long long>(r.sensor.malformed),
-               static_cast<unsigned long long>(r.sensor.unhealthy),
-               static_cast<unsigned long long>(r.sensor.start_requests));
+               n(r.sensor.samples),
+               n(r.sensor.lost),
+               n(r.sensor.duplicated),
+               n(r.sensor.out_of_order),
+               n(r.sensor.malformed),
+               n(r.sensor.unhealthy),
+               n(r.sensor.start_requests));
   if (r.dropped_records > 0)
     std::fprintf(out, "  %llu cycle records dropped (recorder too slow)\n",
-                 static_cast<unsigned long long>(r.dropped_records));
+                 n(r.dropped_records));
 }
 
 }  // namespace loadcomp::drivers

@@ -24,7 +24,7 @@ std::uint32_t get_u32(const std::uint8_t* p) noexcept {
          std::uint32_t{p[3]};
 }
 
-/// Meaning of each status bit, from bit 31 down (shared protocol notes, section 1).
+/// Meaning of each status bit, indexed by bit (netft/netft-cpp test/test_status.cpp).
 constexpr const char* kBitNames[32] = {
     "reserved (bit 0)",
     "HTTP",

@@ -254,7 +254,7 @@ void split_tag(std::string_view tag, std::string_view& element, std::string_view
 /// Appends text to [p, end); false when it does not fit.
 bool put(char*& p, char* end, std::string_view text) noexcept {
   if (static_cast<std::size_t>(end - p) < text.size()) return false;
-  std::memcpy(p, text.data(), text.size());
+  if (!text.empty()) std::memcpy(p, text.data(), text.size());
   p += text.size();
   return true;
 }
@@ -394,7 +394,7 @@ ParseError parse_sensor_message(std::string_view xml, std::string_view correctio
   out = SensorMessage{};
   const std::string_view type = doc.attribute(root, "Type");
   out.type_length = static_cast<std::uint8_t>(std::min(type.size(), out.type.size() - 1));
-  std::memcpy(out.type.data(), type.data(), out.type_length);
+  if (out.type_length > 0) std::memcpy(out.type.data(), type.data(), out.type_length);
   std::string_view stop_element, stop_attribute;
   split_tag(stop_tag, stop_element, stop_attribute);
   bool has_ipoc = false;

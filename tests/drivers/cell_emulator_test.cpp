@@ -3,6 +3,7 @@
 #include <array>
 #include <atomic>
 #include <cmath>
+#include <memory>
 #include <string>
 #include <thread>
 
@@ -122,6 +123,26 @@ TEST(CellEmulator, HoldOnZeroWithAbsoluteCorrectionsJumpsOnOneLateReply) {
   }
 }
 
+/// Runs the emulator on a thread while a drivers::NetFtSensor (config: its port filled in)
+/// reads its stream for `seconds`; returns the emulator's report.
+EmulatorReport stream(CellEmulator& emulator, io::NetFtConfig config, double seconds,
+                      std::unique_ptr<drivers::NetFtSensor>& sensor) {
+  config.address = "127.0.0.1";
+  config.port = emulator.sensor_port();
+  sensor = std::make_unique<drivers::NetFtSensor>(config);
+  EmulatorReport report;
+  std::thread robot([&] { report = emulator.run(); });
+  sensor->start(monotonic_now());
+  const double end = monotonic_now() + seconds;
+  while (monotonic_now() < end) {
+    const std::array<int, 1> fds = {sensor->fd()};
+    drivers::wait_readable(fds, 0.01);
+    sensor->service(monotonic_now());
+  }
+  robot.join();
+  return report;
+}
+
 TEST(CellEmulator, TheSensorStreamsThePayloadsWeightAndTheOffsetInCounts) {
   UdpSocket pc("127.0.0.1", 0);
   CellEmulatorParams p = params(pc.local().port(), 0.4);
@@ -129,27 +150,16 @@ TEST(CellEmulator, TheSensorStreamsThePayloadsWeightAndTheOffsetInCounts) {
   p.sensor.rate = 2000.0;
   CellEmulator emulator(p);
   io::NetFtConfig c;
-  c.address = "127.0.0.1";
-  c.port = emulator.sensor_port();
   c.counts_per_force = p.sensor.counts_per_force;
   c.counts_per_torque = p.sensor.counts_per_torque;
   c.streaming = io::NetFtStreaming::kBuffered;
-  drivers::NetFtSensor sensor(c);
-  EmulatorReport report;
-  std::thread robot([&] { report = emulator.run(); });
-  sensor.start(monotonic_now());
-  const double end = monotonic_now() + 0.6;
-  while (monotonic_now() < end) {
-    const std::array<int, 1> fds = {sensor.fd()};
-    drivers::wait_readable(fds, 0.01);
-    sensor.service(monotonic_now());
-  }
-  robot.join();
-  const drivers::WrenchReading& r = sensor.take();
+  std::unique_ptr<drivers::NetFtSensor> sensor;
+  const EmulatorReport report = stream(emulator, c, 0.6, sensor);
+  const drivers::WrenchReading& r = sensor->take();
   ASSERT_GT(r.samples, 500u);
   EXPECT_EQ(report.start_requests, 1u);
-  EXPECT_EQ(sensor.stats().lost, 0u);
-  EXPECT_EQ(sensor.stats().datagrams * 10, sensor.stats().samples);  // buffered by 10
+  EXPECT_EQ(sensor->stats().lost, 0u);
+  EXPECT_EQ(sensor->stats().datagrams * 10, sensor->stats().samples);  // buffered by 10
   // At rest, z down, the cylinder's weight: the sensor holds it up, so it reads f = +m·g along
   // base z, i.e. −m·g along its own z (sensor_on_load), plus the offset.
   const Vector6d expected_nc = load::non_contact_wrench(
@@ -172,21 +182,10 @@ TEST(CellEmulator, TransportFaultsAreInjected) {
   p.sensor.status = {{0.2, 0.3, 0x40000000u}};
   CellEmulator emulator(p);
   io::NetFtConfig c;
-  c.address = "127.0.0.1";
-  c.port = emulator.sensor_port();
   c.counts_per_force = c.counts_per_torque = 1e6;
-  drivers::NetFtSensor sensor(c);
-  EmulatorReport report;
-  std::thread robot([&] { report = emulator.run(); });
-  sensor.start(monotonic_now());
-  const double end = monotonic_now() + 0.7;
-  while (monotonic_now() < end) {
-    const std::array<int, 1> fds = {sensor.fd()};
-    drivers::wait_readable(fds, 0.01);
-    sensor.service(monotonic_now());
-  }
-  robot.join();
-  const drivers::SensorStats& s = sensor.stats();
+  std::unique_ptr<drivers::NetFtSensor> sensor;
+  const EmulatorReport report = stream(emulator, c, 0.7, sensor);
+  const drivers::SensorStats& s = sensor->stats();
   EXPECT_GT(report.datagrams_dropped, 0u);
   EXPECT_GT(report.datagrams_duplicated, 0u);
   EXPECT_GT(report.datagrams_reordered, 0u);

@@ -76,6 +76,19 @@ RobotRead read_cycle(KukaRsiRobot& robot, RobotCycle& cycle) {
 constexpr std::uint64_t kIpoc = 4294967296ull + 1000;  // beyond 2³²
 const rsi::Cartesian kDown = {500.0, 0.0, 400.0, 180.0, 0.0, 180.0};
 
+/// A driver in absolute mode that has read the controller's first cycle, at kDown.
+class KukaRsiRobotStarted : public testing::Test {
+ protected:
+  KukaRsiRobotStarted() : robot(config()), controller(robot.local().port()) {}
+  void SetUp() override {
+    controller.send_cycle(kIpoc, kDown);
+    ASSERT_EQ(read_cycle(robot, c), RobotRead::kCycle);
+  }
+  KukaRsiRobot robot;
+  FakeController controller;
+  RobotCycle c;
+};
+
 TEST(KukaRsiRobot, ReadsTheActualPoseOnTheRobotsClock) {
   KukaRsiRobot robot(config());
   FakeController controller(robot.local().port());
@@ -98,12 +111,7 @@ TEST(KukaRsiRobot, ReadsTheActualPoseOnTheRobotsClock) {
   EXPECT_EQ(c.late_replies, 2);
 }
 
-TEST(KukaRsiRobot, AnswersWithTheCorrectionFromTheFirstPoseAndTheIpocUnchanged) {
-  KukaRsiRobot robot(config());
-  FakeController controller(robot.local().port());
-  controller.send_cycle(kIpoc, kDown);
-  RobotCycle c;
-  ASSERT_EQ(read_cycle(robot, c), RobotRead::kCycle);
+TEST_F(KukaRsiRobotStarted, AnswersWithTheCorrectionFromTheFirstPoseAndTheIpocUnchanged) {
   // 10 mm along base x, 1° about base z.
   Pose ref{c.pose.p_base_flange + Eigen::Vector3d(0.01, 0.0, 0.0),
            Eigen::Quaterniond(Eigen::AngleAxisd(1.0 * kDegree, Eigen::Vector3d::UnitZ())) *
@@ -168,12 +176,7 @@ TEST(KukaRsiRobot, RoundedStepsDoNotDrift) {
   EXPECT_NEAR((robot.commanded().p - start).x() * 1e3, sum, 1e-9);
 }
 
-TEST(KukaRsiRobot, ClampsEachComponentToItsLimit) {
-  KukaRsiRobot robot(config());
-  FakeController controller(robot.local().port());
-  controller.send_cycle(kIpoc, kDown);
-  RobotCycle c;
-  ASSERT_EQ(read_cycle(robot, c), RobotRead::kCycle);
+TEST_F(KukaRsiRobotStarted, ClampsEachComponentToItsLimit) {
   const Pose ref{c.pose.p_base_flange + Eigen::Vector3d(1.0, -0.01, 0.0), c.pose.q_base_flange};
   ASSERT_TRUE(robot.reply(&ref));
   EXPECT_NE(controller.reply().find("<RKorr X=\"50.0000\" Y=\"-10.0000\""), std::string::npos);
@@ -207,12 +210,7 @@ TEST(KukaRsiRobot, StopRequestsReachTheRobotThroughTheStopTag) {
   EXPECT_FALSE(KukaRsiRobot(config()).can_request_stop());
 }
 
-TEST(KukaRsiRobot, IgnoresStaleMalformedAndForeignDatagrams) {
-  KukaRsiRobot robot(config());
-  FakeController controller(robot.local().port());
-  controller.send_cycle(kIpoc, kDown);
-  RobotCycle c;
-  ASSERT_EQ(read_cycle(robot, c), RobotRead::kCycle);
+TEST_F(KukaRsiRobotStarted, IgnoresStaleMalformedAndForeignDatagrams) {
   controller.send_cycle(kIpoc, kDown);  // the same IPOC again
   EXPECT_EQ(read_cycle(robot, c), RobotRead::kIgnored);
   EXPECT_EQ(robot.stats().stale, 1u);
@@ -229,12 +227,7 @@ TEST(KukaRsiRobot, IgnoresStaleMalformedAndForeignDatagrams) {
   EXPECT_EQ(robot.stats().cycles, 1u);
 }
 
-TEST(KukaRsiRobot, ReadAndReplyDoNotAllocate) {
-  KukaRsiRobot robot(config());
-  FakeController controller(robot.local().port());
-  controller.send_cycle(kIpoc, kDown);
-  RobotCycle c;
-  ASSERT_EQ(read_cycle(robot, c), RobotRead::kCycle);
+TEST_F(KukaRsiRobotStarted, ReadAndReplyDoNotAllocate) {
   robot.reply(nullptr);
   controller.send_cycle(kIpoc + 4, kDown);
   const std::array<int, 1> fds = {robot.fd()};

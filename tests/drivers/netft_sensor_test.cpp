@@ -68,6 +68,19 @@ netft::Record record(std::uint32_t sequence, std::int32_t fx, std::uint32_t stat
   return r;
 }
 
+/// A sensor whose start request the fake has received (the stream can be sent).
+class NetFtSensorStarted : public testing::Test {
+ protected:
+  NetFtSensorStarted() : sensor(fake.config()) {}
+  void SetUp() override {
+    sensor.start(monotonic_now());
+    ASSERT_TRUE(fake.next_request(request));
+  }
+  FakeSensor fake;
+  NetFtSensor sensor;
+  netft::Request request;
+};
+
 /// Services the sensor until `samples` samples have been accepted (at most 1 s).
 void service_until(NetFtSensor& sensor, std::uint64_t samples) {
   const double deadline = monotonic_now() + 1.0;
@@ -111,12 +124,7 @@ TEST(NetFtSensor, StartsTheStreamAndAveragesTheRecordsOfACycle) {
   EXPECT_NEAR(again.wrench_sensor(0), 3.0, 1e-12);
 }
 
-TEST(NetFtSensor, DropsDuplicatedAndReorderedRecordsAndCountsLostOnes) {
-  FakeSensor fake;
-  NetFtSensor sensor(fake.config());
-  sensor.start(monotonic_now());
-  netft::Request request;
-  ASSERT_TRUE(fake.next_request(request));
+TEST_F(NetFtSensorStarted, DropsDuplicatedAndReorderedRecordsAndCountsLostOnes) {
   // 1, 2, 2 (duplicate), 5 (3 and 4 lost), 4 (late: dropped), 6; then a buffered datagram 7, 8, 9.
   for (const std::uint32_t s : {1u, 2u, 2u, 5u, 4u, 6u}) fake.send({record(s, 1000 * static_cast<std::int32_t>(s))});
   fake.send({record(7, 7000), record(8, 8000), record(9, 9000)});
@@ -132,12 +140,7 @@ TEST(NetFtSensor, DropsDuplicatedAndReorderedRecordsAndCountsLostOnes) {
   EXPECT_NEAR(r.wrench_sensor(0), (1 + 2 + 5 + 6 + 7 + 8 + 9) / 7.0, 1e-12);
 }
 
-TEST(NetFtSensor, AcceptsAStreamThatStartsOver) {
-  FakeSensor fake;
-  NetFtSensor sensor(fake.config());
-  sensor.start(monotonic_now());
-  netft::Request request;
-  ASSERT_TRUE(fake.next_request(request));
+TEST_F(NetFtSensorStarted, AcceptsAStreamThatStartsOver) {
   fake.send({record(50000, 1)});
   fake.send({record(1, 2)});  // a new stream, not a record 49999 places late
   service_until(sensor, 2);
@@ -146,12 +149,7 @@ TEST(NetFtSensor, AcceptsAStreamThatStartsOver) {
   EXPECT_EQ(sensor.stats().out_of_order, 0u);
 }
 
-TEST(NetFtSensor, StatusWordsDecideTheHealthOfTheReading) {
-  FakeSensor fake;
-  NetFtSensor sensor(fake.config());
-  sensor.start(monotonic_now());
-  netft::Request request;
-  ASSERT_TRUE(fake.next_request(request));
+TEST_F(NetFtSensorStarted, StatusWordsDecideTheHealthOfTheReading) {
   fake.send({record(1, 1, 0x80010000u)});  // threshold monitor: a warning, the sample is good
   service_until(sensor, 1);
   EXPECT_EQ(sensor.take().health, ReadingHealth::kOk);
@@ -170,12 +168,7 @@ TEST(NetFtSensor, StatusWordsDecideTheHealthOfTheReading) {
   EXPECT_EQ(sensor.stats().last_bad_status, 0x40000000u);
 }
 
-TEST(NetFtSensor, MalformedAndForeignDatagramsAreCountedAndIgnored) {
-  FakeSensor fake;
-  NetFtSensor sensor(fake.config());
-  sensor.start(monotonic_now());
-  netft::Request request;
-  ASSERT_TRUE(fake.next_request(request));
+TEST_F(NetFtSensorStarted, MalformedAndForeignDatagramsAreCountedAndIgnored) {
   fake.send_bytes(std::vector<std::uint8_t>(35, 0));
   UdpSocket stranger("127.0.0.1", 0);
   std::vector<std::uint8_t> one(netft::kRecordSize, 0);
@@ -211,12 +204,7 @@ TEST(NetFtSensor, RetriesTheStartThenGivesUp) {
   EXPECT_EQ(sensor.stats().start_requests, 3u);
 }
 
-TEST(NetFtSensor, ASilentStreamIsRequestedAgain) {
-  FakeSensor fake;
-  NetFtSensor sensor(fake.config());
-  sensor.start(monotonic_now());
-  netft::Request request;
-  ASSERT_TRUE(fake.next_request(request));
+TEST_F(NetFtSensorStarted, ASilentStreamIsRequestedAgain) {
   fake.send({record(1, 1)});
   service_until(sensor, 1);
   ASSERT_EQ(sensor.link(), SensorLink::kStreaming);
@@ -251,12 +239,7 @@ TEST(NetFtSensor, BuffersAreRequestedWhenConfiguredAndTheStreamIsStoppedAtTheEnd
   EXPECT_EQ(request.command, 0x0000);
 }
 
-TEST(NetFtSensor, ServiceAndTakeDoNotAllocate) {
-  FakeSensor fake;
-  NetFtSensor sensor(fake.config());
-  sensor.start(monotonic_now());
-  netft::Request request;
-  ASSERT_TRUE(fake.next_request(request));
+TEST_F(NetFtSensorStarted, ServiceAndTakeDoNotAllocate) {
   std::vector<std::uint8_t> datagram(3 * netft::kRecordSize);
   for (std::uint32_t s = 1; s <= 3; ++s)
     netft::encode_record(record(s, 5), std::span<std::uint8_t, netft::kRecordSize>(

@@ -184,6 +184,22 @@ TEST(RsiProtocol, TheRobotReadsTheReplyBack) {
             ParseError::kMissingAttribute);
 }
 
+TEST(RsiProtocol, AReplyWithoutTypeParsesWithAnEmptyType) {
+  // Found by fuzzing: an absent attribute is an empty view (no copy from it).
+  SensorMessage m;
+  ASSERT_EQ(parse_sensor_message("<Sen><RKorr X=\"1\" Y=\"2\" Z=\"3\" A=\"4\" B=\"5\" C=\"6\"/>"
+                                 "<IPOC>9</IPOC></Sen>",
+                                 "RKorr", "", m),
+            ParseError::kNone);
+  EXPECT_EQ(m.type_text(), "");
+  EXPECT_EQ(m.correction, (Cartesian{1, 2, 3, 4, 5, 6}));
+  std::array<char, 256> out{};
+  const std::size_t n = encode_sensor_message({"", "RKorr", "", 1}, m.correction, false, m.ipoc, out);
+  EXPECT_EQ(std::string(out.data(), n),
+            "<Sen Type=\"\"><RKorr X=\"1.0\" Y=\"2.0\" Z=\"3.0\" A=\"4.0\" B=\"5.0\" C=\"6.0\" />"
+            "<IPOC>9</IPOC></Sen>");
+}
+
 TEST(RsiProtocol, RobotDatagramsRoundTrip) {
   RobotMessage m;
   m.ipoc = Ipoc::from_value(4294967296ull + 4);

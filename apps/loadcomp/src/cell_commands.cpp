@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "loadcomp/drivers/cell.hpp"
+#include "loadcomp/drivers/realtime.hpp"
 #include "loadcomp/emulators/cell_emulator.hpp"
 #include "loadcomp/io/config.hpp"
 #include "loadcomp/sim/scenario.hpp"
@@ -65,6 +66,8 @@ CellCommands::CellCommands(CLI::App& app) {
   emulate_->add_option("--timeout", timeout_, "the RSI Timeout: late replies before the robot stops")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  emulate_->add_flag("--no-realtime", emulate_no_realtime_,
+                     "do not ask for SCHED_FIFO (drivers.priority) and locked memory");
 }
 
 int CellCommands::dispatch() {
@@ -102,6 +105,10 @@ int CellCommands::emulate() {
                scenario.name.c_str(), params.duration, params.robot.address.c_str(),
                params.robot.port, params.robot.cycle * 1e3, params.sensor.address.c_str(),
                emulator.sensor_port(), params.sensor.rate);
+  // The controller keeps time like a real one when the system lets it.
+  const drivers::RealtimeStatus realtime =
+      drivers::make_realtime(emulate_no_realtime_ ? 0 : config.drivers.priority);
+  std::fprintf(stderr, "emulate: %s\n", realtime.describe().c_str());
   catch_signals();
   const emulators::EmulatorReport report = emulator.run(&g_interrupted);
   emulators::print_emulator_report(report, stderr);

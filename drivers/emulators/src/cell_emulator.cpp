@@ -499,23 +499,24 @@ CellEmulatorParams emulator_params(const io::Config& config, const sim::Scenario
 }
 
 void print_emulator_report(const EmulatorReport& r, std::FILE* out) {
+  const auto n = [](std::uint64_t x) { return static_cast<unsigned long long>(x); };
   std::fprintf(out, "emulate: %s\n", r.reason.c_str());
   std::fprintf(out, "  robot: %llu cycles, %llu answered in time, %llu late (at most %llu in a "
                     "row), %llu bad replies\n",
-               static_cast<unsigned long long>(r.cycles),
-               static_cast<unsigned long long>(r.replies_in_time),
-               static_cast<unsigned long long>(r.late),
-               static_cast<unsigned long long>(r.max_consecutive_late),
-               static_cast<unsigned long long>(r.bad_replies));
+               n(r.cycles),
+               n(r.replies_in_time),
+               n(r.late),
+               n(r.max_consecutive_late),
+               n(r.bad_replies));
   std::fprintf(out, "  sensor: %llu records sent; %llu start, %llu stop, %llu bias requests; "
                     "%llu datagrams dropped, %llu duplicated, %llu reordered\n",
-               static_cast<unsigned long long>(r.records_sent),
-               static_cast<unsigned long long>(r.start_requests),
-               static_cast<unsigned long long>(r.stop_requests),
-               static_cast<unsigned long long>(r.bias_requests),
-               static_cast<unsigned long long>(r.datagrams_dropped),
-               static_cast<unsigned long long>(r.datagrams_duplicated),
-               static_cast<unsigned long long>(r.datagrams_reordered));
+               n(r.records_sent),
+               n(r.start_requests),
+               n(r.stop_requests),
+               n(r.bias_requests),
+               n(r.datagrams_dropped),
+               n(r.datagrams_duplicated),
+               n(r.datagrams_reordered));
 }
 
 }  // namespace loadcomp::emulators

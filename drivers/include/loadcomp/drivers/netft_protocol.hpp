@@ -1,7 +1,7 @@
 #pragma once
 /// @file ATI Net F/T (also Axia80, NetBox) Raw Data Transfer (RDT) over UDP: the byte layout of
-/// requests and records, and the meaning of the status word. Sources and pitfalls:
-/// shared protocol notes, section 1 (docs/kuka_rsi.md lists the ones loadcomp designs against).
+/// requests and records, and the meaning of the status word (docs/drivers.md, "ATI Net F/T",
+/// lists the sources and the decisions).
 ///
 /// Everything on the wire is big-endian. Codecs take and give bytes, never allocate, never throw.
 

@@ -5,7 +5,7 @@
 ///   loadcomp run     --config CELL.yaml [--duration S] [--record FILE.csv] [--dry-run]
 ///                    [--no-realtime]
 ///   loadcomp emulate --config CELL.yaml [--scenario NAME|FILE.yaml] [--duration S]
-///                    [--sensor-rate HZ] [--timeout N]
+///                    [--sensor-rate HZ] [--timeout N] [--no-realtime]
 ///
 /// run exits 0 when it stopped normally (duration, Ctrl-C / SIGTERM) with the robot brought to
 /// rest, 1 otherwise (robot silent or never connected, sensor fault or silent, tracking error,
@@ -35,7 +35,7 @@ class CellCommands {
   std::string run_config_, record_path_, emulate_config_, scenario_ = "hand_guiding";
   double run_duration_ = 0.0, emulate_duration_ = 0.0, sensor_rate_ = 1000.0;
   int timeout_ = 100;
-  bool dry_run_ = false, no_realtime_ = false;
+  bool dry_run_ = false, no_realtime_ = false, emulate_no_realtime_ = false;
 };
 
 }  // namespace loadcomp::cli

@@ -1,0 +1,1 @@
+<Sen><RKorr X="1" Y="2" Z="3" A="4" B="5" C="6"/><IPOC>9</IPOC></Sen>
