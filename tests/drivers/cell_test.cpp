@@ -240,9 +240,18 @@ TEST(Cell, FreeMotionOfThePayloadMovesTheRobotByLessThanHalfAMillimetre) {
     worst_angle = std::max(worst_angle, std::hypot(c[3], c[4], c[5]));
     peak_speed = std::max(peak_speed, (o.emulator.log[k].programmed.p - o.emulator.log[k - 1].programmed.p).norm() / 0.004);
   }
-  std::printf("free motion up to %.2f m/s: largest correction %.3f mm, %.4f deg\n", peak_speed,
-              worst, worst_angle);
+  // The emulated robot moved as smoothly as its program (≈ 2.9 m/s² at most), whatever the
+  // scheduling of the emulator's thread.
+  double peak_acceleration = 0.0;
+  for (std::size_t k = 2; k < o.emulator.log.size(); ++k) {
+    const auto& l = o.emulator.log;
+    peak_acceleration = std::max(
+        peak_acceleration, (l[k].actual.p - 2.0 * l[k - 1].actual.p + l[k - 2].actual.p).norm() / (0.004 * 0.004));
+  }
+  std::printf("free motion up to %.2f m/s and %.2f m/s^2: largest correction %.3f mm, %.4f deg\n",
+              peak_speed, peak_acceleration, worst, worst_angle);
   EXPECT_GT(peak_speed, 0.8);
+  EXPECT_LT(peak_acceleration, 3.5);
   EXPECT_LT(worst, 0.5);
   for (const CycleRecord& r : o.records) {
     if ((r.contact.human.array() == 0.0).all()) continue;

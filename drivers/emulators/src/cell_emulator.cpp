@@ -446,13 +446,15 @@ EmulatorReport CellEmulator::run(const std::atomic<bool>* interrupt) {
       report.stop = EmulatorStop::kInterrupted;
       break;
     }
-    const double next = std::min(t_deadline, t_record);
+    // Records after t_cycle wait for cycle k: its command sets the servo target from t_cycle on.
+    const bool record_first = t_record < t_cycle;
+    const double next = record_first ? t_record : t_deadline;
     const double now = drivers::monotonic_now() - s.t0;
     if (now < next) drivers::wait_readable(sockets, next - now);
     s.drain_sensor();
     s.drain_robot(t_deadline);
     if (drivers::monotonic_now() - s.t0 < next) continue;
-    if (t_record < t_deadline) {
+    if (record_first) {
       s.record_event(t_record);
       ++j;
     } else if (!s.cycle_event()) {

@@ -128,7 +128,8 @@ struct EmulatorReport {
 
 /// Plays the cell in real time from construction to run()'s end. Events, in time order:
 ///  - robot cycle k at t_k = k·cycle: the plant is advanced to t_k; the reply to cycle k−1
-///    counts if it arrived (kernel time) before t_k with that cycle's IPOC, the right Type and a
+///    counts if it arrived (kernel time) before t_k — or, when this process sent cycle k−1 late,
+///    within 3/4 of a cycle after sending it — with that cycle's IPOC, the right Type and a
 ///    parsable correction, else the cycle is late (Delay + 1; HOLDON decides the value; Timeout
 ///    stops the robot). The correction in force is clamped to the POSCORR limits and added to
 ///    the programmed pose (absolute: the total; relative: the sum of all) as
@@ -142,7 +143,8 @@ struct EmulatorReport {
 ///    status bit 17 (| bit 31) when saturated and the status windows; the transport faults.
 ///  - requests on the RDT port: 0x0002 / 0x0003 start streaming to the sender (rdt_sequence
 ///    restarts at 1), 0x0000 stops, 0x0042 biases (the current counts become zero).
-/// The plant steps at h = cycle / ⌈cycle / min(0.5 ms, 1/rate)⌉.
+/// The plant steps at h = cycle / ⌈cycle / min(0.5 ms, 1/rate)⌉; records after t_k wait for
+/// cycle k, whose command drives the servo from t_k on.
 class CellEmulator {
  public:
   /// Validates and binds the sensor's socket and the robot's client socket; throws
