@@ -1,5 +1,6 @@
 #include "loadcomp/drivers/cell_runner.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
@@ -120,8 +121,16 @@ RunResult CellRunner::poll(double timeout) noexcept {
     sensor_.start(now);
   }
   const std::array<int, 2> sockets = {robot_.fd(), sensor_.fd()};
+  const double t_asleep = now;
   wait_readable(sockets, timeout);
   now = monotonic_now();
+  // Time this thread was not running (it woke far later than asked, e.g. a stalled VM) is not
+  // the robot's silence: the robot's datagrams of that time, if any, are read just below.
+  const double overslept = now - t_asleep - std::max(timeout, 0.0);
+  if (overslept > 2.0 * robot_.cycle_time()) {
+    t_last_cycle_ += overslept;
+    t_begin_ += overslept;
+  }
   sensor_.service(now);
   bool have_cycle = false;
   for (RobotRead r; (r = robot_.read(cycle_)) != RobotRead::kNone;)
