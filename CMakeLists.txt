@@ -28,6 +28,7 @@ cmake_dependent_option(LOADCOMP_BUILD_BENCH
   ON "LOADCOMP_BUILD_SIM;LOADCOMP_BUILD_BASELINE" OFF)
 option(LOADCOMP_BUILD_DRIVERS "Build the sensor and robot drivers (drivers/, when present)" ON)
 option(LOADCOMP_BUILD_TESTS "Build the tests (tests/; GoogleTest) of the parts that are built" ON)
+option(LOADCOMP_FUZZ "Build the libFuzzer targets of the parsers (fuzz/; needs clang)" OFF)
 
 # loadcomp_find(<what> <debian package> <find_package arguments...>): finds a dependency of
 # <what> (a part or an LOADCOMP_BUILD_* option) or stops, naming the package to install.
@@ -152,3 +153,7 @@ install(FILES ${PROJECT_BINARY_DIR}/loadcompConfig.cmake
               ${PROJECT_BINARY_DIR}/loadcompConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/loadcomp)
 install(FILES config/default.yaml DESTINATION ${CMAKE_INSTALL_DATADIR}/loadcomp)
+if(LOADCOMP_FUZZ)
+  enable_testing()
+  add_subdirectory(fuzz)  # libFuzzer targets of the parsers (a clang build, see fuzz/)
+endif()

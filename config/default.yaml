@@ -145,3 +145,7 @@ pipeline:
   # true: an enabling input (three-position enabling switch, a digital input of the robot)
   # must be held for motion; releasing it stops and latches like a fault.
   enabling_input: false
+
+# The robot and F/T sensor of a cell (`loadcomp run`) have no default: without a `drivers:`
+# section loadcomp talks to no hardware. Keys: docs/configuration.md; example:
+# config/cell_kuka_ati.yaml.

@@ -90,6 +90,10 @@ if(TARGET loadcomp_app)
                    ${CMAKE_CURRENT_BINARY_DIR}/scratch/rt_check)
   set_tests_properties(loadcomp_rt_check PROPERTIES TIMEOUT 120)
 endif()
+# Drivers, cell runner and emulators (drivers/).
+if(TARGET loadcomp_drivers)
+  add_subdirectory(drivers)
+endif()
 
 get_property(left_out GLOBAL PROPERTY LOADCOMP_TESTS_LEFT_OUT)
 if(left_out)

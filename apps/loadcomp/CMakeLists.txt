@@ -10,4 +10,11 @@ target_link_libraries(loadcomp_app PRIVATE loadcomp::io loadcomp::identification
 # `loadcomp demo` finds the bundled log and the plot script here unless told otherwise.
 target_compile_definitions(loadcomp_app PRIVATE LOADCOMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+# run and emulate: the cell runner and the emulated cell (drivers/), when built.
+if(TARGET loadcomp::drivers)
+  target_sources(loadcomp_app PRIVATE src/cell_commands.cpp)
+  target_link_libraries(loadcomp_app PRIVATE loadcomp::drivers loadcomp::emulators loadcomp::sim)
+  target_compile_definitions(loadcomp_app PRIVATE LOADCOMP_WITH_DRIVERS)
+endif()
+
 install(TARGETS loadcomp_app RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -10,6 +10,7 @@
 #include "loadcomp/control/admittance_controller.hpp"
 #include "loadcomp/control/pipeline.hpp"
 #include "loadcomp/estimation/pose_differentiator.hpp"
+#include "loadcomp/io/drivers_config.hpp"
 #include "loadcomp/load/inertial_parameters.hpp"
 
 namespace loadcomp::io {
@@ -36,6 +37,8 @@ struct Config {
   control::AdmittanceControllerParams admittance;
   /// Key `pipeline`: input age, resume rule and delay, tracking limits, enabling input.
   control::PipelineSupervisionParams pipeline;
+  /// Key `drivers`: the robot and F/T sensor of a cell (no default: absent, no hardware).
+  DriversConfig drivers;
 
   /// The pipeline of these sections (differentiator, contact, admittance, pipeline); each
   /// value has its one source above.
