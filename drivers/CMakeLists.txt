@@ -12,9 +12,13 @@ target_include_directories(loadcomp_drivers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/i
 target_link_libraries(loadcomp_drivers PUBLIC loadcomp::loadcomp loadcomp::io Threads::Threads
                       PRIVATE loadcomp_warnings)
 
-# The emulated cell: a KUKA RSI controller and an ATI Net F/T around the simulator.
-add_library(loadcomp_emulators emulators/src/cell_emulator.cpp)
-add_library(loadcomp::emulators ALIAS loadcomp_emulators)
-target_include_directories(loadcomp_emulators PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/emulators/include)
-target_link_libraries(loadcomp_emulators PUBLIC loadcomp_drivers loadcomp::sim
-                      PRIVATE loadcomp_warnings)
+# The emulated cell: a KUKA RSI controller and an ATI Net F/T around the simulator (built with
+# the simulator, LOADCOMP_BUILD_SIM).
+if(TARGET loadcomp::sim)
+  add_library(loadcomp_emulators emulators/src/cell_emulator.cpp)
+  add_library(loadcomp::emulators ALIAS loadcomp_emulators)
+  target_include_directories(loadcomp_emulators PUBLIC
+                             ${CMAKE_CURRENT_SOURCE_DIR}/emulators/include)
+  target_link_libraries(loadcomp_emulators PUBLIC loadcomp_drivers loadcomp::sim
+                        PRIVATE loadcomp_warnings)
+endif()

@@ -11,7 +11,7 @@ target_link_libraries(loadcomp_app PRIVATE loadcomp::io loadcomp::identification
 target_compile_definitions(loadcomp_app PRIVATE LOADCOMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # run and emulate: the cell runner and the emulated cell (drivers/), when built.
-if(TARGET loadcomp::drivers)
+if(TARGET loadcomp::drivers AND TARGET loadcomp::emulators)
   target_sources(loadcomp_app PRIVATE src/cell_commands.cpp)
   target_link_libraries(loadcomp_app PRIVATE loadcomp::drivers loadcomp::emulators loadcomp::sim)
   target_compile_definitions(loadcomp_app PRIVATE LOADCOMP_WITH_DRIVERS)

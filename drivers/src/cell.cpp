@@ -24,11 +24,6 @@ std::unique_ptr<ForceTorqueSensor> make_sensor(const io::DriversConfig& drivers)
 }
 
 CellRunnerParams runner_params(const io::Config& config) {
-  if (config.offset_mode == io::OffsetMode::kTare)
-    throw std::invalid_argument(
-        "contact.offset.mode: tare is not available in `loadcomp run` (the pipeline cannot be "
-        "told the pose of the tare); use estimate (the offset at rest at start-up, optionally "
-        "after drivers.sensor.bias_at_start) or fixed");
   const io::DriversConfig& d = config.drivers;
   CellRunnerParams p;
   p.pipeline = config.pipeline_params();

@@ -8,11 +8,8 @@ loadcomp_add_test(netft_sensor_test netft_sensor_test.cpp LIBS loadcomp::drivers
 loadcomp_add_test(kuka_rsi_robot_test kuka_rsi_robot_test.cpp LIBS loadcomp::drivers)
 loadcomp_add_test(cell_runner_test cell_runner_test.cpp LIBS loadcomp::drivers)
 loadcomp_add_test(cell_emulator_test cell_emulator_test.cpp LIBS loadcomp::emulators)
-loadcomp_add_test(cell_test cell_test.cpp LIBS loadcomp::emulators)
-if(TARGET loadcomp_cli)
-  # The recording of a run read back by `loadcomp replay` (cli::replay).
-  target_link_libraries(cell_test PRIVATE loadcomp_cli)
-endif()
+# The recording of a run is read back by `loadcomp replay` (io::replay).
+loadcomp_add_test(cell_test cell_test.cpp LIBS loadcomp::emulators loadcomp::io)
 if(TARGET loadcomp_app)
   # `loadcomp run` against `loadcomp emulate`, as a user starts them.
   add_test(NAME loadcomp_run_emulate

@@ -12,8 +12,8 @@
 
 #include <gtest/gtest.h>
 
-#include "loadcomp/cli/csv.hpp"
-#include "loadcomp/cli/replay.hpp"
+#include "loadcomp/io/csv.hpp"
+#include "loadcomp/io/replay.hpp"
 #include "loadcomp/control/pipeline.hpp"
 #include "loadcomp/drivers/cell_runner.hpp"
 #include "loadcomp/drivers/kuka_rsi_robot.hpp"
@@ -399,25 +399,25 @@ TEST(Cell, TheRecordingReplaysToTheSameHumanWrenchAndReference) {
 
   // 1. `loadcomp replay` of the recording: the same human wrench on every row it writes.
   const io::Config config = cell_config();
-  cli::ReplayOptions options;
+  io::ReplayOptions options;
   options.differentiator = config.differentiator;
   options.contact = config.contact;
   const std::string replayed = testing::TempDir() + "/loadcomp_cell_replayed.csv";
-  const cli::ReplayReport report = cli::replay(s.record_path, replayed, options);
+  const io::ReplayReport report = io::replay(s.record_path, replayed, options);
   EXPECT_GT(report.rows_written, 800u);
   std::vector<std::string> human = {"human_fx", "human_fy", "human_fz", "human_tx", "human_ty", "human_tz"};
   std::vector<std::string> columns = {"t"};
   columns.insert(columns.end(), human.begin(), human.end());
-  cli::CsvReader recorded(s.record_path, columns), replay(replayed, columns);
+  io::CsvReader recorded(s.record_path, columns), replay(replayed, columns);
   std::vector<double> a(7), b(7);
   std::size_t compared = 0, pushed = 0;
   ASSERT_TRUE(replay.next(b));
   while (recorded.next(a)) {
     if (a[0] != b[0]) continue;  // a row replay skipped: no reading fed that cycle
     for (int i = 1; i < 7; ++i) {
-      char x[cli::kMaxNumberChars], y[cli::kMaxNumberChars];
-      *cli::format_g9(a[i], x) = '\0';
-      *cli::format_g9(b[i], y) = '\0';
+      char x[io::kMaxNumberChars], y[io::kMaxNumberChars];
+      *io::format_g9(a[i], x) = '\0';
+      *io::format_g9(b[i], y) = '\0';
       ASSERT_STREQ(x, y) << columns[i] << " at t = " << a[0];  // replay writes 9 digits
     }
     pushed += std::abs(a[1]) > 1.0;
@@ -432,7 +432,7 @@ TEST(Cell, TheRecordingReplaysToTheSameHumanWrenchAndReference) {
                                  "tx", "ty", "tz", "wrench_given", "ref_px", "ref_py", "ref_pz",
                                  "ref_qw", "ref_qx", "ref_qy", "ref_qz"};
   in.insert(in.end(), human.begin(), human.end());
-  cli::CsvReader rows(s.record_path, in);
+  io::CsvReader rows(s.record_path, in);
   std::vector<double> v(in.size());
   control::Pipeline pipeline(config.pipeline_params());
   control::WrenchSample wrench;

@@ -24,9 +24,7 @@ std::unique_ptr<Robot> make_robot(const io::DriversConfig& drivers);
 std::unique_ptr<ForceTorqueSensor> make_sensor(const io::DriversConfig& drivers);
 
 /// The runner's parameters from a configuration: its pipeline, drivers.max_tracking_*,
-/// stop_timeout, priority, the robot's timeouts and the sensor's bias_at_start. Throws
-/// std::invalid_argument for contact.offset.mode: tare (control::Pipeline cannot be told the pose
-/// of the tare yet; use estimate or fixed).
+/// stop_timeout, priority, the robot's timeouts and the sensor's bias_at_start.
 CellRunnerParams runner_params(const io::Config& config);
 
 struct RunOptions {
