@@ -14,6 +14,7 @@ option(LOADCOMP_BUILD_TESTS "Build the tests" ON)
 option(LOADCOMP_BUILD_BENCH "Build the benchmarks" ON)
 option(LOADCOMP_BUILD_APPS "Build the command-line tool" ON)
 option(LOADCOMP_BUILD_DRIVERS "Build the robot and sensor drivers, the cell runner and the emulators" ON)
+option(LOADCOMP_BUILD_EGM "Build the ABB EGM robot driver and its emulator (needs protobuf: libprotobuf-dev, protobuf-compiler)" ON)
 option(LOADCOMP_FUZZ "Build the libFuzzer targets of the parsers (needs clang; see fuzz/)" OFF)
 
 include(GNUInstallDirs)

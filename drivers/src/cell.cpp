@@ -2,6 +2,9 @@
 
 #include <stdexcept>
 
+#ifdef LOADCOMP_WITH_ABB_EGM
+#include "loadcomp/drivers/abb_egm_robot.hpp"
+#endif
 #include "loadcomp/drivers/kuka_rsi_robot.hpp"
 #include "loadcomp/drivers/netft_sensor.hpp"
 
@@ -10,9 +13,18 @@ namespace loadcomp::drivers {
 std::unique_ptr<Robot> make_robot(const io::DriversConfig& drivers) {
   switch (drivers.robot) {
     case io::RobotDriver::kKukaRsi: return std::make_unique<KukaRsiRobot>(drivers.kuka_rsi);
+    case io::RobotDriver::kAbbEgm:
+#ifdef LOADCOMP_WITH_ABB_EGM
+      return std::make_unique<AbbEgmRobot>(drivers.abb_egm);
+#else
+      throw std::invalid_argument(
+          "drivers.robot.type: abb_egm: this loadcomp was built without ABB EGM "
+          "(LOADCOMP_BUILD_EGM=OFF, protobuf missing)");
+#endif
     case io::RobotDriver::kNone: break;
   }
-  throw std::invalid_argument("drivers.robot: missing (the cell's robot, e.g. type: kuka_rsi)");
+  throw std::invalid_argument(
+      "drivers.robot: missing (the cell's robot, e.g. type: kuka_rsi or abb_egm)");
 }
 
 std::unique_ptr<ForceTorqueSensor> make_sensor(const io::DriversConfig& drivers) {
@@ -39,6 +51,9 @@ CellRunnerParams runner_params(const io::Config& config) {
   if (d.robot == io::RobotDriver::kKukaRsi) {
     p.robot_timeout = d.kuka_rsi.timeout;
     p.connect_timeout = d.kuka_rsi.connect_timeout;
+  } else if (d.robot == io::RobotDriver::kAbbEgm) {
+    p.robot_timeout = d.abb_egm.timeout;
+    p.connect_timeout = d.abb_egm.connect_timeout;
   }
   if (d.sensor == io::SensorDriver::kAtiNetFt) p.bias_at_start = d.ati_netft.bias_at_start;
   return p;
@@ -61,7 +76,7 @@ RunReport run_cell(const io::Config& config, const RunOptions& options,
     std::fprintf(options.console, "robot:  %s\nsensor: %s\n%s", report.robot_name.c_str(),
                  report.sensor_name.c_str(),
                  options.dry_run ? "dry run: every correction sent is zero\n" : "");
-    std::fprintf(options.console, "waiting for the robot (start the RSI program now)\n");
+    std::fprintf(options.console, "waiting for the robot (start its program now)\n");
     std::fflush(options.console);
   }
   // The recorder's thread starts before the control thread asks for SCHED_FIFO (threads inherit it).
@@ -89,14 +104,15 @@ void print_run_report(const RunReport& r, std::FILE* out) {
                r.processing.p99 * 1e6);
   std::fprintf(out, "  control thread: %s\n", r.realtime.describe().c_str());
   std::fprintf(out, "  robot: %llu replies, %llu malformed (%s), %llu stale, %llu foreign, "
-                    "%llu cycles missed, %llu clamped\n",
+                    "%llu cycles missed, %llu clamped, %llu not following\n",
                n(r.robot.replies),
                n(r.robot.malformed),
                r.robot.malformed > 0 ? r.robot.last_error : "-",
                n(r.robot.stale),
                n(r.robot.foreign),
                n(r.robot.skipped),
-               n(r.robot.clamped));
+               n(r.robot.clamped),
+               n(r.robot.not_following));
   std::fprintf(out, "  sensor: %llu samples, %llu lost, %llu duplicated, %llu out of order, "
                     "%llu malformed, %llu unhealthy, %llu start requests\n",
                n(r.sensor.samples),

@@ -62,6 +62,7 @@ const char* to_string(RunResult result) noexcept {
     case RunResult::kCompleted: return "completed";
     case RunResult::kRobotNeverConnected: return "robot never connected";
     case RunResult::kRobotSilent: return "robot silent";
+    case RunResult::kRobotStopped: return "robot stopped";
     case RunResult::kSensorFailed: return "sensor never streamed";
     case RunResult::kSensorFault: return "sensor fault";
     case RunResult::kTrackingError: return "tracking error";
@@ -153,16 +154,21 @@ RunResult CellRunner::poll(double timeout) noexcept {
                  "drivers.sensor.address", static_cast<unsigned long long>(sensor_.stats().start_requests));
       finish(RunResult::kSensorFailed);
     } else if (now - t_begin_ > params_.connect_timeout) {
-      set_reason("no datagram from the robot within %.3g s (drivers.robot.connect_timeout): is RSI "
-                 "running and IP_NUMBER/PORT set to this computer?", params_.connect_timeout);
+      if (robot_.stats().cycles > 0)
+        set_reason("the robot sends but has not followed the replies within %.3g s "
+                   "(drivers.robot.connect_timeout): %s", params_.connect_timeout, why_not_);
+      else
+        set_reason("no datagram from the robot within %.3g s (drivers.robot.connect_timeout): is "
+                   "its program running and its remote address and port this computer's?",
+                   params_.connect_timeout);
       finish(RunResult::kRobotNeverConnected);
     }
   } else if (now - t_last_cycle_ > params_.robot_timeout) {
     if (phase_ == RunPhase::kFinishing) {
       finish(pending_);  // the robot left external control, as asked
     } else {
-      set_reason("the robot stopped sending for %.3g s after %llu cycles (RSI stopped, network, "
-                 "or the robot's Timeout after late replies; drivers.robot.timeout)",
+      set_reason("the robot stopped sending for %.3g s after %llu cycles (its program stopped, "
+                 "network, or the robot's timeout after late replies; drivers.robot.timeout)",
                  now - t_last_cycle_, static_cast<unsigned long long>(cycles_));
       finish(RunResult::kRobotSilent);
     }
@@ -192,8 +198,18 @@ const control::WrenchSample* CellRunner::select_wrench(const WrenchReading& read
 }
 
 void CellRunner::on_cycle(const RobotCycle& c, double now) noexcept {
-  ++cycles_;
   t_last_cycle_ = now;
+  if (!c.follows) {
+    robot_.reply(nullptr);
+    if (cycles_ == 0) {
+      why_not_ = c.why_not;
+      return;
+    }
+    set_reason("the robot stopped following the replies: %s", c.why_not);
+    finish(RunResult::kRobotStopped);
+    return;
+  }
+  ++cycles_;
   recent_[recent_count_++ % kRestCycles] = {c.pose.p_base_flange, c.pose.q_base_flange};
   if (phase_ == RunPhase::kConnecting) phase_ = RunPhase::kStarting;
 

@@ -472,8 +472,9 @@ void read_pipeline(Section& section, Config& config) {
   section.read("resume_delay", config.resume_delay, Bound::kNonNegative);
 }
 
-constexpr std::array<std::pair<std::string_view, RobotDriver>, 1> kRobotDrivers = {{
+constexpr std::array<std::pair<std::string_view, RobotDriver>, 2> kRobotDrivers = {{
     {"kuka_rsi", RobotDriver::kKukaRsi},
+    {"abb_egm", RobotDriver::kAbbEgm},
 }};
 constexpr std::array<std::pair<std::string_view, SensorDriver>, 1> kSensorDrivers = {{
     {"ati_netft", SensorDriver::kAtiNetFt},
@@ -543,6 +544,21 @@ void read_kuka_rsi(Section& s, KukaRsiConfig& c) {
   s.read("connect_timeout", c.connect_timeout, Bound::kPositive);
 }
 
+void read_abb_egm(Section& s, AbbEgmConfig& c) {
+  read_address(s, "address", c.address);
+  read_port(s, "port", c.port);
+  if (c.port == 0) s.fail_missing("port", "the Remote port number of the controller's UdpUc device");
+  if (s.read("sample_rate", c.sample_rate, Bound::kPositive) &&
+      (c.sample_rate % 4 != 0 || c.sample_rate > 100))
+    s.fail("sample_rate", "must be EGM's \\SampleRate in ms: 4, 8, ... 100, got " +
+                              std::to_string(c.sample_rate));
+  s.read("max_translation", c.max_translation, Bound::kPositive);
+  s.read("max_rotation", c.max_rotation, Bound::kPositive);
+  s.read("speed_reference", c.speed_reference);
+  s.read("timeout", c.timeout, Bound::kPositive);
+  s.read("connect_timeout", c.connect_timeout, Bound::kPositive);
+}
+
 void read_netft(Section& s, NetFtConfig& c) {
   read_address(s, "address", c.address);
   if (c.address.empty()) s.fail_missing("address", "the sensor's IPv4 address");
@@ -563,8 +579,9 @@ void read_drivers(Section& section, Config& config) {
   DriversConfig& d = config.drivers;
   section.section("robot", [&d](Section& robot) {
     if (!robot.read("type", d.robot, kRobotDrivers))
-      robot.fail_missing("type", "one of: kuka_rsi");
-    read_kuka_rsi(robot, d.kuka_rsi);
+      robot.fail_missing("type", "one of: kuka_rsi, abb_egm");
+    if (d.robot == RobotDriver::kAbbEgm) read_abb_egm(robot, d.abb_egm);
+    else read_kuka_rsi(robot, d.kuka_rsi);
   });
   section.section("sensor", [&d](Section& sensor) {
     if (!sensor.read("type", d.sensor, kSensorDrivers))
@@ -597,10 +614,11 @@ void read_config(Section& root, Config& config) {
   root.section("drivers", [&config, &root](Section& section) {
     read_drivers(section, config);
     // The robot paces the loop: the filters' nominal step is its cycle.
-    const double cycle = config.drivers.kuka_rsi.cycle;
-    if (config.drivers.robot == RobotDriver::kKukaRsi && std::abs(config.rate * cycle - 1.0) > 1e-9) {
+    const double cycle = config.drivers.robot_cycle();
+    if (cycle > 0.0 && std::abs(config.rate * cycle - 1.0) > 1e-9) {
       std::ostringstream what;
-      what << "the robot's cycle of " << cycle * 1e3 << " ms (drivers.robot.cycle) needs rate: "
+      what << "the robot's cycle of " << cycle * 1e3 << " ms (drivers.robot."
+           << (config.drivers.robot == RobotDriver::kAbbEgm ? "sample_rate" : "cycle") << ") needs rate: "
            << std::setprecision(9) << 1.0 / cycle;
       if (root.has("rate")) root.fail("rate", what.str());
       what << " (rate is " << config.rate << ")";

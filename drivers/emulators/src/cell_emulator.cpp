@@ -17,6 +17,10 @@
 #include "loadcomp/sim/payload.hpp"
 #include "loadcomp/sim/robot.hpp"
 
+#ifdef LOADCOMP_WITH_ABB_EGM
+#include "egm.pb.h"
+#endif
+
 namespace loadcomp::emulators {
 namespace {
 
@@ -38,6 +42,11 @@ Pose sensor_of(const Pose& flange, const Pose& flange_to_sensor) {
   return {flange.p + flange.q * flange_to_sensor.p, (flange.q * flange_to_sensor.q).normalized()};
 }
 
+/// q in the hemisphere of `reference`.
+Eigen::Quaterniond near(const Eigen::Quaterniond& q, const Eigen::Quaterniond& reference) {
+  return q.dot(reference) < 0.0 ? Eigen::Quaterniond(-q.coeffs()) : q;
+}
+
 double angle_between(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
   const Eigen::Quaterniond d = a * b.conjugate();
   return 2.0 * std::atan2(d.vec().norm(), std::abs(d.w()));
@@ -45,10 +54,20 @@ double angle_between(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
 
 }  // namespace
 
-void RsiRobotEmulatorParams::validate() const {
+void RobotEmulatorParams::validate() const {
   drivers::Endpoint::parse(address, port);
   require(port > 0, "port", "must be 1 to 65535");
   require_positive(cycle, "cycle");
+#ifndef LOADCOMP_WITH_ABB_EGM
+  require(protocol != RobotProtocol::kAbbEgm, "protocol", "ABB EGM is not in this build");
+#endif
+  require_positive(comm_timeout, "comm_timeout");
+  require(std::isfinite(run_delay) && run_delay >= 0.0, "run_delay", "must be non-negative");
+  require_positive(lp_filter, "lp_filter");
+  require_positive(max_speed, "max_speed");
+  require_positive(max_angular_speed, "max_angular_speed");
+  require_positive(ramp_out_time, "ramp_out_time");
+  require(std::isfinite(motors_off_at), "motors_off_at", "must be finite (< 0: never)");
   require(timeout >= 1, "timeout", "must be at least 1");
   require(precision >= 1 && precision <= 9, "precision", "must be 1 to 9");
   require_positive(poscorr_limit, "poscorr_limit");
@@ -96,6 +115,7 @@ const char* to_string(EmulatorStop stop) noexcept {
     case EmulatorStop::kStopRequested: return "stop requested by the reply (RSI_MOVECORR ended)";
     case EmulatorStop::kTimeout: return "RSI timeout: too many late replies";
     case EmulatorStop::kJump: return "commanded jump: the robot stopped";
+    case EmulatorStop::kMotorsOff: return "motors off: the robot stopped";
     case EmulatorStop::kInterrupted: return "interrupted";
   }
   return "unknown";
@@ -120,6 +140,7 @@ struct CellEmulator::State {
     robot.reset(start);
     payload.reset(robot.motion());
     command_previous = command = start;
+    egm_goal = egm_filtered = egm_start = flange_of(start, p.world.robot.flange_to_sensor);
   }
 
   Pose program_at(double t) const {
@@ -280,7 +301,7 @@ struct CellEmulator::State {
 
   /// The robot's cycle k; false when the robot stops (report->stop set).
   bool cycle_event() {
-    const RsiRobotEmulatorParams& rp = params.robot;
+    const RobotEmulatorParams& rp = params.robot;
     const double t = static_cast<double>(k) * rp.cycle;
     advance_to(t);
     EmulatorSample sample;
@@ -376,6 +397,185 @@ struct CellEmulator::State {
     return true;
   }
 
+
+  /// EGM: reads the EgmSensor replies; the newest valid one before t_deadline (s after t0) is
+  /// this cycle's, a later one waits for the next.
+  void drain_egm(double t_deadline) {
+#ifdef LOADCOMP_WITH_ABB_EGM
+    drivers::Received r;
+    while (robot_socket.receive(buffer, r)) {
+      const bool parsed = !r.truncated && egm_in.ParseFromArray(buffer.data(), static_cast<int>(r.size));
+      const auto& c = egm_in.planned().cartesian();
+      const bool ok = parsed && egm_in.header().mtype() == abb::egm::EgmHeader::MSGTYPE_CORRECTION &&
+                      c.has_pos() && (c.has_orient() || c.has_euler());
+      if (!ok) {
+        ++report->bad_replies;
+        continue;
+      }
+      Pose target{Eigen::Vector3d(c.pos().x(), c.pos().y(), c.pos().z()) * 1e-3, {}};
+      if (c.has_euler())  // Euler angles take priority (EGM's rule); x about X, y about Y, z about Z
+        target.q = Eigen::AngleAxisd(c.euler().z() * kDegree, Eigen::Vector3d::UnitZ()) *
+                   Eigen::AngleAxisd(c.euler().y() * kDegree, Eigen::Vector3d::UnitY()) *
+                   Eigen::AngleAxisd(c.euler().x() * kDegree, Eigen::Vector3d::UnitX());
+      else
+        target.q = Eigen::Quaterniond(c.orient().u0(), c.orient().u1(), c.orient().u2(), c.orient().u3());
+      if (!target.p.allFinite() || !target.q.coeffs().allFinite() || target.q.norm() < 0.5) {
+        ++report->bad_replies;
+        continue;
+      }
+      target.q.normalize();
+      const bool in_time = r.t_kernel - t0 < t_deadline;
+      (in_time ? egm_target : egm_next) = target;
+      (in_time ? egm_have_target : egm_have_next) = true;
+      t_last_reply = r.t_kernel - t0;
+      have_reply = true;
+    }
+#else
+    (void)t_deadline;
+#endif
+  }
+
+  /// EGM: the controller's cycle k; false when the session ends (report->stop set).
+  bool egm_cycle_event() {
+#ifdef LOADCOMP_WITH_ABB_EGM
+    const RobotEmulatorParams& rp = params.robot;
+    const double t = static_cast<double>(k) * rp.cycle;
+    advance_to(t);
+    EmulatorSample sample;
+    sample.t = t;
+    const Pose& flange_to_sensor = params.world.robot.flange_to_sensor;
+    const bool motors_off = rp.motors_off_at >= 0.0 && t >= rp.motors_off_at;
+    const bool running = !motors_off && !egm_ending && t >= rp.run_delay;
+    if (running && !egm_started) {
+      egm_started = true;
+      egm_start = flange_of({robot.motion().p_base, robot.motion().q_base}, flange_to_sensor);
+      t_run = t;
+    }
+    if (running) {
+      if (egm_have_target) {
+        egm_goal = egm_target;
+        ++report->replies_in_time;
+        sample.reply_in_time = true;
+      } else {
+        ++report->late;
+      }
+      egm_have_target = egm_have_next;
+      egm_target = egm_next;
+      egm_have_next = false;
+      const double silent_since = have_reply ? std::max(t_last_reply, t_run) : t_run;
+      if (t - silent_since > rp.comm_timeout) {
+        report->reason = "EGM error 41822: No data from the UdpUc device for " +
+                         std::to_string(rp.comm_timeout) + " s (\\CommTimeout)";
+        if (!have_reply) {
+          report->stop = EmulatorStop::kTimeout;
+          report->reason += ": no EgmSensor ever came";
+          return false;
+        }
+        report->stop = EmulatorStop::kStopRequested;
+        report->reason += ", caught by the RAPID program: EGM ended with ";
+        report->reason += rp.stop_mode == EgmStopMode::kHold ? "EGM_STOP_HOLD" : "EGM_STOP_RAMP_DOWN";
+        if (rp.stop_mode == EgmStopMode::kHold) return false;
+        egm_ending = true;  // ramp down: back to where EGM started
+        t_ending = t;
+        egm_ramp_from = egm_filtered;
+      }
+    } else if (!egm_started) {
+      egm_goal = flange_of(program_at(0.0), flange_to_sensor);
+    }
+    if (motors_off && !egm_motors_off) {
+      egm_motors_off = true;
+      t_ending = t;
+    }
+    if (egm_motors_off && t - t_ending >= 0.5) {
+      report->stop = EmulatorStop::kMotorsOff;
+      report->reason = "the motors went off at " + std::to_string(rp.motors_off_at) +
+                       " s: the robot stopped, RAPID stopped";
+      return false;
+    }
+    // The pose EGM moves to: loadcomp's target, then the program's motion since its start.
+    const Pose program0 = flange_of(program_at(0.0), flange_to_sensor);
+    const Pose program = flange_of(program_at(t), flange_to_sensor);
+    Pose goal{egm_goal.p + (program.p - program0.p),
+              (program.q * program0.q.conjugate() * egm_goal.q).normalized()};
+    if (egm_ending) {
+      const double s_ramp = std::min(1.0, (t - t_ending) / rp.ramp_out_time);
+      goal = {egm_ramp_from.p + s_ramp * (egm_start.p - egm_ramp_from.p),
+              egm_ramp_from.q.slerp(s_ramp, near(egm_start.q, egm_ramp_from.q))};
+      if (s_ramp >= 1.0 && (robot.motion().p_base - sensor_of(egm_start, flange_to_sensor).p).norm() < 1e-4)
+        return false;
+    }
+    if (k == 0) egm_filtered = goal;
+    if (!egm_motors_off) {
+      // \LpFilter, then the speed limit.
+      const double alpha = 1.0 - std::exp(-2.0 * M_PI * rp.lp_filter * rp.cycle);
+      const Eigen::Vector3d p_f = egm_filtered.p + alpha * (goal.p - egm_filtered.p);
+      const Eigen::Quaterniond q_f = egm_filtered.q.slerp(alpha, near(goal.q, egm_filtered.q));
+      Eigen::Vector3d dp = p_f - egm_filtered.p;
+      const double dp_max = rp.max_speed * rp.cycle;
+      if (dp.norm() > dp_max) dp *= dp_max / dp.norm();
+      const double turn = angle_between(q_f, egm_filtered.q);
+      const double turn_max = rp.max_angular_speed * rp.cycle;
+      egm_filtered = {egm_filtered.p + dp,
+                      turn > turn_max ? egm_filtered.q.slerp(turn_max / turn, near(q_f, egm_filtered.q))
+                                      : q_f};
+      egm_filtered.q.normalize();
+      command_previous = command;
+      command = sensor_of(egm_filtered, flange_to_sensor);
+    } else {
+      command_previous = command = {robot.motion().p_base, robot.motion().q_base};  // brakes
+    }
+    t_command = t;
+
+    const estimation::FlangePoseSample measured = robot.measure(t);
+    abb::egm::EgmRobot& m = egm_out;
+    m.Clear();
+    auto* header = m.mutable_header();
+    header->set_seqno(static_cast<std::uint32_t>(k));
+    header->set_tm(rp.first_tm + static_cast<std::uint32_t>(std::llround(t * 1e3)));
+    header->set_mtype(abb::egm::EgmHeader::MSGTYPE_DATA);
+    const auto set_pose = [](abb::egm::EgmPose* pose, const Eigen::Vector3d& p, const Eigen::Quaterniond& q) {
+      pose->mutable_pos()->set_x(p.x() * 1e3);
+      pose->mutable_pos()->set_y(p.y() * 1e3);
+      pose->mutable_pos()->set_z(p.z() * 1e3);
+      pose->mutable_orient()->set_u0(q.w());
+      pose->mutable_orient()->set_u1(q.x());
+      pose->mutable_orient()->set_u2(q.y());
+      pose->mutable_orient()->set_u3(q.z());
+    };
+    set_pose(m.mutable_feedback()->mutable_cartesian(), measured.p_base_flange, measured.q_base_flange);
+    const double wall = drivers::monotonic_now();
+    m.mutable_feedback()->mutable_time()->set_sec(static_cast<std::uint64_t>(wall));
+    m.mutable_feedback()->mutable_time()->set_usec(
+        static_cast<std::uint64_t>((wall - std::floor(wall)) * 1e6));
+    set_pose(m.mutable_planned()->mutable_cartesian(), egm_filtered.p, egm_filtered.q);
+    const bool on = !egm_motors_off;
+    m.mutable_motorstate()->set_state(on ? abb::egm::EgmMotorState::MOTORS_ON
+                                         : abb::egm::EgmMotorState::MOTORS_OFF);
+    m.mutable_mcistate()->set_state(running ? abb::egm::EgmMCIState::MCI_RUNNING
+                                            : abb::egm::EgmMCIState::MCI_STOPPED);
+    m.mutable_rapidexecstate()->set_state(on ? abb::egm::EgmRapidCtrlExecState::RAPID_RUNNING
+                                             : abb::egm::EgmRapidCtrlExecState::RAPID_STOPPED);
+    m.set_mciconvergencemet((measured.p_base_flange - egm_filtered.p).norm() < 1e-3);
+    m.set_utilizationrate(25.0);
+    const int n = static_cast<int>(m.ByteSizeLong());
+    if (n <= static_cast<int>(egm_bytes.size()) && m.SerializeToArray(egm_bytes.data(), n))
+      robot_socket.send_to(std::span<const std::uint8_t>(egm_bytes.data(), static_cast<std::size_t>(n)),
+                           loadcomp);
+    t_sent = drivers::monotonic_now() - t0;
+    ++report->cycles;
+
+    sample.programmed = sensor_of(program, flange_to_sensor);
+    sample.commanded = command;
+    sample.actual = {robot.motion().p_base, robot.motion().q_base};
+    sample.human_force_base = human.force_base(t);
+    report->log.push_back(sample);
+    ++k;
+    return true;
+#else
+    return false;
+#endif
+  }
+
   const CellEmulatorParams& params;
   drivers::UdpSocket robot_socket;
   drivers::Endpoint loadcomp;
@@ -414,6 +614,22 @@ struct CellEmulator::State {
 
   std::array<std::uint8_t, rsi::kMaxDatagramSize> buffer{};
   std::array<char, 1024> out{};
+
+  // EGM.
+#ifdef LOADCOMP_WITH_ABB_EGM
+  abb::egm::EgmSensor egm_in;
+  abb::egm::EgmRobot egm_out;
+#endif
+  std::array<std::uint8_t, 1024> egm_bytes{};
+  bool egm_have_target = false, egm_have_next = false;
+  Pose egm_target, egm_next;  ///< flange poses received for this cycle and the next
+  Pose egm_goal;              ///< the pose EGM goes to (the newest target)
+  Pose egm_filtered;          ///< after \LpFilter and the speed limit
+  Pose egm_start;             ///< where EGM started
+  Pose egm_ramp_from;
+  bool egm_started = false, egm_ending = false, egm_motors_off = false;
+  bool have_reply = false;
+  double t_last_reply = 0.0, t_run = 0.0, t_ending = 0.0;
 };
 
 CellEmulator::CellEmulator(const CellEmulatorParams& params)
@@ -452,12 +668,14 @@ EmulatorReport CellEmulator::run(const std::atomic<bool>* interrupt) {
     const double now = drivers::monotonic_now() - s.t0;
     if (now < next) drivers::wait_readable(sockets, next - now);
     s.drain_sensor();
-    s.drain_robot(t_deadline);
+    if (params_.robot.protocol == RobotProtocol::kAbbEgm) s.drain_egm(t_deadline);
+    else s.drain_robot(t_deadline);
     if (drivers::monotonic_now() - s.t0 < next) continue;
     if (record_first) {
       s.record_event(t_record);
       ++j;
-    } else if (!s.cycle_event()) {
+    } else if (!(params_.robot.protocol == RobotProtocol::kAbbEgm ? s.egm_cycle_event()
+                                                                  : s.cycle_event())) {
       break;
     }
   }
@@ -468,15 +686,23 @@ EmulatorReport CellEmulator::run(const std::atomic<bool>* interrupt) {
 
 CellEmulatorParams emulator_params(const io::Config& config, const sim::Scenario& scenario) {
   const io::DriversConfig& d = config.drivers;
-  if (d.robot != io::RobotDriver::kKukaRsi)
-    throw std::invalid_argument("drivers.robot: the emulator plays type: kuka_rsi");
+  if (d.robot == io::RobotDriver::kNone)
+    throw std::invalid_argument("drivers.robot: the emulator plays type: kuka_rsi or abb_egm");
   if (d.sensor != io::SensorDriver::kAtiNetFt)
     throw std::invalid_argument("drivers.sensor: the emulator plays type: ati_netft");
   CellEmulatorParams p;
+  if (d.robot == io::RobotDriver::kAbbEgm) {
+    p.robot.protocol = RobotProtocol::kAbbEgm;
+    p.robot.address = d.abb_egm.address == "0.0.0.0" ? "127.0.0.1" : d.abb_egm.address;
+    p.robot.port = d.abb_egm.port;
+    p.robot.cycle = d.abb_egm.cycle();
+  }
   const io::KukaRsiConfig& k = d.kuka_rsi;
-  p.robot.address = k.address == "0.0.0.0" ? "127.0.0.1" : k.address;
-  p.robot.port = k.port;
-  p.robot.cycle = k.cycle;
+  if (d.robot == io::RobotDriver::kKukaRsi) {
+    p.robot.address = k.address == "0.0.0.0" ? "127.0.0.1" : k.address;
+    p.robot.port = k.port;
+    p.robot.cycle = k.cycle;
+  }
   p.robot.correction = k.correction;
   p.robot.sen_type = k.sen_type;
   p.robot.correction_tag = k.correction_tag;

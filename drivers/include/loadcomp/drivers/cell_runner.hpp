@@ -47,6 +47,7 @@ enum class RunResult : std::uint8_t {
   kCompleted,            ///< duration reached or shutdown requested, robot brought to rest
   kRobotNeverConnected,  ///< no cycle within connect_timeout
   kRobotSilent,          ///< the robot stopped sending (RSI stopped, network, robot error)
+  kRobotStopped,         ///< the robot stopped following the replies (motors off, program or EGM stopped)
   kSensorFailed,         ///< the sensor never streamed
   kSensorFault,          ///< the sensor reported a hardware or configuration fault
   kTrackingError,        ///< the robot did not follow the reference
@@ -101,6 +102,9 @@ struct CycleRecord {
 /// Between cycles the thread sleeps in poll() on both sockets, so sensor datagrams are read as
 /// they come with their kernel timestamps.
 ///
+/// Cycles in which the robot does not follow (RobotCycle::follows false) are answered with a hold
+/// (the driver sends the robot's own pose) and not given to the pipeline: before the first
+/// following cycle the run is still connecting; after it they end the run (kRobotStopped).
 /// Start-up: the sensor stream is requested before the first cycle; the pipeline holds the
 /// reference at the first pose until the sensor streams and the offset is estimated at rest
 /// (contact.estimate_offset) and it releases the motion (kRunning).
@@ -137,6 +141,7 @@ class CellRunner {
   RunResult result() const noexcept { return result_; }
   /// Why the run ended (or is ending), for the user: names the cause and the setting involved.
   const char* reason() const noexcept { return reason_.data(); }
+  /// Cycles given to the pipeline (the robot following).
   std::uint64_t cycles() const noexcept { return cycles_; }
   std::uint64_t dropped_records() const noexcept { return dropped_; }
   const RealtimeStatus& realtime() const noexcept { return realtime_; }
@@ -170,6 +175,7 @@ class CellRunner {
   bool started_ = false;          ///< poll() ran once (the sensor was started)
   double t_begin_ = 0.0;          ///< host time of the first poll
   double t_last_cycle_ = 0.0;     ///< host time of the newest cycle
+  const char* why_not_ = "";      ///< why the robot did not follow, before it ever did
   double t_stop_ = 0.0;           ///< host time the stop began
   double t_bias_ = -1.0;          ///< host time of the bias request (−1: none)
   std::uint64_t cycles_ = 0;

@@ -1,7 +1,7 @@
 #pragma once
 /// @file The robot as the cell runner sees it: a position-controlled arm that reports its actual
 /// flange pose once per interpolation cycle and takes one flange reference in answer. A robot
-/// protocol (KUKA RSI, ABB EGM, …) implements it; nothing protocol-specific crosses it.
+/// protocol (KUKA RSI, ABB EGM) implements it; nothing protocol-specific crosses it.
 
 #include <cstdint>
 #include <string>
@@ -20,6 +20,10 @@ struct RobotCycle {
   estimation::FlangePoseSample pose;
   std::int64_t late_replies = -1;  ///< the robot's own count of late replies; −1 if not reported
   std::uint32_t skipped = 0;       ///< robot cycles between this one and the previous one read
+  /// The robot follows the replies now. False while it cannot (ABB: motors off, RAPID stopped or
+  /// EGM not running): the driver then answers with the robot's own pose, whatever is asked.
+  bool follows = true;
+  const char* why_not = "";  ///< when !follows: the robot's states, for the user
 };
 
 enum class RobotRead {
@@ -37,6 +41,7 @@ struct RobotStats {
   std::uint64_t skipped = 0;      ///< robot cycles never read (lost, or two arrived at once)
   std::uint64_t clamped = 0;      ///< replies whose correction was clamped to its limit
   std::uint64_t send_errors = 0;  ///< replies the kernel refused
+  std::uint64_t not_following = 0;  ///< cycles in which the robot did not follow (RobotCycle::follows)
   const char* last_error = "";    ///< why the last malformed datagram was refused
 };
 

@@ -12,6 +12,7 @@ namespace loadcomp::io {
 enum class RobotDriver {
   kNone,     ///< no `drivers.robot` section
   kKukaRsi,  ///< `type: kuka_rsi`: KUKA RobotSensorInterface, Ethernet RSI (XML over UDP)
+  kAbbEgm,   ///< `type: abb_egm`: ABB Externally Guided Motion, position guidance (protobuf over UDP)
 };
 
 enum class SensorDriver {
@@ -48,6 +49,28 @@ struct KukaRsiConfig {
   double connect_timeout = 60.0;  ///< s to wait for the robot's first datagram
 };
 
+/// `drivers.robot` with `type: abb_egm`. The controller's UdpUc device is the UDP client: every
+/// \SampleRate ms it sends an `EgmRobot` to address:port (the device's Remote Address and Remote
+/// port number) and takes the newest `EgmSensor` answer: the TCP pose to go to, in the correction
+/// frame of EGMActPose (the RAPID side: drivers/abb/, docs/abb_egm.md).
+struct AbbEgmConfig {
+  std::string address = "0.0.0.0";  ///< IPv4 address loadcomp listens on (the UdpUc device's Remote Address is this PC)
+  int port = 0;                     ///< UDP port, the UdpUc device's Remote port number; required, 1…65535
+  /// ms, EGMActPose's \SampleRate: 4 or a multiple of 4 up to 100; `rate` must be 1000/sample_rate.
+  int sample_rate = 4;
+  /// m per base axis: bound on |p_ref − p_start| of the TCP from the pose at the first cycle
+  /// (clamped before sending).
+  Eigen::Vector3d max_translation = Eigen::Vector3d::Constant(0.5);
+  double max_rotation = 0.8;  ///< rad: bound on the angle of R_ref·R_startᵀ (clamped before sending)
+  /// Send EgmSensor.speedRef: the reference's velocity over the last cycle (mm/s, deg/s), which
+  /// EGM adds to its position correction (\PosCorrGain); false sends positions only.
+  bool speed_reference = false;
+  double timeout = 0.1;           ///< s without a datagram, once the robot has started, that ends the run with an error
+  double connect_timeout = 60.0;  ///< s to wait for the first datagram that accepts motion
+
+  double cycle() const noexcept { return sample_rate * 1e-3; }  ///< s
+};
+
 /// How the Net F/T streams RDT records.
 enum class NetFtStreaming {
   kRealtime,  ///< command 0x0002: one record per datagram
@@ -73,6 +96,7 @@ struct NetFtConfig {
 struct DriversConfig {
   RobotDriver robot = RobotDriver::kNone;
   KukaRsiConfig kuka_rsi;  ///< used when robot == kKukaRsi
+  AbbEgmConfig abb_egm;    ///< used when robot == kAbbEgm
   SensorDriver sensor = SensorDriver::kNone;
   NetFtConfig ati_netft;   ///< used when sensor == kAtiNetFt
   /// m and rad: |P_ref − P_actual| of the flange above either stops the motion and ends the run
@@ -83,6 +107,15 @@ struct DriversConfig {
   double stop_timeout = 3.0;  ///< s, at shutdown: longest time to bring the robot to rest
   int priority = 80;          ///< SCHED_FIFO priority of the control thread (1…99), when permitted
 
+  /// s, the robot's cycle (KUKA: IPO cycle; ABB: \SampleRate), 0 without a robot.
+  double robot_cycle() const noexcept {
+    switch (robot) {
+      case RobotDriver::kKukaRsi: return kuka_rsi.cycle;
+      case RobotDriver::kAbbEgm: return abb_egm.cycle();
+      case RobotDriver::kNone: break;
+    }
+    return 0.0;
+  }
   bool present() const noexcept { return robot != RobotDriver::kNone || sensor != SensorDriver::kNone; }
 };
 
