@@ -103,10 +103,8 @@ RobotRead AbbEgmRobot::read(RobotCycle& cycle) noexcept {
   seqno_last_ = seqno;
   measured_ = {Eigen::Vector3d(pose.pos.value[0], pose.pos.value[1], pose.pos.value[2]) * 1e-3, q};
   follows_ = following(m);
-  if (!follows_) {
-    ++stats_.not_following;
-    if (!followed_) start_ = measured_;
-  }
+  if (!follows_) ++stats_.not_following;
+  if (!followed_) start_ = measured_;  // until the first following cycle, included
   followed_ = followed_ || follows_;
   pending_ = true;
   ++stats_.cycles;
@@ -126,8 +124,8 @@ RobotRead AbbEgmRobot::read(RobotCycle& cycle) noexcept {
 bool AbbEgmRobot::reply(const Pose* ref) noexcept {
   if (!pending_) return false;
   pending_ = false;
-  Pose target = follows_ ? commanded_ : measured_;  // a hold, or no motion
-  if (!sent_once_) target = measured_;
+  // A hold repeats the last command; without one that the robot followed, its own pose.
+  Pose target = follows_ && commanded_followed_ ? commanded_ : measured_;
   clamped_ = false;
   if (follows_ && ref != nullptr && ref->p.allFinite() && ref->q.coeffs().allFinite() &&
       ref->q.norm() > 0.5) {
@@ -155,7 +153,7 @@ bool AbbEgmRobot::reply(const Pose* ref) noexcept {
   s.orient = {target.q.w(), target.q.x(), target.q.y(), target.q.z()};
   s.has_speed = config_.speed_reference;
   if (s.has_speed) {
-    const bool moving = sent_once_ && follows_ && ref != nullptr;
+    const bool moving = commanded_followed_ && follows_ && ref != nullptr;
     const double T = config_.cycle();
     const Eigen::Vector3d v = moving ? Eigen::Vector3d((target.p - commanded_.p) / T * 1e3)
                                      : Eigen::Vector3d::Zero();
@@ -169,6 +167,7 @@ bool AbbEgmRobot::reply(const Pose* ref) noexcept {
   }
   commanded_ = target;
   sent_once_ = true;
+  commanded_followed_ = follows_;
 
   const std::size_t n = egm::encode_sensor_message(s, reply_);
   const bool sent = n > 0 && socket_.send_to(std::span<const std::uint8_t>(reply_.data(), n), robot_);

@@ -58,13 +58,20 @@ class Reader {
     return ParseError::kBadVarint;
   }
 
-  /// A tag: field number ≥ 1 and wire type.
+  /// A tag: at most 5 bytes, the bits beyond 32 dropped (as libprotobuf reads it), field number
+  /// ≥ 1 and wire type.
   ParseError tag(std::uint32_t& field, std::uint32_t& wire) noexcept {
-    std::uint64_t t = 0;
-    if (const ParseError e = varint(t); e != ParseError::kNone) return e;
-    if (t > 0xffffffffu || (t >> 3) == 0) return ParseError::kBadTag;
-    field = static_cast<std::uint32_t>(t >> 3);
-    wire = static_cast<std::uint32_t>(t & 7);
+    std::uint32_t t = 0;
+    for (int i = 0;; ++i) {
+      if (i == 5) return ParseError::kBadTag;
+      if (p_ >= end_) return ParseError::kTruncated;
+      const std::uint8_t b = *p_++;
+      t |= static_cast<std::uint32_t>(b & 0x7f) << (7 * i);
+      if ((b & 0x80) == 0) break;
+    }
+    if ((t >> 3) == 0) return ParseError::kBadTag;
+    field = t >> 3;
+    wire = t & 7;
     return ParseError::kNone;
   }
 

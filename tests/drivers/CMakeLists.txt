@@ -20,3 +20,11 @@ if(TARGET loadcomp_app)
                    ${CMAKE_CURRENT_BINARY_DIR}/run_emulate_test)
   set_tests_properties(loadcomp_run_emulate PROPERTIES TIMEOUT 120)
 endif()
+if(TARGET loadcomp_egm_proto)
+  # ABB EGM: the codec against hand-made bytes and libprotobuf, the driver against a controller
+  # played with libprotobuf.
+  loadcomp_add_test(egm_protocol_test egm_protocol_test.cpp LIBS loadcomp::drivers loadcomp_egm_proto)
+endif()
+if(TARGET loadcomp_egm_proto)
+  loadcomp_add_test(abb_egm_robot_test abb_egm_robot_test.cpp LIBS loadcomp::drivers loadcomp_egm_proto)
+endif()

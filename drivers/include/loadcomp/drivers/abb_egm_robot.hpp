@@ -33,7 +33,8 @@ namespace loadcomp::drivers {
 ///   |p − p₀|ᵢ ≤ max_translationᵢ per base axis,  angle(R·R₀ᵀ) ≤ max_rotation
 /// (the rotation scaled down about its own axis), in mm and with the quaternion in the
 /// hemisphere of the previous reply (of the feedback for the first), so that EGM's filter never
-/// sees a sign flip. A hold repeats the last pose commanded. With speed_reference, speedRef is
+/// sees a sign flip. A hold repeats the last pose commanded to the following robot (its measured
+/// pose in the first cycle it follows). With speed_reference, speedRef is
 /// the velocity of the commanded pose over the last cycle: ((p − p_prev)/T in mm/s,
 /// rotation vector of R·R_prevᵀ / T in deg/s, base axes); zero on holds. header: seqno from 0,
 /// tm the host's ms since construction, mtype CORRECTION. commanded() is P.
@@ -86,6 +87,7 @@ class AbbEgmRobot final : public Robot {
   Pose start_;      ///< P₀
   Pose commanded_;  ///< P, last sent
   bool sent_once_ = false;
+  bool commanded_followed_ = false;  ///< the last reply went to a following robot
   bool clamped_ = false;
   std::uint32_t seqno_out_ = 0;
   egm::SensorMessage sent_;

@@ -132,7 +132,7 @@ enum class ParseError : std::uint8_t {
   kTooLong,          ///< more than kMaxDatagramSize bytes
   kTruncated,        ///< a varint, a fixed value or a length runs past the end
   kBadVarint,        ///< a varint longer than 10 bytes
-  kBadTag,           ///< field number 0, a tag beyond 32 bits, an unmatched end-group
+  kBadTag,           ///< field number 0, a tag longer than 5 bytes, an unmatched end-group
   kBadWireType,      ///< wire type 6 or 7, or a packed field whose length is not a multiple of 8
   kTooDeep,          ///< nested deeper than kMaxDepth
   kTooManyValues,    ///< more than kMaxValues values in a repeated field
