@@ -1,5 +1,6 @@
-// The whole cell over UDP on 127.0.0.1: drivers::CellRunner with the KUKA RSI and Net F/T
-// drivers against emulators::CellEmulator, each on its own thread, in real time.
+// The whole cell over UDP on 127.0.0.1: drivers::CellRunner with the KUKA RSI or ABB EGM driver
+// and the Net F/T driver against emulators::CellEmulator, each on its own thread, in real time.
+// The tests of the robot's side run with both robots (CellWithEitherRobot).
 
 #include <atomic>
 #include <chrono>
@@ -15,6 +16,9 @@
 #include "loadcomp/cli/csv.hpp"
 #include "loadcomp/cli/replay.hpp"
 #include "loadcomp/control/pipeline.hpp"
+#ifdef LOADCOMP_WITH_ABB_EGM
+#include "loadcomp/drivers/abb_egm_robot.hpp"
+#endif
 #include "loadcomp/drivers/cell_runner.hpp"
 #include "loadcomp/drivers/kuka_rsi_robot.hpp"
 #include "loadcomp/drivers/netft_sensor.hpp"
@@ -31,6 +35,7 @@ using drivers::RunPhase;
 using drivers::RunResult;
 using emulators::EmulatorReport;
 using emulators::EmulatorStop;
+using emulators::RobotProtocol;
 
 const Pose kStart{Eigen::Vector3d(0.5, 0.0, 0.4), Eigen::Quaterniond(0, 1, 0, 0)};  // z down
 /// SCHED_FIFO priority of the runner's and the emulator's threads, when permitted (as in a cell:
@@ -48,16 +53,19 @@ flange_to_sensor: {translation: [0, 0, 0.03], rotation: [1, 0, 0, 0]}
 struct CellSetup {
   emulators::CellEmulatorParams emulator;
   drivers::CellRunnerParams runner;
-  io::KukaRsiConfig robot;
+  io::KukaRsiConfig robot;  ///< the driver, when emulator.robot.protocol is KUKA RSI
+  io::AbbEgmConfig egm;     ///< the driver, when it is ABB EGM
   io::NetFtConfig sensor;
   std::string record_path;   ///< "": records are collected in memory instead
   double shutdown_at = -1.0; ///< s of robot time at which request_shutdown() is called
 };
 
-CellSetup setup(double emulator_duration, double runner_duration) {
+CellSetup setup(double emulator_duration, double runner_duration,
+                RobotProtocol protocol = RobotProtocol::kKukaRsi) {
   const io::Config config = cell_config();
   CellSetup s;
   emulators::CellEmulatorParams& e = s.emulator;
+  e.robot.protocol = protocol;
   e.robot.address = "127.0.0.1";
   e.robot.stop_tag = "Stop";
   // A real controller stops after 100 late replies (0.4 s); a test machine shared with builds may
@@ -72,7 +80,9 @@ CellSetup setup(double emulator_duration, double runner_duration) {
   e.world.sensor.seed = 12;
   e.world.sensor.offset << 1.5, -2.0, 3.0, 0.05, -0.03, 0.02;
   e.world.load = config.contact.compensation.load;
-  e.duration = emulator_duration;
+  // EGM ends a session \CommTimeout (1 s) after loadcomp's last reply: the emulated controller
+  // runs that much longer.
+  e.duration = emulator_duration + (protocol == RobotProtocol::kAbbEgm ? 1.5 : 0.0);
   s.runner.pipeline = config.pipeline_params();
   s.runner.duration = runner_duration;
   s.runner.connect_timeout = 2.0;
@@ -80,6 +90,8 @@ CellSetup setup(double emulator_duration, double runner_duration) {
   s.robot.address = "127.0.0.1";
   s.robot.port = 0;
   s.robot.stop_tag = "Stop";
+  s.egm.address = "127.0.0.1";
+  s.egm.port = 0;
   s.sensor.address = "127.0.0.1";
   s.sensor.counts_per_force = e.sensor.counts_per_force;
   s.sensor.counts_per_torque = e.sensor.counts_per_torque;
@@ -107,9 +119,24 @@ struct Outcome {
   double wall = 0.0;  ///< s
 };
 
+/// The robot's driver of the setup, listening before the controller starts; its port goes to
+/// the emulator.
+std::unique_ptr<drivers::Robot> make_robot(CellSetup& s) {
+#ifdef LOADCOMP_WITH_ABB_EGM
+  if (s.emulator.robot.protocol == RobotProtocol::kAbbEgm) {
+    auto robot = std::make_unique<drivers::AbbEgmRobot>(s.egm);
+    s.emulator.robot.port = robot->local().port();
+    return robot;
+  }
+#endif
+  auto robot = std::make_unique<drivers::KukaRsiRobot>(s.robot);
+  s.emulator.robot.port = robot->local().port();
+  return robot;
+}
+
 Outcome run(CellSetup s) {
-  drivers::KukaRsiRobot robot(s.robot);  // listening before the controller starts
-  s.emulator.robot.port = robot.local().port();
+  const std::unique_ptr<drivers::Robot> driver = make_robot(s);
+  drivers::Robot& robot = *driver;
   emulators::CellEmulator emulator(s.emulator);
   s.sensor.port = emulator.sensor_port();
   drivers::NetFtSensor sensor(s.sensor);
@@ -191,15 +218,19 @@ std::size_t index_at(const EmulatorReport& r, double t) {
   return r.log.size();
 }
 
-TEST(Cell, APushMovesTheRobotAlongThePushAndItStopsWhenReleased) {
-  CellSetup s = setup(6.0, 4.5);
+/// The tests of the robot's side, with each robot.
+class CellWithEitherRobot : public testing::TestWithParam<RobotProtocol> {};
+
+TEST_P(CellWithEitherRobot, APushMovesTheRobotAlongThePushAndItStopsWhenReleased) {
+  CellSetup s = setup(6.0, 4.5, GetParam());
   s.emulator.world.human.pushes = {push(1.5, 2.0, Eigen::Vector3d(10.0, 0.0, 0.0))};
   const Outcome o = run(s);
   ASSERT_EQ(o.result, RunResult::kCompleted) << o.reason << "; emulator: " << o.emulator.reason;
   EXPECT_EQ(o.emulator.stop, EmulatorStop::kStopRequested) << o.emulator.reason;
   const Eigen::Vector3d moved = o.emulator.log.back().actual.p - kStart.p;
-  std::printf("10 N push for 2 s: the sensor moved [%.1f, %.1f, %.1f] mm; %llu late replies\n",
-              moved.x() * 1e3, moved.y() * 1e3, moved.z() * 1e3,
+  std::printf("%s: 10 N push for 2 s: the sensor moved [%.1f, %.1f, %.1f] mm; %llu late replies\n",
+              GetParam() == RobotProtocol::kAbbEgm ? "EGM" : "RSI", moved.x() * 1e3, moved.y() * 1e3,
+              moved.z() * 1e3,
               static_cast<unsigned long long>(o.emulator.late));
   EXPECT_GT(moved.x(), 0.2);  // about 0.25 m/s (10 N / 40 N·s/m, the speed limit) for 1.4 s
   EXPECT_LT(moved.x(), 0.6);
@@ -214,8 +245,8 @@ TEST(Cell, APushMovesTheRobotAlongThePushAndItStopsWhenReleased) {
   EXPECT_EQ(o.sensor.lost, 0u);
 }
 
-TEST(Cell, FreeMotionOfThePayloadMovesTheRobotByLessThanHalfAMillimetre) {
-  CellSetup s = setup(5.3, 0.0);
+TEST_P(CellWithEitherRobot, FreeMotionOfThePayloadMovesTheRobotByLessThanHalfAMillimetre) {
+  CellSetup s = setup(5.3, 0.0, GetParam());
   trajectory::MinimumJerkTrajectory::Params m;
   m.p_start = kStart.p;
   m.q_start = kStart.q;
@@ -234,11 +265,13 @@ TEST(Cell, FreeMotionOfThePayloadMovesTheRobotByLessThanHalfAMillimetre) {
   const Outcome o = run(s);
   ASSERT_EQ(o.result, RunResult::kCompleted) << o.reason << "; emulator: " << o.emulator.reason;
   double worst = 0.0, worst_angle = 0.0, peak_speed = 0.0;
-  for (std::size_t k = 1; k < o.emulator.log.size(); ++k) {
-    const auto& c = o.emulator.log[k].correction;
-    worst = std::max(worst, std::hypot(c[0], c[1], c[2]));
-    worst_angle = std::max(worst_angle, std::hypot(c[3], c[4], c[5]));
+  for (std::size_t k = 1; k < o.emulator.log.size(); ++k)
     peak_speed = std::max(peak_speed, (o.emulator.log[k].programmed.p - o.emulator.log[k - 1].programmed.p).norm() / 0.004);
+  // What loadcomp commanded: its motion of the flange from where it started.
+  const Pose& first = o.records.front().commanded;
+  for (const CycleRecord& r : o.records) {
+    worst = std::max(worst, (r.commanded.p - first.p).norm() * 1e3);
+    worst_angle = std::max(worst_angle, r.commanded.q.angularDistance(first.q) * 180.0 / M_PI);
   }
   // The emulated robot moved as smoothly as its program (≈ 2.9 m/s² at most), whatever the
   // scheduling of the emulator's thread.
@@ -248,8 +281,9 @@ TEST(Cell, FreeMotionOfThePayloadMovesTheRobotByLessThanHalfAMillimetre) {
     peak_acceleration = std::max(
         peak_acceleration, (l[k].actual.p - 2.0 * l[k - 1].actual.p + l[k - 2].actual.p).norm() / (0.004 * 0.004));
   }
-  std::printf("free motion up to %.2f m/s and %.2f m/s^2: largest correction %.3f mm, %.4f deg\n",
-              peak_speed, peak_acceleration, worst, worst_angle);
+  std::printf("%s: free motion up to %.2f m/s and %.2f m/s^2: largest command %.3f mm, %.4f deg\n",
+              GetParam() == RobotProtocol::kAbbEgm ? "EGM" : "RSI", peak_speed, peak_acceleration,
+              worst, worst_angle);
   EXPECT_GT(peak_speed, 0.8);
   EXPECT_LT(peak_acceleration, 3.5);
   EXPECT_LT(worst, 0.5);
@@ -390,10 +424,11 @@ TEST(Cell, AShutdownDeceleratesKeepsAnsweringAndHandsTheRobotBack) {
   EXPECT_LT(e.log.back().t, 3.2);
 }
 
-TEST(Cell, TheRecordingReplaysToTheSameHumanWrenchAndReference) {
-  CellSetup s = setup(5.0, 4.0);
+TEST_P(CellWithEitherRobot, TheRecordingReplaysToTheSameHumanWrenchAndReference) {
+  CellSetup s = setup(5.0, 4.0, GetParam());
   s.emulator.world.human.pushes = {push(1.5, 1.5, Eigen::Vector3d(6.0, -6.0, 0.0))};
-  s.record_path = testing::TempDir() + "/loadcomp_cell_recording.csv";
+  s.record_path = testing::TempDir() + "/loadcomp_cell_recording_" +
+                  std::to_string(static_cast<int>(GetParam())) + ".csv";
   const Outcome o = run(s);
   ASSERT_EQ(o.result, RunResult::kCompleted) << o.reason << "; emulator: " << o.emulator.reason;
 
@@ -402,7 +437,8 @@ TEST(Cell, TheRecordingReplaysToTheSameHumanWrenchAndReference) {
   cli::ReplayOptions options;
   options.differentiator = config.differentiator;
   options.contact = config.contact;
-  const std::string replayed = testing::TempDir() + "/loadcomp_cell_replayed.csv";
+  const std::string replayed = testing::TempDir() + "/loadcomp_cell_replayed_" +
+                               std::to_string(static_cast<int>(GetParam())) + ".csv";
   const cli::ReplayReport report = cli::replay(s.record_path, replayed, options);
   EXPECT_GT(report.rows_written, 800u);
   std::vector<std::string> human = {"human_fx", "human_fy", "human_fz", "human_tx", "human_ty", "human_tz"};
@@ -460,6 +496,46 @@ TEST(Cell, TheRecordingReplaysToTheSameHumanWrenchAndReference) {
   std::remove(s.record_path.c_str());
   std::remove(replayed.c_str());
 }
+
+
+#ifdef LOADCOMP_WITH_ABB_EGM
+INSTANTIATE_TEST_SUITE_P(Robots, CellWithEitherRobot,
+                         testing::Values(RobotProtocol::kKukaRsi, RobotProtocol::kAbbEgm),
+                         [](const testing::TestParamInfo<RobotProtocol>& p) {
+                           return p.param == RobotProtocol::kAbbEgm ? "AbbEgm" : "KukaRsi";
+                         });
+
+TEST(CellWithEgm, MotorsOffMidPushEndTheRunAndNothingMoves) {
+  CellSetup s = setup(5.0, 0.0, RobotProtocol::kAbbEgm);
+  s.emulator.world.human.pushes = {push(1.5, 2.0, Eigen::Vector3d(10.0, 0.0, 0.0))};
+  s.emulator.robot.motors_off_at = 2.4;  // mid-push: the enabling device released
+  const Outcome o = run(s);
+  EXPECT_EQ(o.result, RunResult::kRobotStopped) << o.reason;
+  EXPECT_NE(o.reason.find("motors off"), std::string::npos) << o.reason;
+  EXPECT_EQ(o.emulator.stop, EmulatorStop::kMotorsOff) << o.emulator.reason;
+  EXPECT_GT(o.robot.not_following, 0u);
+  // The robot braked at the motors' stop and stood: loadcomp commanded nothing more.
+  const std::size_t off = index_at(o.emulator, 2.4);
+  const emulators::EmulatorSample& last = o.emulator.log.back();
+  EXPECT_GT(o.emulator.log[off].actual.p.x() - kStart.p.x(), 0.05);  // it had been moving
+  EXPECT_LT((last.actual.p - o.emulator.log[off].actual.p).norm(), 0.02);
+  EXPECT_LT(final_speed(o.emulator), 1e-6);
+}
+
+TEST(CellWithEgm, ARobotThatStartsEgmLateIsWaitedFor) {
+  CellSetup s = setup(5.0, 3.5, RobotProtocol::kAbbEgm);
+  s.emulator.robot.run_delay = 1.0;  // the controller streams 1 s before EGMRunPose
+  s.emulator.world.human.pushes = {push(2.0, 1.0, Eigen::Vector3d(0.0, 10.0, 0.0))};
+  const Outcome o = run(s);
+  ASSERT_EQ(o.result, RunResult::kCompleted) << o.reason << "; emulator: " << o.emulator.reason;
+  EXPECT_GE(o.robot.not_following, 240u);  // 1 s at 4 ms, answered with the robot's own pose
+  EXPECT_GE(o.records.front().t, 1.0);     // the pipeline started with EGM
+  const Eigen::Vector3d moved = o.emulator.log.back().actual.p - kStart.p;
+  EXPECT_GT(moved.y(), 0.05);
+}
+#else
+INSTANTIATE_TEST_SUITE_P(Robots, CellWithEitherRobot, testing::Values(RobotProtocol::kKukaRsi));
+#endif
 
 }  // namespace
 }  // namespace loadcomp
