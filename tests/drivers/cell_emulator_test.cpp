@@ -9,6 +9,9 @@
 
 #include <gtest/gtest.h>
 
+#ifdef LOADCOMP_WITH_ABB_EGM
+#include "loadcomp/drivers/egm_protocol.hpp"
+#endif
 #include "loadcomp/drivers/netft_sensor.hpp"
 #include "loadcomp/drivers/rsi_protocol.hpp"
 #include "loadcomp/drivers/udp.hpp"
@@ -201,6 +204,94 @@ TEST(CellEmulator, TransportFaultsAreInjected) {
   EXPECT_GT(s.unhealthy, 300u);  // 0.1 s of faults at 4 kHz, less what was dropped
   EXPECT_EQ(s.last_bad_status, 0x40000000u);
 }
+
+
+#ifdef LOADCOMP_WITH_ABB_EGM
+namespace egm = drivers::egm;
+
+CellEmulatorParams egm_params(int port, double duration) {
+  CellEmulatorParams p = params(port, duration);
+  p.robot.protocol = RobotProtocol::kAbbEgm;
+  p.robot.comm_timeout = 0.2;
+  p.robot.run_delay = 0.1;
+  return p;
+}
+
+TEST(CellEmulator, TheEgmControllerRaises41822WhenNoReplyComes) {
+  UdpSocket silent("127.0.0.1", 0);
+  CellEmulator emulator(egm_params(silent.local().port(), 5.0));
+  const double start = monotonic_now();
+  const EmulatorReport report = emulator.run();
+  EXPECT_LT(monotonic_now() - start, 1.0);
+  EXPECT_EQ(report.stop, EmulatorStop::kTimeout);
+  EXPECT_NE(report.reason.find("41822"), std::string::npos) << report.reason;
+  // EGMRunPose at 0.1 s, \CommTimeout 0.2 s later: cycles 0…75.
+  EXPECT_EQ(report.cycles, 76u);
+  std::array<std::uint8_t, 8192> buffer{};
+  drivers::Received r;
+  for (std::uint32_t k = 0; k < 76; ++k) {
+    ASSERT_TRUE(receive(silent, buffer, r));
+    egm::RobotMessage m;
+    ASSERT_EQ(egm::parse_robot_message(std::span<const std::uint8_t>(buffer.data(), r.size), m),
+              egm::ParseError::kNone);
+    EXPECT_EQ(m.header.seqno, k);
+    EXPECT_EQ(m.header.tm, 123456u + 4 * k);
+    EXPECT_EQ(m.header.mtype, egm::MessageType::kData);
+    EXPECT_EQ(m.motor_state.state, egm::MotorState::kOn);
+    EXPECT_EQ(m.mci_state.state, k < 25 ? egm::MciState::kStopped : egm::MciState::kRunning) << k;
+    EXPECT_EQ(m.rapid_exec_state.state, egm::RapidState::kRunning);
+    EXPECT_TRUE(m.feedback.time.present && m.has_utilization_rate);
+    EXPECT_NEAR(m.feedback.cartesian.pos.value[0], 500.0, 0.1);  // the flange: x 500 mm
+    EXPECT_NEAR(m.feedback.cartesian.pos.value[2], 430.0, 0.1);  // z 400 mm + 30 mm
+    EXPECT_NEAR(std::abs(m.feedback.cartesian.orient.value[1]), 1.0, 1e-3);  // z down
+  }
+}
+
+/// Answers the emulated EGM controller with the TCP pose start + min(20, 0.5·k) mm along x
+/// for `answered` cycles, then falls silent; returns when the controller stops sending.
+void answer_egm(UdpSocket& socket, int answered) {
+  std::array<std::uint8_t, 8192> buffer{};
+  std::array<std::uint8_t, egm::kMaxSensorMessageSize> out{};
+  drivers::Received r;
+  for (int k = 0; receive(socket, buffer, r); ++k) {
+    egm::RobotMessage m;
+    if (k >= answered || egm::parse_robot_message(std::span<const std::uint8_t>(buffer.data(), r.size), m) !=
+                             egm::ParseError::kNone)
+      continue;
+    egm::SensorMessage s;
+    s.seqno = static_cast<std::uint32_t>(k);
+    s.pos = {500.0 + std::min(20.0, 0.5 * k), 0.0, 430.0};
+    s.orient = {0.0, 1.0, 0.0, 0.0};
+    const std::size_t n = egm::encode_sensor_message(s, out);
+    socket.send_to(std::span<const std::uint8_t>(out.data(), n), r.from);
+  }
+}
+
+TEST(CellEmulator, EgmStopHoldKeepsThePoseAndRampDownDrivesBackToTheStart) {
+  for (const EgmStopMode mode : {EgmStopMode::kHold, EgmStopMode::kRampDown}) {
+    SCOPED_TRACE(mode == EgmStopMode::kHold ? "EGM_STOP_HOLD" : "EGM_STOP_RAMP_DOWN");
+    UdpSocket pc("127.0.0.1", 0);
+    CellEmulatorParams p = egm_params(pc.local().port(), 3.0);
+    p.robot.stop_mode = mode;
+    p.robot.ramp_out_time = 0.3;
+    CellEmulator emulator(p);
+    EmulatorReport report;
+    std::thread robot([&] { report = emulator.run(); });
+    answer_egm(pc, 150);  // 20 mm reached at cycle 40, then 0.6 s at rest
+    robot.join();
+    EXPECT_EQ(report.stop, EmulatorStop::kStopRequested) << report.reason;
+    EXPECT_NE(report.reason.find("41822"), std::string::npos);
+    const double x = report.log.back().actual.p.x();
+    if (mode == EgmStopMode::kHold) {
+      EXPECT_NEAR(x, 0.52, 2e-4);  // where loadcomp left it
+    } else {
+      EXPECT_NEAR(x, 0.50, 2e-4);  // back to where EGM started: 20 mm against the operator
+      EXPECT_LT(report.log.back().t, 3.0);
+    }
+    EXPECT_EQ(report.bad_replies, 0u);
+  }
+}
+#endif
 
 }  // namespace
 }  // namespace loadcomp::emulators
