@@ -39,3 +39,14 @@ loadcomp_add_fuzzer(rdt_records SOURCES ${drivers}/src/netft_protocol.cpp
                     INCLUDES ${drivers}/include)
 loadcomp_add_fuzzer(rdt_request SOURCES ${drivers}/src/netft_protocol.cpp
                     INCLUDES ${drivers}/include)
+
+# ABB EGM: the codec against libprotobuf on the same bytes (differential), with the messages of
+# drivers/proto/egm.proto.
+if(LOADCOMP_BUILD_EGM)
+  find_package(Protobuf REQUIRED)
+  protobuf_generate_cpp(egm_fuzz_sources egm_fuzz_headers ${drivers}/proto/egm.proto)
+  loadcomp_add_fuzzer(egm_robot_message SOURCES ${drivers}/src/egm_protocol.cpp ${egm_fuzz_sources}
+                      INCLUDES ${drivers}/include ${CMAKE_CURRENT_BINARY_DIR}
+                               ${PROJECT_SOURCE_DIR}/tests/drivers
+                      LIBS protobuf::libprotobuf)
+endif()

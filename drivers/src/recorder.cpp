@@ -226,7 +226,7 @@ void Recorder::events(const CycleRecord& r) {
         std::fprintf(out, "[%8.3f] stopping (%s): decelerating to rest\n", r.t, to_string(r.pending));
         break;
       case RunPhase::kFinishing:
-        std::fprintf(out, "[%8.3f] at rest: asking the robot to leave external control\n", r.t);
+        std::fprintf(out, "[%8.3f] at rest: handing the robot back (stop tag set, or the replies end)\n", r.t);
         break;
       default: break;
     }

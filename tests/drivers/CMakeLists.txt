@@ -19,6 +19,12 @@ if(TARGET loadcomp_app)
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/run_emulate_test.sh $<TARGET_FILE:loadcomp_app>
                    ${CMAKE_CURRENT_BINARY_DIR}/run_emulate_test)
   set_tests_properties(loadcomp_run_emulate PROPERTIES TIMEOUT 120)
+  if(TARGET loadcomp_egm_proto)
+    add_test(NAME loadcomp_run_emulate_egm
+             COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/run_emulate_test.sh $<TARGET_FILE:loadcomp_app>
+                     ${CMAKE_CURRENT_BINARY_DIR}/run_emulate_egm_test abb_egm)
+    set_tests_properties(loadcomp_run_emulate_egm PROPERTIES TIMEOUT 120)
+  endif()
 endif()
 if(TARGET loadcomp_egm_proto)
   # ABB EGM: the codec against hand-made bytes and libprotobuf, the driver against a controller

@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "egm.pb.h"
+#include "egm_crosscheck.hpp"
 #include "support/allocation_counter.hpp"
 
 namespace loadcomp::drivers::egm {
@@ -245,62 +246,10 @@ abb::egm::EgmRobot random_robot(std::mt19937_64& rng) {
   return m;
 }
 
-void expect_values(const Values& v, const google::protobuf::RepeatedField<double>& p, bool present,
-                   const char* what) {
-  EXPECT_EQ(v.present, present) << what;
-  ASSERT_EQ(v.count, static_cast<std::size_t>(p.size())) << what;
-  for (int i = 0; i < p.size(); ++i) EXPECT_EQ(v.value[static_cast<std::size_t>(i)], p[i]) << what;
-}
-
-void expect_vector3(const Vector3& v, bool present, double x, double y, double z) {
-  EXPECT_EQ(v.present, present);
-  if (present) {
-    EXPECT_EQ(v.value, (std::array<double, 3>{x, y, z}));
-  }
-}
-
-template <typename Message>
-void expect_position(const Position& a, const Message& b, bool present) {
-  EXPECT_EQ(a.present, present);
-  expect_values(a.joints, b.joints().joints(), b.has_joints(), "joints");
-  expect_values(a.external_joints, b.externaljoints().joints(), b.has_externaljoints(), "external");
-  const auto& c = b.cartesian();
-  EXPECT_EQ(a.cartesian.present, b.has_cartesian());
-  expect_vector3(a.cartesian.pos, c.has_pos(), c.pos().x(), c.pos().y(), c.pos().z());
-  expect_vector3(a.cartesian.euler, c.has_euler(), c.euler().x(), c.euler().y(), c.euler().z());
-  EXPECT_EQ(a.cartesian.orient.present, c.has_orient());
-  if (c.has_orient()) {
-    EXPECT_EQ(a.cartesian.orient.value,
-              (std::array<double, 4>{c.orient().u0(), c.orient().u1(), c.orient().u2(), c.orient().u3()}));
-  }
-  EXPECT_EQ(a.time.present, b.has_time());
-  EXPECT_EQ(a.time.sec, b.time().sec());
-  EXPECT_EQ(a.time.usec, b.time().usec());
-}
-
 /// Everything the codec read equals what libprotobuf read.
 void expect_same(const RobotMessage& a, const abb::egm::EgmRobot& b) {
-  EXPECT_EQ(a.header.present, b.has_header());
-  EXPECT_EQ(a.header.has_seqno, b.header().has_seqno());
-  EXPECT_EQ(a.header.seqno, b.header().seqno());
-  EXPECT_EQ(a.header.has_tm, b.header().has_tm());
-  EXPECT_EQ(a.header.tm, b.header().tm());
-  EXPECT_EQ(a.header.has_mtype, b.header().has_mtype());
-  EXPECT_EQ(static_cast<int>(a.header.mtype), static_cast<int>(b.header().mtype()));
-  expect_position(a.feedback, b.feedback(), b.has_feedback());
-  expect_position(a.planned, b.planned(), b.has_planned());
-  EXPECT_EQ(a.motor_state.present, b.has_motorstate());
-  EXPECT_EQ(static_cast<int>(a.motor_state.state), static_cast<int>(b.motorstate().state()));
-  EXPECT_EQ(a.mci_state.present, b.has_mcistate());
-  EXPECT_EQ(static_cast<int>(a.mci_state.state), static_cast<int>(b.mcistate().state()));
-  EXPECT_EQ(a.rapid_exec_state.present, b.has_rapidexecstate());
-  EXPECT_EQ(static_cast<int>(a.rapid_exec_state.state), static_cast<int>(b.rapidexecstate().state()));
-  EXPECT_EQ(a.has_mci_convergence_met, b.has_mciconvergencemet());
-  EXPECT_EQ(a.mci_convergence_met, b.mciconvergencemet());
-  expect_values(a.test_signals, b.testsignals().signals(), b.has_testsignals(), "test signals");
-  expect_values(a.measured_force, b.measuredforce().force(), b.has_measuredforce(), "force");
-  EXPECT_EQ(a.has_utilization_rate, b.has_utilizationrate());
-  EXPECT_EQ(a.utilization_rate, b.utilizationrate());
+  const char* difference = crosscheck::first_difference(a, b);
+  EXPECT_EQ(difference, nullptr) << (difference ? difference : "");
 }
 
 TEST(EgmProtocol, RandomRobotMessagesReadAsLibprotobufReadsThem) {

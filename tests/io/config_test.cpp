@@ -489,9 +489,26 @@ INSTANTIATE_TEST_SUITE_P(
         Rejection{"rate: 1\n", "cfg.yaml: differentiator.max_dt: must be at least nominal_dt"},
         // drivers.
         Rejection{"rate: 250\ndrivers:\n  robot:\n    port: 59152\n",
-                  "cfg.yaml:3: drivers.robot: missing key `type` (one of: kuka_rsi)"},
+                  "cfg.yaml:3: drivers.robot: missing key `type` (one of: kuka_rsi, abb_egm)"},
+        Rejection{"rate: 250\ndrivers:\n  robot:\n    type: fanuc\n",
+                  "cfg.yaml:4: drivers.robot.type: expected one of kuka_rsi, abb_egm, got 'fanuc'"},
         Rejection{"rate: 250\ndrivers:\n  robot:\n    type: abb_egm\n",
-                  "cfg.yaml:4: drivers.robot.type: expected one of kuka_rsi, got 'abb_egm'"},
+                  "cfg.yaml:3: drivers.robot: missing key `port` (the Remote port number of the "
+                  "controller's UdpUc device)"},
+        Rejection{"rate: 250\ndrivers:\n  robot: {type: abb_egm, port: 6510, sample_rate: 6}\n",
+                  "cfg.yaml:3: drivers.robot.sample_rate: must be EGM's \\SampleRate in ms: 4, 8, "
+                  "... 100, got 6"},
+        Rejection{"rate: 250\ndrivers:\n  robot: {type: abb_egm, port: 6510, sample_rate: 8}\n",
+                  "cfg.yaml:1: rate: the robot's cycle of 8 ms (drivers.robot.sample_rate) needs "
+                  "rate: 125"},
+        Rejection{"rate: 250\ndrivers:\n  robot: {type: abb_egm, port: 6510, max_rotation: -1}\n",
+                  "cfg.yaml:3: drivers.robot.max_rotation: must be positive"},
+        Rejection{"rate: 250\ndrivers:\n  robot: {type: abb_egm, port: 6510, max_translation: [1, 1]}\n",
+                  "cfg.yaml:3: drivers.robot.max_translation: expected"},
+        Rejection{"rate: 250\ndrivers:\n  robot: {type: abb_egm, port: 6510, stop_tag: Stop}\n",
+                  "cfg.yaml:3: drivers.robot.stop_tag: unknown key (expected one of: type, address, "
+                  "port, sample_rate, max_translation, max_rotation, speed_reference, timeout, "
+                  "connect_timeout)"},
         Rejection{"rate: 250\ndrivers:\n  robot:\n    type: kuka_rsi\n",
                   "cfg.yaml:3: drivers.robot: missing key `port` (the PORT of the robot's "
                   "ETHERNET configuration)"},
@@ -613,11 +630,55 @@ drivers:
   EXPECT_EQ(d.priority, 90);
 }
 
+TEST(Config, ReadsTheAbbEgmRobot) {
+  const Config config = parse_config(R"(
+rate: 125
+drivers:
+  robot:
+    type: abb_egm
+    address: 192.168.125.10
+    port: 6511
+    sample_rate: 8
+    max_translation: [0.3, 0.4, 0.2]
+    max_rotation: 0.5
+    speed_reference: true
+    timeout: 0.2
+    connect_timeout: 30
+)");
+  ASSERT_EQ(config.drivers.robot, RobotDriver::kAbbEgm);
+  const AbbEgmConfig& e = config.drivers.abb_egm;
+  EXPECT_EQ(e.address, "192.168.125.10");
+  EXPECT_EQ(e.port, 6511);
+  EXPECT_EQ(e.sample_rate, 8);
+  EXPECT_EQ(e.cycle(), 0.008);
+  EXPECT_EQ(config.drivers.robot_cycle(), 0.008);
+  EXPECT_EQ(e.max_translation, Eigen::Vector3d(0.3, 0.4, 0.2));
+  EXPECT_EQ(e.max_rotation, 0.5);
+  EXPECT_TRUE(e.speed_reference);
+  EXPECT_EQ(e.timeout, 0.2);
+  EXPECT_EQ(e.connect_timeout, 30.0);
+  EXPECT_EQ(config.differentiator.nominal_dt, 0.008);
+  const AbbEgmConfig defaults;
+  EXPECT_EQ(defaults.sample_rate, 4);
+  EXPECT_EQ(defaults.address, "0.0.0.0");
+  EXPECT_FALSE(defaults.speed_reference);
+}
+
 TEST(Config, WithoutDriversTheCellHasNoHardware) {
   const DriversConfig d = parse_config("rate: 500\n").drivers;
   EXPECT_FALSE(d.present());
   EXPECT_EQ(d.robot, RobotDriver::kNone);
   EXPECT_EQ(d.sensor, SensorDriver::kNone);
+}
+
+TEST(Config, TheExampleAbbCellLoads) {
+  const Config config = load_config(LOADCOMP_SOURCE_DIR "/config/cell_abb_ati.yaml");
+  EXPECT_EQ(config.rate, 250.0);
+  EXPECT_EQ(config.drivers.robot, RobotDriver::kAbbEgm);
+  EXPECT_EQ(config.drivers.abb_egm.port, 6510);
+  EXPECT_EQ(config.drivers.abb_egm.sample_rate, 4);
+  EXPECT_EQ(config.drivers.sensor, SensorDriver::kAtiNetFt);
+  EXPECT_EQ(config.drivers.ati_netft.address, "127.0.0.1");
 }
 
 TEST(Config, TheExampleCellLoads) {

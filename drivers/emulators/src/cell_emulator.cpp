@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <random>
@@ -456,16 +457,20 @@ struct CellEmulator::State {
         egm_goal = egm_target;
         ++report->replies_in_time;
         sample.reply_in_time = true;
+        late_consecutive = 0;
       } else {
         ++report->late;
+        report->max_consecutive_late = std::max(report->max_consecutive_late, ++late_consecutive);
       }
       egm_have_target = egm_have_next;
       egm_target = egm_next;
       egm_have_next = false;
       const double silent_since = have_reply ? std::max(t_last_reply, t_run) : t_run;
       if (t - silent_since > rp.comm_timeout) {
-        report->reason = "EGM error 41822: No data from the UdpUc device for " +
-                         std::to_string(rp.comm_timeout) + " s (\\CommTimeout)";
+        std::array<char, 32> seconds{};
+        std::snprintf(seconds.data(), seconds.size(), "%.3g", rp.comm_timeout);
+        report->reason = std::string("EGM error 41822: No data from the UdpUc device for ") +
+                         seconds.data() + " s (\\CommTimeout)";
         if (!have_reply) {
           report->stop = EmulatorStop::kTimeout;
           report->reason += ": no EgmSensor ever came";
@@ -488,7 +493,9 @@ struct CellEmulator::State {
     }
     if (egm_motors_off && t - t_ending >= 0.5) {
       report->stop = EmulatorStop::kMotorsOff;
-      report->reason = "the motors went off at " + std::to_string(rp.motors_off_at) +
+      std::array<char, 32> seconds{};
+      std::snprintf(seconds.data(), seconds.size(), "%.3g", rp.motors_off_at);
+      report->reason = std::string("the motors went off at ") + seconds.data() +
                        " s: the robot stopped, RAPID stopped";
       return false;
     }
