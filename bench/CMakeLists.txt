@@ -17,3 +17,9 @@ if(TARGET loadcomp_cli AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/replay_bench.cpp)
   target_sources(loadcomp_bench PRIVATE replay_bench.cpp)
   target_link_libraries(loadcomp_bench PRIVATE loadcomp_cli)
 endif()
+# egm_codec_bench.cpp: the robot codecs of one cycle, loadcomp's EGM codec beside libprotobuf and
+# the RSI codec.
+if(TARGET loadcomp_egm_proto)
+  target_sources(loadcomp_bench PRIVATE egm_codec_bench.cpp)
+  target_link_libraries(loadcomp_bench PRIVATE loadcomp::drivers loadcomp_egm_proto)
+endif()

@@ -67,6 +67,8 @@ RobotRead AbbEgmRobot::read(RobotCycle& cycle) noexcept {
   else if (!m.header.has_seqno || !m.header.has_tm) refused = "no header.seqno or header.tm";
   else if (!pose.pos.present || !pose.orient.present)
     refused = "no feedBack.cartesian pos and orient (EGMSetupUC with \\Pose, EGMActPose)";
+  else if (!m.feedback.time.present)  // what EGM 1.1 added (abb_libegm detects the version so)
+    refused = "no feedBack.time: RobotWare before 6.07 (EGM 1.0, other units) is not supported";
   Eigen::Quaterniond q;
   if (refused == nullptr) {
     const auto& u = pose.orient.value;

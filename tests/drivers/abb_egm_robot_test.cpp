@@ -28,6 +28,7 @@ struct Report {
   EgmMotorState::MotorStateType motors = EgmMotorState::MOTORS_ON;
   EgmMCIState::MCIStateType mci = EgmMCIState::MCI_RUNNING;
   EgmRapidCtrlExecState::RapidCtrlExecStateType rapid = EgmRapidCtrlExecState::RAPID_RUNNING;
+  bool time = true;  ///< feedBack.time: EGM 1.1 (RobotWare 6.07 and later)
 };
 
 /// An ABB controller's UdpUc device played by the test.
@@ -49,6 +50,10 @@ class FakeController {
     f->mutable_orient()->set_u2(r.orient[2]);
     f->mutable_orient()->set_u3(r.orient[3]);
     for (int i = 0; i < 6; ++i) m.mutable_feedback()->mutable_joints()->add_joints(10.0 * i);
+    if (r.time) {
+      m.mutable_feedback()->mutable_time()->set_sec(1765772800);
+      m.mutable_feedback()->mutable_time()->set_usec(4000 * r.seqno);
+    }
     auto* p = m.mutable_planned()->mutable_cartesian();
     p->mutable_pos()->set_x(r.planned[0]);
     p->mutable_pos()->set_y(r.planned[1]);
@@ -266,6 +271,12 @@ TEST_F(AbbEgmRobotTest, StaleMalformedAndForeignDatagramsAreNotCycles) {
   EXPECT_EQ(read_cycle(robot, c), RobotRead::kIgnored);
   EXPECT_EQ(robot.stats().malformed, 2u);
   EXPECT_NE(std::string(robot.stats().last_error).find("feedBack.cartesian"), std::string::npos);
+  r.seqno = 11;
+  r.time = false;  // RobotWare before 6.07
+  controller.send(r);
+  EXPECT_EQ(read_cycle(robot, c), RobotRead::kIgnored);
+  EXPECT_NE(std::string(robot.stats().last_error).find("before 6.07"), std::string::npos);
+  r.time = true;
   FakeController other(robot.local().port());
   r.seqno = 12;
   other.send(r);

@@ -397,5 +397,33 @@ TEST(EgmProtocol, ParsingAndWritingDoNotAllocate) {
   EXPECT_EQ(allocations, 0u);
 }
 
+TEST(EgmProtocol, LibprotobufReusingItsMessageAllocatesOnlyForUnknownFields) {
+  // Why the cycle path has its own codec: a reused EgmRobot keeps its sub-messages and repeated
+  // fields, so libprotobuf parses known fields without allocating after the first message, but
+  // every field it does not know (a newer RobotWare's) is stored in a newly allocated
+  // UnknownFieldSet entry, each cycle. The codec skips them and never allocates.
+  Bytes known = robot_datagram();
+  Bytes unknown = known;
+  unknown.insert(unknown.end(), {0xfa, 0x01, 3, 'a', 'b', 'c'});  // field 31, 3 bytes
+  abb::egm::EgmRobot reused;
+  RobotMessage m;
+  const auto allocations = [&](const Bytes& b) {
+    if (!reused.ParseFromArray(b.data(), static_cast<int>(b.size()))) return std::size_t{9999};
+    test::AllocationCounter counter;
+    for (int i = 0; i < 100; ++i) reused.ParseFromArray(b.data(), static_cast<int>(b.size()));
+    return counter.count();
+  };
+  EXPECT_EQ(allocations(known), 0u);
+  EXPECT_GE(allocations(unknown), 100u);
+  std::size_t codec = 0;
+  {
+    test::AllocationCounter counter;
+    for (int i = 0; i < 100; ++i) parse_robot_message(unknown, m);
+    codec = counter.count();
+  }
+  EXPECT_EQ(codec, 0u);
+  EXPECT_EQ(parse_robot_message(unknown, m), ParseError::kNone);
+}
+
 }  // namespace
 }  // namespace loadcomp::drivers::egm

@@ -22,7 +22,8 @@ namespace loadcomp::drivers {
 /// of EGMActPose's \Tool, measured, in the correction frame: p = pos/1000, q = (u0, u1, u2, u3)
 /// normalised, brought to the previous cycle's hemisphere), never `planned`. A datagram without
 /// header.seqno, header.tm, feedBack.cartesian.pos or .orient, or with a quaternion that is not
-/// unit within 1 %, is malformed.
+/// unit within 1 %, is malformed; so is one without feedBack.time, which EGM 1.1 (RobotWare
+/// 6.07 and later) always sends and EGM 1.0, whose units differ, never does.
 ///
 /// Following: the robot follows the replies only with motorState ON, rapidExecState RUNNING and
 /// mciState RUNNING (RobotCycle::follows). Until then, and whenever it stops, every reply is the
