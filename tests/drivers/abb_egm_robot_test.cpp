@@ -10,6 +10,7 @@
 
 #include "egm.pb.h"
 #include "loadcomp/drivers/udp.hpp"
+#include "read_cycle.hpp"
 #include "support/allocation_counter.hpp"
 
 namespace loadcomp::drivers {
@@ -101,16 +102,7 @@ io::AbbEgmConfig config() {
   return c;
 }
 
-RobotRead read_cycle(AbbEgmRobot& robot, RobotCycle& cycle) {
-  const double deadline = monotonic_now() + 1.0;
-  while (monotonic_now() < deadline) {
-    const std::array<int, 1> fds = {robot.fd()};
-    wait_readable(fds, 0.01);
-    const RobotRead r = robot.read(cycle);
-    if (r != RobotRead::kNone) return r;
-  }
-  return RobotRead::kNone;
-}
+using test_support::read_cycle;
 
 Eigen::Vector3d pos_m(const abb::egm::EgmSensor& s) {
   const auto& p = s.planned().cartesian().pos();

@@ -533,6 +533,17 @@ TEST(CellWithEgm, ARobotThatStartsEgmLateIsWaitedFor) {
   const Eigen::Vector3d moved = o.emulator.log.back().actual.p - kStart.p;
   EXPECT_GT(moved.y(), 0.05);
 }
+
+TEST(CellWithEgm, ARobotThatNeverFollowsEndsTheWaitWithItsStates) {
+  CellSetup s = setup(3.0, 0.0, RobotProtocol::kAbbEgm);
+  s.emulator.robot.run_delay = 10.0;  // EGMRunPose never comes
+  s.runner.connect_timeout = 1.0;
+  const Outcome o = run(s);
+  EXPECT_EQ(o.result, RunResult::kRobotNeverConnected);
+  EXPECT_NE(o.reason.find("sends but has not followed"), std::string::npos) << o.reason;
+  EXPECT_NE(o.reason.find("EGM stopped"), std::string::npos) << o.reason;
+  EXPECT_EQ(o.cycles, 0u);
+}
 #else
 INSTANTIATE_TEST_SUITE_P(Robots, CellWithEitherRobot, testing::Values(RobotProtocol::kKukaRsi));
 #endif

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "loadcomp/drivers/udp.hpp"
+#include "read_cycle.hpp"
 #include "support/allocation_counter.hpp"
 
 namespace loadcomp::drivers {
@@ -61,17 +62,7 @@ io::KukaRsiConfig config(io::RsiCorrection correction = io::RsiCorrection::kAbso
   return c;
 }
 
-/// Reads one pending cycle (waits up to 1 s).
-RobotRead read_cycle(KukaRsiRobot& robot, RobotCycle& cycle) {
-  const double deadline = monotonic_now() + 1.0;
-  while (monotonic_now() < deadline) {
-    const std::array<int, 1> fds = {robot.fd()};
-    wait_readable(fds, 0.01);
-    const RobotRead r = robot.read(cycle);
-    if (r != RobotRead::kNone) return r;
-  }
-  return RobotRead::kNone;
-}
+using test_support::read_cycle;
 
 constexpr std::uint64_t kIpoc = 4294967296ull + 1000;  // beyond 2³²
 const rsi::Cartesian kDown = {500.0, 0.0, 400.0, 180.0, 0.0, 180.0};
