@@ -27,6 +27,9 @@ cmake_dependent_option(LOADCOMP_BUILD_BENCH
   "Build the benchmarks (bench/; Google Benchmark, orocos BFL; needs the simulator and the baseline)"
   ON "LOADCOMP_BUILD_SIM;LOADCOMP_BUILD_BASELINE" OFF)
 option(LOADCOMP_BUILD_DRIVERS "Build the sensor and robot drivers (drivers/, when present)" ON)
+cmake_dependent_option(LOADCOMP_BUILD_EGM
+  "Build the ABB EGM robot driver (needs protobuf: libprotobuf-dev, protobuf-compiler)" ON
+  "LOADCOMP_BUILD_DRIVERS" OFF)
 option(LOADCOMP_BUILD_TESTS "Build the tests (tests/; GoogleTest) of the parts that are built" ON)
 option(LOADCOMP_FUZZ "Build the libFuzzer targets of the parsers (fuzz/; needs clang)" OFF)
 

@@ -19,3 +19,9 @@ endif()
 add_executable(loadcomp_bench differentiator_bench.cpp pipeline_bench.cpp replay_bench.cpp)
 target_link_libraries(loadcomp_bench PRIVATE loadcomp::loadcomp loadcomp::baseline loadcomp::sim
                       loadcomp::io PkgConfig::BFL benchmark::benchmark loadcomp_warnings)
+# egm_codec_bench.cpp: the robot codecs of one cycle, loadcomp's EGM codec beside libprotobuf and
+# the RSI codec.
+if(TARGET loadcomp_egm_proto)
+  target_sources(loadcomp_bench PRIVATE egm_codec_bench.cpp)
+  target_link_libraries(loadcomp_bench PRIVATE loadcomp::drivers loadcomp_egm_proto)
+endif()
