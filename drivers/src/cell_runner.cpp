@@ -30,6 +30,18 @@ double angle_between(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) n
   return 2.0 * std::atan2(d.vec().norm(), std::abs(d.w()));
 }
 
+constexpr std::uint32_t kTrackingFaults =
+    control::kFaultTrackingPosition | control::kFaultTrackingOrientation;
+
+/// The pipeline checks the tracking with the cell's limits (none in a dry run: nothing is sent).
+control::PipelineParams pipeline_params(const CellRunnerParams& params) {
+  control::PipelineParams p = params.pipeline;
+  const double inf = std::numeric_limits<double>::infinity();
+  p.max_tracking_error_position = params.dry_run ? inf : params.max_tracking_error;
+  p.max_tracking_error_orientation = params.dry_run ? inf : params.max_tracking_angle;
+  return p;
+}
+
 }  // namespace
 
 void CellRunnerParams::validate() const {
@@ -77,7 +89,7 @@ CellRunner::CellRunner(const Params& params, Robot& robot, ForceTorqueSensor& se
     : params_(validated(params)),
       robot_(robot),
       sensor_(sensor),
-      pipeline_(params.pipeline),
+      pipeline_(pipeline_params(params_)),
       records_(params.queue_capacity) {
   require(std::abs(params_.pipeline.differentiator.nominal_dt - robot.cycle_time()) < 1e-9,
           "pipeline.differentiator.nominal_dt",
@@ -227,22 +239,16 @@ void CellRunner::on_cycle(const RobotCycle& c, double now) noexcept {
       begin_stop(RunResult::kCompleted, now);
     }
   }
-  // Tracking: the previous reference against the pose the robot reports now.
-  const control::PipelineOutput& previous = pipeline_.output();
-  if (!params_.dry_run && previous.ready && phase_ < RunPhase::kStopping) {
-    const double e_p = (previous.base_flange_ref.p - c.pose.p_base_flange).norm();
-    const double e_a = angle_between(previous.base_flange_ref.q, c.pose.q_base_flange);
-    if (e_p > params_.max_tracking_error || e_a > params_.max_tracking_angle) {
-      set_reason("the robot does not follow: %.1f mm and %.3f rad from the reference "
-                 "(drivers.max_tracking_error, max_tracking_angle; correction clamped at "
-                 "drivers.robot.max_correction?)", e_p * 1e3, e_a);
-      begin_stop(RunResult::kTrackingError, now);
-    }
-  }
-
   const WrenchReading& reading = sensor_.take();
   const control::WrenchSample* wrench = select_wrench(reading, c, now);
   const control::PipelineOutput& out = pipeline_.step(c.t, &c.pose, wrench);
+  if ((out.faults & kTrackingFaults) != 0 && phase_ < RunPhase::kStopping) {
+    set_reason("the robot does not follow: %.1f mm and %.3f rad from the reference "
+               "(drivers.max_tracking_error, max_tracking_angle; correction clamped at "
+               "drivers.robot.max_correction?)",
+               out.tracking_error_position * 1e3, out.tracking_error_orientation);
+    begin_stop(RunResult::kTrackingError, now);
+  }
   robot_.reply(!params_.dry_run && out.ready ? &out.base_flange_ref : nullptr);
   const double t_replied = monotonic_now();
 

@@ -317,7 +317,12 @@ TEST(Cell, SensorSilenceMidPushStopsTheRobotSmoothly) {
   EXPECT_LT(travel, v0 * v0 / 2.0 + v0 * 0.04);
   EXPECT_LT(reference_acceleration(r, silent, stopped + 10), 1.0 * (1.0 + 1e-6));
   // It stays stopped while the human still pushes after the sensor is back: nothing runs away.
-  for (std::size_t k = stopped; k < index_at(r, 3.5); ++k) EXPECT_EQ(reference_speed(r, k), 0.0);
+  // The one step allowed moves the held reference onto the robot's pose once both are at rest
+  // (pipeline.resume_delay), by no more than the robot's lag behind it.
+  std::size_t moves = 0;
+  for (std::size_t k = stopped; k < index_at(r, 3.5); ++k) moves += reference_speed(r, k) > 0.0;
+  EXPECT_LE(moves, 1u);
+  EXPECT_LT((r[index_at(r, 3.5)].base_flange_ref.p - r[stopped].base_flange_ref.p).norm(), 1e-4);
   const emulators::EmulatorSample& later = o.emulator.log[index_at(o.emulator, 3.5)];
   EXPECT_LT((later.actual.p - later.commanded.p).norm(), 1e-4);  // the robot held it
   bool stale = false;

@@ -20,8 +20,10 @@ struct CellRunnerParams {
   control::PipelineParams pipeline;  ///< differentiator.nominal_dt must be the robot's cycle
   bool dry_run = false;      ///< compute everything, command nothing (hold at the first pose)
   double duration = 0.0;     ///< s of robot time from the first cycle, then a normal stop; 0: none
-  double max_tracking_error = 0.05;  ///< m, |p_ref − p| of the flange that ends the run
-  double max_tracking_angle = 0.3;   ///< rad, angle of R_ref·Rᵀ that ends the run
+  /// m and rad: the pipeline's tracking limits in the cell (they replace
+  /// pipeline.max_tracking_error_*); the pipeline's tracking fault ends the run.
+  double max_tracking_error = 0.05;  ///< m, ‖p_ref − p̂‖ of the sensor frame
+  double max_tracking_angle = 0.3;   ///< rad, ∠(q_ref, q̂)
   double stop_timeout = 3.0;         ///< s to come to rest once stopping
   double robot_timeout = 0.1;        ///< s of robot silence, once started, that ends the run
   double connect_timeout = 60.0;     ///< s to wait for the robot's first cycle
@@ -115,8 +117,9 @@ struct CycleRecord {
 /// leave external control (Robot::request_stop) and answered until it goes silent, and the result
 /// is kCompleted; a sensor fault, a tracking error or a sensor that never streams stop the same
 /// way with their result; robot silence ends at once. run() stops the sensor stream on return.
-/// Tracking check (not in a dry run): |P_ref − P| of the previous reference against this
-/// cycle's pose, beyond max_tracking_error or max_tracking_angle.
+/// Tracking (not in a dry run): the pipeline's check of the reference last sent against the
+/// estimated pose, with max_tracking_error and max_tracking_angle as its limits; its fault ends
+/// the run with kTrackingError.
 ///
 /// poll() is real-time safe: no allocation, no exceptions, no locks.
 class CellRunner {
