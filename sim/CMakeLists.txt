@@ -22,7 +22,7 @@ const int kBuiltinScenarioCount = @scenario_count@;
 }  // namespace loadcomp::sim::detail
 ")
 
-add_library(loadcomp_sim src/pose_noise.cpp src/ft_sensor.cpp
+add_library(loadcomp_sim src/pose_noise.cpp src/rigid_body.cpp src/ft_sensor.cpp
             src/robot.cpp src/payload.cpp src/human.cpp src/closed_loop.cpp src/scenario.cpp
             ${CMAKE_CURRENT_BINARY_DIR}/builtin_scenarios.cpp)
 add_library(loadcomp::sim ALIAS loadcomp_sim)

@@ -18,15 +18,13 @@ void FtSensorParams::validate() const {
 }
 
 FtSensor::FtSensor(const Params& params, const load::InertialParameters& load)
-    : params_(validated(params)), load_(validated(load, "load")),
+    : params_(validated(params)), body_(RigidBody::of(validated(load, "load"))),
       rng_(params.seed) {}
 
 Vector6d FtSensor::non_contact(const trajectory::TrajectoryPoint& motion) const {
-  const Eigen::Matrix3d R = motion.q_base.normalized().toRotationMatrix();
-  return load::non_contact_wrench(
-      load::to_sensor_motion(R, motion.a_base, motion.omega_body, motion.domega_body,
-                             params_.g_base),
-      load_.vector());
+  const Eigen::Quaterniond q_sensor_base = motion.q_base.normalized().conjugate();
+  return newton_euler_wrench(body_, q_sensor_base * motion.a_base, motion.omega_body,
+                             motion.domega_body, q_sensor_base * params_.g_base);
 }
 
 Vector6d FtSensor::read(const trajectory::TrajectoryPoint& motion, const Vector6d& contact_sensor) {
@@ -38,7 +36,7 @@ Vector6d FtSensor::read_wrench(double t, const Vector6d& sensor_on_load) {
                params_.offset_drift * t;
   saturated_ = false;
   for (int i = 0; i < 6; ++i) {
-    r(i) += params_.noise_std(i) * normal_(rng_);
+    r(i) += params_.noise_std(i) * rng_.normal();
     if (params_.resolution(i) > 0.0)
       r(i) = std::round(r(i) / params_.resolution(i)) * params_.resolution(i);
     if (std::abs(r(i)) >= params_.range(i)) {

@@ -4,7 +4,6 @@
 
 #include <Eigen/LU>
 
-#include "loadcomp/load/regressor.hpp"
 #include "loadcomp/math/quaternion.hpp"
 #include "loadcomp/core/validate.hpp"
 
@@ -19,18 +18,18 @@ void CompliantMountParams::validate() const {
 
 Payload::Payload(const load::InertialParameters& load, const CompliantMountParams& mount,
                  const Eigen::Vector3d& g_base)
-    : load_(validated(load, "load")), mount_(validated(mount)), g_base_(g_base) {
+    : body_(RigidBody::of(validated(load, "load"))), mount_(validated(mount)), g_base_(g_base) {
   require_finite(g_base, "g_base");
-  // M's columns: F_nc for unit a and ω̇ with ω = 0, g = 0 (Eq. 28 is linear in them).
+  // M's columns: the wrench for unit a and ω̇ with ω = 0, g = 0 (it is linear in them).
   Matrix6d M;
-  for (int j = 0; j < 6; ++j) {
-    load::SensorMotion u;
-    if (j < 3) u.a_sensor(j) = 1.0; else u.domega_sensor(j - 3) = 1.0;
-    M.col(j) = load::non_contact_wrench(u, load_.vector());
+  const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
+  for (int j = 0; j < 3; ++j) {
+    M.col(j) = newton_euler_wrench(body_, Eigen::Vector3d::Unit(j), zero, zero, zero);
+    M.col(3 + j) = newton_euler_wrench(body_, zero, zero, Eigen::Vector3d::Unit(j), zero);
   }
   M_inv_ = M.inverse();
-  const double m = load_.mass();
-  const Eigen::Vector3d I = load_.inertia_sensor().diagonal();
+  const double m = body_.mass;
+  const Eigen::Vector3d I = M.bottomRightCorner<3, 3>().diagonal();  // about the sensor origin
   const double wt = 2.0 * M_PI * mount_.frequency, wr = 2.0 * M_PI * mount_.rotational_frequency;
   for (int i = 0; i < 3; ++i) {
     k_(i) = m * wt * wt;
@@ -81,9 +80,9 @@ void Payload::reset(const trajectory::TrajectoryPoint& sensor) {
     // Static deflection: the spring holds the load against gravity, K·δ = −F_nc(rest), iterated
     // because the gravity direction in L axes depends on δθ.
     for (int it = 0; it < 4; ++it) {
-      load::SensorMotion rest;
-      rest.g_sensor = q_L_.conjugate() * g_base_;
-      const Vector6d w_load = load::non_contact_wrench(rest, load_.vector());  // on L, L axes
+      const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
+      const Vector6d w_load =  // on L, L axes
+          newton_euler_wrench(body_, zero, zero, zero, q_L_.conjugate() * g_base_);
       const Eigen::Quaterniond q_SL = sensor.q_base.conjugate() * q_L_;
       const Vector6d w_S = (Vector6d() << q_SL * w_load.head<3>(), q_SL * w_load.tail<3>()).finished();
       const Vector6d delta = -w_S.cwiseQuotient(k_);
@@ -99,12 +98,10 @@ void Payload::advance(const trajectory::TrajectoryPoint& sensor, const Vector6d&
     sensor_ = sensor;
     p_L_ = sensor.p_base;
     q_L_ = sensor.q_base;
-    const Eigen::Matrix3d R = sensor.q_base.normalized().toRotationMatrix();
-    sensor_on_load_ =
-        load::non_contact_wrench(load::to_sensor_motion(R, sensor.a_base, sensor.omega_body,
-                                                        sensor.domega_body, g_base_),
-                                 load_.vector()) -
-        env_load;
+    const Eigen::Quaterniond q_sensor_base = sensor.q_base.normalized().conjugate();
+    sensor_on_load_ = newton_euler_wrench(body_, q_sensor_base * sensor.a_base, sensor.omega_body,
+                                          sensor.domega_body, q_sensor_base * g_base_) -
+                      env_load;
     return;
   }
   if (h > 0.0) {
@@ -113,10 +110,8 @@ void Payload::advance(const trajectory::TrajectoryPoint& sensor, const Vector6d&
     const Eigen::Quaterniond q_LS = q_L_.conjugate() * sensor_.q_base;
     Vector6d w;
     w << q_LS * spring_S.head<3>(), q_LS * spring_S.tail<3>();
-    load::SensorMotion bias;
-    bias.omega_sensor = omega_L_;
-    bias.g_sensor = q_L_.conjugate() * g_base_;
-    w += env_load - load::non_contact_wrench(bias, load_.vector());
+    const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
+    w += env_load - newton_euler_wrench(body_, zero, omega_L_, zero, q_L_.conjugate() * g_base_);
     const Vector6d acc = M_inv_ * w;  // [a_L in L axes; ω̇_L]
     v_L_ += (q_L_ * acc.head<3>()) * h;
     p_L_ += v_L_ * h;

@@ -5,7 +5,7 @@
 namespace loadcomp::sim {
 
 Eigen::Vector3d PoseNoise::draw(double std) {
-  return std * Eigen::Vector3d(normal_(rng_), normal_(rng_), normal_(rng_));
+  return std * rng_.normal_vector<3>();
 }
 
 Eigen::Vector3d PoseNoise::position(const Eigen::Vector3d& p) { return p + draw(position_std_); }

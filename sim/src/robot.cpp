@@ -79,8 +79,8 @@ estimation::FlangePoseSample Robot::measure(double t) {
   const Pose f = flange();
   estimation::FlangePoseSample s;
   s.t = t;
-  const Eigen::Vector3d n_p(normal_(rng_), normal_(rng_), normal_(rng_));
-  const Eigen::Vector3d n_q(normal_(rng_), normal_(rng_), normal_(rng_));
+  const Eigen::Vector3d n_p = rng_.normal_vector<3>();
+  const Eigen::Vector3d n_q = rng_.normal_vector<3>();
   s.p_base_flange = f.p + params_.position_noise * n_p;
   Eigen::Quaterniond q = f.q * math::exp_pure(0.5 * params_.rotation_noise * n_q);
   if (params_.position_resolution > 0.0)
@@ -96,7 +96,7 @@ estimation::FlangePoseSample Robot::measure(double t) {
     case QuaternionSign::kPositive: negative = false; break;
     case QuaternionSign::kNegative: negative = true; break;
     case QuaternionSign::kAlternating: negative = (flip_ = !flip_); break;
-    case QuaternionSign::kRandom: negative = (rng_() & 1u) != 0; break;
+    case QuaternionSign::kRandom: negative = (rng_.bits() & 1u) != 0; break;
   }
   if ((q.w() < 0.0) != negative) q.coeffs() = -q.coeffs();
   s.q_base_flange = q;

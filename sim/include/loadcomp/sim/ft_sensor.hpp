@@ -2,13 +2,14 @@
 /// @file A simulated 6-axis F/T sensor carrying a load: the twin of a real sensor for tests.
 
 #include <cstdint>
-#include <random>
 
 #include <Eigen/Core>
 
 #include "loadcomp/load/compensation.hpp"
 #include "loadcomp/load/inertial_parameters.hpp"
 #include "loadcomp/core/types.hpp"
+#include "loadcomp/sim/random.hpp"
+#include "loadcomp/sim/rigid_body.hpp"
 #include "loadcomp/trajectory/trajectory.hpp"
 
 namespace loadcomp::sim {
@@ -33,8 +34,9 @@ struct FtSensorParams {
 };
 
 /// reading = clamp(quantise(s·W_sl + F_o(t) + n), ±range), with W_sl = F_nc(true motion) − W_env
-/// the wrench the sensor applies to the load (Newton–Euler: W_sl + W_env = F_nc, Eq. 28),
-/// s = reading_sign(reading), n the noise. The true motion is the TrajectoryPoint's
+/// the wrench the sensor applies to the load (Newton–Euler: W_sl + W_env = F_nc, Eq. 28, computed
+/// by the simulator's own newton_euler_wrench, not by the controller's load::non_contact_wrench),
+/// s = reading_sign(reading), n the noise (a RandomStream seeded with `seed`, fx … tz in order). The true motion is the TrajectoryPoint's
 /// (a_s = Rᵀa_base, g_s = Rᵀg_base, ω, ω̇ in sensor axes).
 class FtSensor {
  public:
@@ -49,7 +51,7 @@ class FtSensor {
   /// The same from W_sl directly (the wrench the sensor applies to the load, sensor origin and
   /// axes), e.g. the spring force of a CompliantMount, at time t (s, for the drift).
   Vector6d read_wrench(double t, const Vector6d& sensor_on_load);
-  /// The exact non-contact wrench F_nc (Eq. 28) for this motion.
+  /// The exact non-contact wrench F_nc (Eq. 28) for this motion (newton_euler_wrench).
   Vector6d non_contact(const trajectory::TrajectoryPoint& motion) const;
   /// True when the last read() clamped a component.
   bool saturated() const noexcept { return saturated_; }
@@ -61,9 +63,8 @@ class FtSensor {
 
  private:
   Params params_;
-  load::InertialParameters load_;
-  std::mt19937_64 rng_;
-  std::normal_distribution<double> normal_{0.0, 1.0};
+  RigidBody body_;
+  RandomStream rng_;
   bool saturated_ = false;
 };
 

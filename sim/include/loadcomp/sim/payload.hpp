@@ -7,6 +7,7 @@
 
 #include "loadcomp/load/inertial_parameters.hpp"
 #include "loadcomp/core/types.hpp"
+#include "loadcomp/sim/rigid_body.hpp"
 #include "loadcomp/trajectory/trajectory.hpp"
 
 namespace loadcomp::sim {
@@ -32,7 +33,9 @@ struct CompliantMountParams {
 /// with deflection δp = R_Sᵀ(p_L − p_S), δθ = rotation_vector(q_S⁻¹ ⊗ q_L) (S axes) and
 ///   f = −K_t·δp − D_t·δṗ,   τ = −K_r·δθ − D_r·(R_SL·ω_L − ω_S)   (on the load, at L, S axes),
 ///   M·[a_L; ω̇_L] = R_LS·[f; τ] + W_env − b(ω_L, g_L)           (Newton–Euler in L axes),
-/// with M the 6×6 spatial inertia and b the velocity and gravity terms, both from Eq. 28. The
+/// with M the 6×6 spatial inertia and b the velocity and gravity terms, both from the
+/// simulator's own Newton–Euler (newton_euler_wrench, the Eq. 28 wrench; never the controller's
+/// load::non_contact_wrench). The
 /// sensor then reads the spring: W_sl = [f; τ + δp × f] at the sensor origin in S axes.
 /// Integration: semi-implicit Euler per advance() (use h ≲ 0.5 ms). reset() starts the load at
 /// rest at the static deflection under gravity, so a robot at rest sees no oscillation.
@@ -63,7 +66,7 @@ class Payload {
  private:
   Vector6d spring_wrench(const trajectory::TrajectoryPoint& s) const;  ///< [f; τ] on the load, S axes, at L
 
-  load::InertialParameters load_;
+  RigidBody body_;
   CompliantMountParams mount_;
   Eigen::Vector3d g_base_;
   Matrix6d M_inv_ = Matrix6d::Identity();

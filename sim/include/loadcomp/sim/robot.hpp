@@ -3,13 +3,13 @@
 /// (paper Sec. II: the admittance controller's reference goes to a stiff position loop).
 
 #include <cstdint>
-#include <random>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
 #include "loadcomp/estimation/pose_differentiator.hpp"
 #include "loadcomp/core/types.hpp"
+#include "loadcomp/sim/random.hpp"
 #include "loadcomp/trajectory/trajectory.hpp"
 
 namespace loadcomp::sim {
@@ -49,7 +49,9 @@ struct RobotParams {
 /// Orientation: Eq. 13 (math::integrate) with ω̇ held over Δt, ω += ω̇·Δt; the reported ω̇ is the
 /// model's at the end of the step. Use Δt ≲ 1 ms (ClosedLoop substeps) for accuracy.
 /// measure() reports the flange pose (P_base_flange = P_base_sensor ⊗ P_flange_sensor⁻¹) with
-/// noise, quantisation and the chosen quaternion sign. The robot is stiff: external wrenches
+/// noise, quantisation and the chosen quaternion sign; the noise (x, y, z of the position, then of
+/// the rotation) and kRandom's coin (the lowest bit of one output) come from one RandomStream
+/// seeded with `seed`. The robot is stiff: external wrenches
 /// do not move it.
 class Robot {
  public:
@@ -79,8 +81,7 @@ class Robot {
   double lambda_;
   trajectory::TrajectoryPoint motion_;
   Pose ref_;  ///< reference at the end of the last step
-  std::mt19937_64 rng_;
-  std::normal_distribution<double> normal_{0.0, 1.0};
+  RandomStream rng_;
   bool flip_ = false;
 };
 
