@@ -110,20 +110,23 @@ ExcitationTrajectory::ExcitationTrajectory(const Params& params)
     return pk;
   };
 
+  // The engine's output is fixed by the standard, std's distributions and std::shuffle are not:
+  // the uniform variates (top 53 bits) and the Fisher–Yates shuffle are written out so that every
+  // standard library builds the same trajectory from a seed.
   std::mt19937_64 rng(p.seed);
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  auto unit = [&rng] { return static_cast<double>(rng() >> 11) * 0x1.0p-53; };
   std::vector<double> grid;
   for (double f = p.min_frequency; f <= p.max_frequency + 1e-9; f += p.frequency_step)
     grid.push_back(f);
 
   double best = std::numeric_limits<double>::infinity();
   for (int c = 0; c < p.candidates; ++c) {
-    std::shuffle(grid.begin(), grid.end(), rng);
+    for (std::size_t i = grid.size(); i > 1; --i) std::swap(grid[i - 1], grid[rng() % i]);
     Terms terms;
     for (int j = 0; j < kCoordinates; ++j)
       for (int k = 0; k < p.harmonics; ++k) {
         const double f = grid[j * p.harmonics + k];
-        terms[j].push_back({(0.5 + 0.5 * unit(rng)) / f, f, 2.0 * M_PI * unit(rng)});
+        terms[j].push_back({(0.5 + 0.5 * unit()) / f, f, 2.0 * M_PI * unit()});
       }
     // Translation: every translational quantity is linear in the amplitudes.
     Peaks pk = peaks_of(terms);
