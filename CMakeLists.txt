@@ -13,6 +13,7 @@ option(LOADCOMP_WERROR "Treat warnings as errors" OFF)
 option(LOADCOMP_BUILD_TESTS "Build the tests" ON)
 option(LOADCOMP_BUILD_BENCH "Build the benchmarks" ON)
 option(LOADCOMP_BUILD_APPS "Build the command-line tool" ON)
+include(cmake/Checks.cmake)  # LOADCOMP_RT_CHECKS, LOADCOMP_SANITIZE
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)

@@ -1,16 +1,20 @@
 #!/usr/bin/env bash
 # Installs a loadcomp build tree into a temporary prefix, builds examples/consumer against the
 # installed package alone and runs it with the installed default configuration.
-# Usage: run.sh <loadcomp build dir> <consumer source dir>
+# Usage: run.sh <loadcomp build dir> <consumer source dir> [compiler and linker flags]
+# The flags are those of a checked build (sanitizers, Eigen's malloc guard), so that the consumer
+# is compiled and linked as the package was.
 set -euo pipefail
 build_dir=$1
 consumer_dir=$2
+flags=${3:-}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
 cmake --install "$build_dir" --prefix "$work/prefix"
 cmake -S "$consumer_dir" -B "$work/build" -DCMAKE_BUILD_TYPE=Release \
-      -DCMAKE_PREFIX_PATH="$work/prefix" -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF
+      -DCMAKE_PREFIX_PATH="$work/prefix" -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF \
+      -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="$flags"
 # The package must come from the prefix, not from a build tree.
 loadcomp_dir=$(sed -n 's/^loadcomp_DIR:PATH=//p' "$work/build/CMakeCache.txt")
 if [[ $loadcomp_dir != "$work/prefix/"* ]]; then
