@@ -2,8 +2,19 @@
 BUILD ?= build
 JOBS ?= 2
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release -DLOADCOMP_WERROR=ON
+# Checked builds (cmake/Checks.cmake), each in its own directory, the whole test suite in each:
+#   test-rt        Release with Eigen's malloc guard and asserts in every target;
+#   test-sanitize  AddressSanitizer + UndefinedBehaviorSanitizer, findings fatal, at -O1.
+RT_BUILD ?= build-rt
+RT_CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release -DLOADCOMP_WERROR=ON -DLOADCOMP_RT_CHECKS=ON \
+                  -DLOADCOMP_BUILD_BENCH=OFF
+SANITIZE_BUILD ?= build-sanitize
+SANITIZE_CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" \
+                        -DLOADCOMP_WERROR=ON -DLOADCOMP_SANITIZE=ON -DLOADCOMP_BUILD_BENCH=OFF
+SANITIZE_ENV = ASAN_OPTIONS=detect_leaks=1:detect_stack_use_after_return=1:strict_string_checks=1:check_initialization_order=1:strict_init_order=1 \
+               UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 
-.PHONY: all deps configure build test demo bench clean
+.PHONY: all deps configure build test test-rt test-sanitize demo bench clean
 
 all: build
 
@@ -22,6 +33,16 @@ build: configure
 test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j$(JOBS)
 
+test-rt: deps
+	cmake -S . -B $(RT_BUILD) $(RT_CMAKE_FLAGS)
+	cmake --build $(RT_BUILD) -j$(JOBS)
+	ctest --test-dir $(RT_BUILD) --output-on-failure -j$(JOBS)
+
+test-sanitize: deps
+	cmake -S . -B $(SANITIZE_BUILD) $(SANITIZE_CMAKE_FLAGS)
+	cmake --build $(SANITIZE_BUILD) -j$(JOBS)
+	$(SANITIZE_ENV) ctest --test-dir $(SANITIZE_BUILD) --output-on-failure -j$(JOBS)
+
 demo: build
 	$(BUILD)/apps/loadcomp/loadcomp demo
 
@@ -29,4 +50,4 @@ bench: build
 	$(BUILD)/bench/loadcomp_bench
 
 clean:
-	rm -rf $(BUILD)
+	rm -rf $(BUILD) $(RT_BUILD) $(SANITIZE_BUILD)
