@@ -91,6 +91,9 @@ TEST(DemoReport, FiguresOfMeritAreWithinTheirBounds) {
     if (bound == "none") continue;  // reported only
     const double v = std::stod(value), l = std::stod(limit);
     EXPECT_TRUE(bound == "at_most" ? v <= l : v >= l) << id << " = " << v << ", " << bound << " " << l;
+    // Every bound can fail: the figures are speeds, ratios, counts and errors, so "at least 0"
+    // (or less) and "at most infinity" would hold whatever the run did.
+    EXPECT_TRUE(bound == "at_most" ? std::isfinite(l) : l > 0.0) << id << ": " << bound << " " << l;
     ++checked;
   }
   EXPECT_GT(checked, 20);

@@ -131,13 +131,14 @@ TEST(Identify, RecoversTheLoadFromASimulatedExcitationLog) {
   EXPECT_EQ(r.rows_used, 12500u);
   const load::InertialParameters truth = io::default_load();
   const load::InertialParameters& est = r.result.load;
-  // Measured (seed 5): mass 0.005 %, com 0.006 mm, I_c 1.6 % (Frobenius), cond 3.9.
-  EXPECT_LT(std::abs(est.mass() - truth.mass()) / truth.mass(), 0.005);
-  EXPECT_LT((est.com() - truth.com()).norm(), 1e-3);
-  EXPECT_LT((est.inertia_com() - truth.inertia_com()).norm() / truth.inertia_com().norm(), 0.10);
+  // Measured (seed 5): mass 0.0090 %, com 0.0031 mm, I_c 0.77 % (Frobenius), offset within
+  // 0.64 mN / 1.0e-5 N·m, cond 4.4. Bounds ≈ 2.5× measured.
+  EXPECT_LT(std::abs(est.mass() - truth.mass()) / truth.mass(), 2.5e-4);
+  EXPECT_LT((est.com() - truth.com()).norm(), 8e-6);
+  EXPECT_LT((est.inertia_com() - truth.inertia_com()).norm() / truth.inertia_com().norm(), 0.02);
   const Vector6d offset = GenerateOptions{}.ft_offset;
-  EXPECT_LT((r.result.offset - offset).head<3>().cwiseAbs().maxCoeff(), 0.05);
-  EXPECT_LT((r.result.offset - offset).tail<3>().cwiseAbs().maxCoeff(), 2e-3);
+  EXPECT_LT((r.result.offset - offset).head<3>().cwiseAbs().maxCoeff(), 1.6e-3);
+  EXPECT_LT((r.result.offset - offset).tail<3>().cwiseAbs().maxCoeff(), 2.5e-5);
   EXPECT_TRUE(r.result.data_consistent);
   EXPECT_LT(r.result.condition_number, 10.0);
   EXPECT_LT(r.result.residual_rms.head<3>().maxCoeff(), 0.06);  // sensor σ 0.035 N

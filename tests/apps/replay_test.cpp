@@ -203,9 +203,10 @@ TEST(Replay, GeneratedLogRoundTripTracksTheTruth) {
   EXPECT_NEAR(v[1], truth.v_base.x(), 0.01);
   EXPECT_NEAR(v[2], truth.v_base.y(), 0.01);
   EXPECT_NEAR(v[3], truth.v_base.z(), 0.01);
-  EXPECT_NEAR(v[4], truth.omega_body.x(), 0.02);
-  EXPECT_NEAR(v[5], truth.omega_body.y(), 0.02);
-  EXPECT_NEAR(v[6], truth.omega_body.z(), 0.02);
+  // Measured: |Δv| ≤ 1.7e-3 m/s, |Δω| ≤ 1.4e-3 rad/s.
+  EXPECT_NEAR(v[4], truth.omega_body.x(), 0.004);
+  EXPECT_NEAR(v[5], truth.omega_body.y(), 0.004);
+  EXPECT_NEAR(v[6], truth.omega_body.z(), 0.004);
   std::filesystem::remove(log);
   std::filesystem::remove_all(demo.out_dir);
 }

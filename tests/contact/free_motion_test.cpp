@@ -131,21 +131,22 @@ TEST(FreeMotion, ExactParametersLeaveAResidualNearZero) {
     if (r[k].status == Status::kInitialized) ready_at = static_cast<int>(k);
   ASSERT_GE(ready_at, 0);
   EXPECT_NEAR(r[ready_at].t, contact::OffsetEstimatorParams{}.duration, 0.03);
-  // Measured: |error| ≤ 0.0027 N, 1.2e-4 N·m (sensor noise σ 0.03 N / 8e-4 N·m, the 0.3 s window
-  // this bound was measured with; the default 0.5 s window averages more samples).
+  // Measured with these seeds: |error| ≤ 0.0120 N, 4.5e-4 N·m; over 40 seed pairs the largest
+  // component has median 0.0063 N / 3.0e-4 N·m and maximum 0.0153 N / 5.3e-4 N·m (the window
+  // starts with the differentiator, so its start-up error adds to the sensor noise's mean).
   std::printf("offset error %s\n", format(offset - kTrueOffset).c_str());
-  EXPECT_LT((offset - kTrueOffset).head<3>().cwiseAbs().maxCoeff(), 0.01);
-  EXPECT_LT((offset - kTrueOffset).tail<3>().cwiseAbs().maxCoeff(), 4e-4);
+  EXPECT_LT((offset - kTrueOffset).head<3>().cwiseAbs().maxCoeff(), 0.025);
+  EXPECT_LT((offset - kTrueOffset).tail<3>().cwiseAbs().maxCoeff(), 1e-3);
 
   const Stats raw = error_stats(r, [](const Sample& x) { return x.est.contact; });
   const Stats filt = error_stats(r, [](const Sample& x) { return x.est.filtered; });
   print("raw contact, exact params", raw);
   print("filtered contact, exact params", filt);
   // Measured over 4.46 s of motion (seeded, 0.5 s offset window):
-  //   raw      rms 0.137 0.133 0.151 N, 0.0050 0.0051 0.0011 N·m;
-  //            peak 0.71 0.45 0.59 N, 0.018 0.025 0.0036 N·m (at the moves' jerk peaks, from the
+  //   raw      rms 0.136 0.134 0.154 N, 0.0051 0.0051 0.0010 N·m;
+  //            peak 0.59 0.50 0.67 N, 0.021 0.021 0.0036 N·m (at the moves' jerk peaks, from the
   //            Kalman filter's acceleration lag);
-  //   filtered rms 0.090 0.084 0.108 N, peak 0.24 0.21 0.24 N, 0.009 N·m.
+  //   filtered rms 0.090 0.084 0.108 N, peak 0.24 0.20 0.24 N, 0.009 N·m.
   EXPECT_LT(raw.rms.head<3>().maxCoeff(), 0.17);
   EXPECT_LT(raw.rms.tail<3>().maxCoeff(), 0.006);
   EXPECT_LT(raw.peak.head<3>().maxCoeff(), 0.8);
@@ -168,8 +169,8 @@ TEST(FreeMotion, AdaptiveThresholdAvoidsFalseDetectionsWithTwoPercentErrors) {
   int human = 0;
   for (const Sample& x : r) human += x.est.human.cwiseAbs().maxCoeff() > 0.0;
   std::printf("false detections: adaptive %d fixed %d, human nonzero %d\n", adaptive, fixed, human);
-  // Measured: raw rms 0.19 0.18 0.29 N, peak 0.71 0.62 0.85 N; F_th ≈ 1.0 N (mostly the 2σ of
-  // the Kalman acceleration); samples with |F_c| > F_th: 0 adaptive, 500 of 2231 with F_min alone.
+  // Measured: raw rms 0.20 0.18 0.29 N, peak 0.61 0.65 0.76 N; F_th ≈ 1.0 N (mostly the 2σ of
+  // the Kalman acceleration); samples with |F_c| > F_th: 0 adaptive, 498 of 2231 with F_min alone.
   EXPECT_EQ(adaptive, 0);
   EXPECT_GT(fixed, 100);
   EXPECT_EQ(human, 0);
@@ -244,8 +245,8 @@ TEST(FreeMotion, ImpactIsSuppressedByTheLowPass) {
   print("raw", raw);
   print("filtered", filt);
   print("human", human);
-  // Measured: raw peak 39.8 N (f_y), 2.29 N·m (τ_z); filtered peak 2.35 N, 0.13 N·m;
-  // human output peak 1.33 N, 0.030 N·m, against 39 N without the low-pass.
+  // Measured: raw peak 40.0 N (f_y), 2.29 N·m (τ_z); filtered peak 2.36 N, 0.13 N·m;
+  // human output peak 1.34 N, 0.030 N·m, against 39 N without the low-pass.
   EXPECT_GT(raw.peak(1), 35.0);
   EXPECT_LT(filt.peak(1), 2.6);
   EXPECT_LT(human.peak.head<3>().maxCoeff(), 1.6);

@@ -5,7 +5,6 @@
 #include <cstdio>
 #include <cstring>
 #include <limits>
-#include <random>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -15,6 +14,7 @@
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include "loadcomp/math/quaternion.hpp"
+#include "loadcomp/sim/random.hpp"
 #include "support/allocation_counter.hpp"
 
 namespace loadcomp::control {
@@ -42,20 +42,17 @@ Pose some_pose() {
 }
 
 /// A random SPD matrix with eigenvalues in [lo, lo + spread·6].
-Matrix6d random_spd(std::mt19937& rng, double lo, double spread) {
-  std::normal_distribution<double> n(0.0, 1.0);
+Matrix6d random_spd(sim::RandomStream& rng, double lo, double spread) {
   Matrix6d A;
-  for (int i = 0; i < 36; ++i) A(i) = n(rng);
+  for (int i = 0; i < 36; ++i) A(i) = rng.normal();
   return spread * A * A.transpose() / 6.0 + lo * Matrix6d::Identity();
 }
 
 /// Step sizes: fixed ones and a jittered 500 Hz clock (1–3 ms).
-std::vector<double> steps(double dt, int n, std::mt19937* rng = nullptr) {
+std::vector<double> steps(double dt, int n, sim::RandomStream* rng = nullptr) {
   std::vector<double> out(static_cast<std::size_t>(n), dt);
-  if (rng) {
-    std::uniform_real_distribution<double> u(0.001, 0.003);
-    for (double& x : out) x = u(*rng);
-  }
+  if (rng)
+    for (double& x : out) x = rng->uniform(0.001, 0.003);
   return out;
 }
 
@@ -161,7 +158,7 @@ void check_axis_step_response(const AdmittanceControllerParams& params, int axis
 }
 
 TEST(AdmittanceController, StepResponseOfEachAxisIsEq1) {
-  std::mt19937 rng(1);
+  sim::RandomStream rng(1);
   AdmittanceControllerParams distinct = unlimited();
   distinct.inertia = (Vector6d() << 10, 20, 5, 0.5, 0.8, 0.3).finished().asDiagonal();
   distinct.damping = (Vector6d() << 40, 30, 60, 2, 1, 3).finished().asDiagonal();
@@ -187,7 +184,7 @@ TEST(AdmittanceController, StepResponseOfEachAxisIsEq1) {
 ///   V(t0 + s) = e^{−As}V(t0) + (1 − e^{−As})D⁻¹F,  A = Λ⁻¹D,
 ///   p(t0 + s) = p(t0) + A⁻¹(1 − e^{−As})V(t0) + (s − A⁻¹(1 − e^{−As}))D⁻¹F  (linear rows).
 TEST(AdmittanceController, NonDiagonalSpdMatchesMatrixExponential) {
-  std::mt19937 rng(7);
+  sim::RandomStream rng(7);
   for (int trial = 0; trial < 5; ++trial) {
     AdmittanceControllerParams p = unlimited();
     p.inertia = random_spd(rng, 0.5, 5.0);
@@ -195,12 +192,11 @@ TEST(AdmittanceController, NonDiagonalSpdMatchesMatrixExponential) {
     AdmittanceController c(p);
     ASSERT_EQ(c.reset(Pose{}), Status::kInitialized);
     const Matrix6d A = p.inertia.inverse() * p.damping;
-    std::normal_distribution<double> n(0.0, 3.0);
     Vector6d V = Vector6d::Zero(), x = Vector6d::Zero();
     double max_v_err = 0.0, max_p_err = 0.0;
     for (int phase = 0; phase < 3; ++phase) {
       Vector6d F;
-      for (int i = 0; i < 6; ++i) F(i) = phase == 2 ? 0.0 : n(rng);  // the last: free decay
+      for (int i = 0; i < 6; ++i) F(i) = phase == 2 ? 0.0 : rng.normal(0.0, 3.0);  // the last: free decay
       const Vector6d V_ss = p.damping.lu().solve(F);
       const Vector6d V0 = V, x0 = x;
       double s = 0.0;
@@ -237,21 +233,19 @@ TEST(AdmittanceController, ExactDiscretisationIsStableForAnyStep) {
 }
 
 TEST(AdmittanceController, SpeedAndAccelerationLimitsHoldAtEveryStep) {
-  std::mt19937 rng(3);
+  sim::RandomStream rng(3);
   for (AngularAxes axes : {AngularAxes::kBase, AngularAxes::kSensor}) {
     AdmittanceControllerParams p;
     p.angular_axes = axes;
     AdmittanceController c(p);
     ASSERT_EQ(c.reset(some_pose()), Status::kInitialized);
-    std::normal_distribution<double> n(0.0, 1.0);
-    std::uniform_real_distribution<double> scale(0.0, 60.0);
     int speed_limited = 0, acceleration_limited = 0;
     Vector6d w = Vector6d::Zero();
     const auto dts = steps(0.0, 20000, &rng);
     for (std::size_t k = 0; k < dts.size(); ++k) {
       if (k % 400 == 0) {  // a new push every ~0.8 s, up to 60 N / 6 N·m, or none
-        const double s = (k / 400) % 4 == 3 ? 0.0 : scale(rng);
-        for (int i = 0; i < 6; ++i) w(i) = s * n(rng) * (i < 3 ? 1.0 : 0.1);
+        const double s = (k / 400) % 4 == 3 ? 0.0 : rng.uniform(0.0, 60.0);
+        for (int i = 0; i < 6; ++i) w(i) = s * rng.normal() * (i < 3 ? 1.0 : 0.1);
       }
       const Vector6d V0 = c.reference().twist;
       const Eigen::Vector3d p0 = c.reference().p_base_ref;
@@ -287,19 +281,18 @@ TEST(AdmittanceController, NormLimitsKeepTheDirection) {
 }
 
 TEST(AdmittanceController, WorkspaceBoxHolds) {
-  std::mt19937 rng(11);
+  sim::RandomStream rng(11);
   AdmittanceControllerParams p;
   p.workspace_min = Eigen::Vector3d(-0.1, -0.2, 0.0);
   p.workspace_max = Eigen::Vector3d(0.1, 0.2, 0.3);
   AdmittanceController c(p);
   ASSERT_EQ(c.reset(pose(Eigen::Vector3d(0.0, 0.0, 0.15), some_pose().q)), Status::kInitialized);
-  std::normal_distribution<double> n(0.0, 40.0);
   Vector6d w = Vector6d::Zero();
   int at_wall = 0;
   double worst_acceleration = 0.0;
   for (int k = 0; k < 50000; ++k) {
     if (k % 500 == 0)
-      for (int i = 0; i < 3; ++i) w(i) = n(rng);
+      for (int i = 0; i < 3; ++i) w(i) = rng.normal(0.0, 40.0);
     const Vector6d V0 = c.reference().twist;
     ASSERT_EQ(c.update(w, 0.002), Status::kOk);
     const AdmittanceReference& r = c.reference();
@@ -316,7 +309,7 @@ TEST(AdmittanceController, WorkspaceBoxHolds) {
     at_wall += r.at_workspace_limit;
     worst_acceleration = std::max(worst_acceleration, (r.twist - V0).head<3>().norm() / 0.002);
   }
-  EXPECT_GT(at_wall, 1000);
+  EXPECT_GT(at_wall, 20000);  // measured 40047 steps
   // Braking toward the walls shares the acceleration limit with the rest of the motion.
   std::printf("worst linear acceleration with walls: %.12f m/s^2 (limit %.1f)\n",
               worst_acceleration, p.max_linear_acceleration);
@@ -341,7 +334,7 @@ TEST(AdmittanceController, OutsideTheBoxOnlyMovesBackIn) {
 }
 
 TEST(AdmittanceController, LockedAxesNeverMoveAndFreeAxesFollowTheConstrainedModel) {
-  std::mt19937 rng(5);
+  sim::RandomStream rng(5);
   AdmittanceControllerParams p = unlimited();
   p.inertia = random_spd(rng, 0.5, 5.0);
   p.damping = random_spd(rng, 2.0, 20.0);
@@ -397,7 +390,7 @@ TEST(AdmittanceController, LockedAxesNeverMoveAndFreeAxesFollowTheConstrainedMod
 }
 
 TEST(AdmittanceController, ZeroInputHoldsBitwiseStillForAnHour) {
-  std::mt19937 rng(2);
+  sim::RandomStream rng(2);
   for (bool diagonal : {true, false}) {
     AdmittanceControllerParams p;
     if (!diagonal) {
@@ -548,7 +541,7 @@ TEST(AdmittanceController, BadInputLeavesTheStateUntouched) {
 }
 
 TEST(AdmittanceController, UpdateIsNoexceptAndAllocatesNothing) {
-  std::mt19937 rng(9);
+  sim::RandomStream rng(9);
   AdmittanceControllerParams p;
   p.inertia = random_spd(rng, 0.5, 5.0);
   p.damping = random_spd(rng, 2.0, 20.0);

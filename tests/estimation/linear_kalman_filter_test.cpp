@@ -1,11 +1,12 @@
 #include "loadcomp/estimation/linear_kalman_filter.hpp"
 
-#include <random>
+#include <cstdio>
 
 #include <Eigen/Eigenvalues>
 
 #include <gtest/gtest.h>
 
+#include "loadcomp/sim/random.hpp"
 #include "loadcomp/trajectory/trajectory.hpp"
 
 namespace loadcomp::estimation {
@@ -58,28 +59,31 @@ TEST(LinearKalmanFilter, ThreeAxisFormEqualsTheNineStateForm) {
   LinearKalmanFilter filter(params, 0.002);
   FullFilter full{.params = params, .nominal_dt = 0.002};
   const auto trajectory = trajectory::SinusoidTrajectory::standard();
-  std::mt19937_64 rng(11);
-  std::uniform_real_distribution<double> jitter(0.5e-3, 6e-3);
-  std::normal_distribution<double> noise(0.0, 1e-5);
+  sim::RandomStream rng(11);
   double t = 0.0;
   const Eigen::Vector3d p0 = trajectory.at(0.0).p_base;
   filter.initialize(p0);
   full.initialize(p0);
-  double max_x = 0.0, max_P = 0.0;
+  double max_x = 0.0, max_P = 0.0, largest_P = 0.0;
   for (int k = 0; k < 5000; ++k) {
-    const double dt = jitter(rng);
+    const double dt = rng.uniform(0.5e-3, 6e-3);
     t += dt;
     const Eigen::Vector3d y =
-        trajectory.at(t).p_base + Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
+        trajectory.at(t).p_base + 1e-5 * rng.normal_vector<3>();
     filter.update(y, dt);
     full.update(y, dt);
     Vector9d x;
     x << filter.position(), filter.velocity(), filter.acceleration();
     max_x = std::max(max_x, (x - full.x).cwiseAbs().maxCoeff());
     max_P = std::max(max_P, (filter.covariance() - full.P).cwiseAbs().maxCoeff());
+    largest_P = std::max(largest_P, full.P.cwiseAbs().maxCoeff());
   }
+  std::printf("largest difference: state %.3g, covariance %.3g of its largest entry %.3g\n", max_x,
+              max_P, largest_P);
+  // Roundoff of two orders of operations. Measured: state 6.0e-13, covariance 1.04e-12 of 100
+  // (1.0e-14 relative; the absolute difference grows with the largest entry, the prior).
   EXPECT_LT(max_x, 1e-12);
-  EXPECT_LT(max_P, 1e-12);
+  EXPECT_LT(max_P / largest_P, 1e-13);
 }
 
 TEST(LinearKalmanFilter, TracksConstantAccelerationWithoutSteadyStateError) {
@@ -93,8 +97,9 @@ TEST(LinearKalmanFilter, TracksConstantAccelerationWithoutSteadyStateError) {
     filter.update(p0 + v0 * t + 0.5 * a0 * t * t, dt);
   }
   const double T = 5000 * dt;
-  EXPECT_LT((filter.velocity() - (v0 + a0 * T)).norm(), 1e-7);
-  EXPECT_LT((filter.acceleration() - a0).norm(), 1e-6);
+  // Measured: 6.1e-12 m/s, 1.2e-10 m/s² (roundoff).
+  EXPECT_LT((filter.velocity() - (v0 + a0 * T)).norm(), 1e-9);
+  EXPECT_LT((filter.acceleration() - a0).norm(), 1e-8);
 }
 
 TEST(LinearKalmanFilter, CovarianceStaysSymmetricPositiveDefinite) {

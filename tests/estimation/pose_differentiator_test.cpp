@@ -1,11 +1,11 @@
 #include "loadcomp/estimation/pose_differentiator.hpp"
 
 #include <cstdio>
-#include <random>
 
 #include <gtest/gtest.h>
 
 #include "loadcomp/math/quaternion.hpp"
+#include "loadcomp/sim/random.hpp"
 #include "support/allocation_counter.hpp"
 #include "support/tracking.hpp"
 
@@ -48,11 +48,11 @@ TEST(PoseDifferentiator, TracksSinusoids) {
                                           .rotation_noise = 1e-5});
   print("sinusoid, no noise", e0);
   print("sinusoid, noise 10 um / 1e-5 rad", e1);
-  // Measured: v 8.8e-4, a 0.200, w 4.1e-3, dw 0.685 (no noise); 2.5e-3, 0.248, 4.4e-3, 0.690.
+  // Measured: v 8.8e-4, a 0.200, w 4.1e-3, dw 0.685 (no noise); 2.4e-3, 0.247, 4.4e-3, 0.690.
   expect_within(e0, {1.1e-3, 0.25, 5.2e-3, 0.86});
   expect_within(e1, {3.1e-3, 0.31, 5.5e-3, 0.87});
   // The error is a delay: a lags by 15 ms, ω̇ by 18 ms; once shifted, the noise-free residual is
-  // 6.3e-3 m/s² and 2.0e-2 rad/s², with noise 0.146 m/s² and 8.7e-2 rad/s².
+  // 6.3e-3 m/s² and 2.0e-2 rad/s², with noise 0.145 m/s² and 8.8e-2 rad/s².
   EXPECT_NEAR(e0.a_lag, 0.015, 0.0025);
   EXPECT_NEAR(e0.domega_lag, 0.018, 0.0025);
   EXPECT_LT(e0.a_rms_after_lag, 8e-3);
@@ -68,7 +68,7 @@ TEST(PoseDifferentiator, TracksMinimumJerkMovesWithAChangingRotationAxis) {
                                           .rotation_noise = 1e-5});
   print("min-jerk, no noise", e0);
   print("min-jerk, noise 10 um / 1e-5 rad", e1);
-  // Measured: v 7.6e-4, a 0.172, w 3.9e-3, dw 0.645 (no noise); 2.4e-3, 0.225, 4.2e-3, 0.650.
+  // Measured: v 7.6e-4, a 0.172, w 3.9e-3, dw 0.645 (no noise); 2.4e-3, 0.223, 4.2e-3, 0.650.
   expect_within(e0, {9.5e-4, 0.215, 4.9e-3, 0.81});
   expect_within(e1, {3.0e-3, 0.29, 5.2e-3, 0.82});
   EXPECT_NEAR(e0.a_lag, 0.015, 0.0025);
@@ -85,12 +85,12 @@ TEST(PoseDifferentiator, ConvergesForSampleTimesFrom1To100ms) {
     Bounds rms;  // measured RMS of v, a, ω, ω̇ rounded up by 25 %
   };
   const Row rows[] = {
-      {0.001, {2.19e-3 * 1.25, 0.235 * 1.25, 3.74e-3 * 1.25, 0.648 * 1.25}},
+      {0.001, {2.20e-3 * 1.25, 0.235 * 1.25, 3.74e-3 * 1.25, 0.648 * 1.25}},
       {0.002, {2.46e-3 * 1.25, 0.247 * 1.25, 4.34e-3 * 1.25, 0.682 * 1.25}},
-      {0.005, {2.74e-3 * 1.25, 0.259 * 1.25, 5.05e-3 * 1.25, 0.722 * 1.25}},
-      {0.010, {2.81e-3 * 1.25, 0.264 * 1.25, 5.60e-3 * 1.25, 0.755 * 1.25}},
-      {0.020, {2.78e-3 * 1.25, 0.284 * 1.25, 7.12e-3 * 1.25, 0.851 * 1.25}},
-      {0.050, {6.16e-3 * 1.25, 0.459 * 1.25, 1.86e-2 * 1.25, 1.36 * 1.25}},
+      {0.005, {2.69e-3 * 1.25, 0.257 * 1.25, 5.07e-3 * 1.25, 0.722 * 1.25}},
+      {0.010, {2.77e-3 * 1.25, 0.263 * 1.25, 5.61e-3 * 1.25, 0.755 * 1.25}},
+      {0.020, {2.79e-3 * 1.25, 0.285 * 1.25, 7.12e-3 * 1.25, 0.851 * 1.25}},
+      {0.050, {6.17e-3 * 1.25, 0.459 * 1.25, 1.86e-2 * 1.25, 1.36 * 1.25}},
       {0.100, {1.82e-2 * 1.25, 0.793 * 1.25, 5.54e-2 * 1.25, 2.33 * 1.25}},
   };
   for (const Row& row : rows) {
@@ -109,11 +109,10 @@ TEST(PoseDifferentiator, ConvergesForSampleTimesFrom1To100ms) {
 
 TEST(PoseDifferentiator, HandlesJitterAndDroppedSamples) {
   // Timestamps jitter by ±0.4 ms around 500 Hz and one sample in ten is lost.
-  std::mt19937_64 rng(31);
-  std::uniform_real_distribution<double> jitter(-0.4e-3, 0.4e-3);
+  sim::RandomStream rng(31);
   std::vector<double> times;
   for (int k = 0; k * 0.002 < kSinusoid.duration() + 0.01; ++k)
-    if (k % 10 != 7) times.push_back(k * 0.002 + (k == 0 ? 0.0 : jitter(rng)));
+    if (k % 10 != 7) times.push_back(k * 0.002 + (k == 0 ? 0.0 : rng.uniform(-0.4e-3, 0.4e-3)));
   PoseDifferentiator diff{PoseDifferentiatorParams{}};
   const TrackingErrors e = track(
       diff, {.trajectory = &kSinusoid, .position_noise = 10e-6, .rotation_noise = 1e-5,
@@ -140,10 +139,11 @@ TEST(PoseDifferentiator, ComposesTheFlangeToSensorTransform) {
     ASSERT_TRUE(accepted(reference.update(sensor)));
     const auto& a = with_transform.estimate();
     const auto& b = reference.estimate();
-    ASSERT_LT((a.a_base_sensor - b.a_base_sensor).norm(), 1e-6) << s.t;
-    ASSERT_LT((a.omega_sensor - b.omega_sensor).norm(), 1e-8) << s.t;
-    ASSERT_LT((a.domega_sensor - b.domega_sensor).norm(), 1e-6) << s.t;
-    ASSERT_LT(a.q_base_sensor.angularDistance(b.q_base_sensor), 1e-10) << s.t;
+    // The same up to roundoff; measured 5.6e-12, 2.2e-13, 1.1e-11, 7.0e-16.
+    ASSERT_LT((a.a_base_sensor - b.a_base_sensor).norm(), 1e-9) << s.t;
+    ASSERT_LT((a.omega_sensor - b.omega_sensor).norm(), 1e-11) << s.t;
+    ASSERT_LT((a.domega_sensor - b.domega_sensor).norm(), 1e-9) << s.t;
+    ASSERT_LT(a.q_base_sensor.angularDistance(b.q_base_sensor), 1e-13) << s.t;
   }
 }
 

@@ -1,29 +1,28 @@
 #include "loadcomp/estimation/quaternion_ekf.hpp"
 
 #include <cstdio>
-#include <random>
 
 #include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
 #include "loadcomp/math/quaternion.hpp"
 #include "loadcomp/sim/pose_noise.hpp"
+#include "loadcomp/sim/random.hpp"
 #include "loadcomp/trajectory/trajectory.hpp"
 
 namespace loadcomp::estimation {
 namespace {
 
-Vector10d random_state(std::mt19937_64& rng) {
-  std::normal_distribution<double> n;
+Vector10d random_state(sim::RandomStream& rng) {
   Vector10d x;
-  x.head<4>() = Eigen::Vector4d(n(rng), n(rng), n(rng), n(rng)).normalized();
-  x.segment<3>(4) = 3.0 * Eigen::Vector3d(n(rng), n(rng), n(rng));   // rad/s
-  x.segment<3>(7) = 30.0 * Eigen::Vector3d(n(rng), n(rng), n(rng));  // rad/s²
+  x.head<4>() = rng.normal_vector<4>().normalized();
+  x.segment<3>(4) = 3.0 * rng.normal_vector<3>();   // rad/s
+  x.segment<3>(7) = 30.0 * rng.normal_vector<3>();  // rad/s²
   return x;
 }
 
 TEST(QuaternionEkf, TransitionJacobianMatchesCentralDifferences) {
-  std::mt19937_64 rng(21);
+  sim::RandomStream rng(21);
   const double h = 1e-7;
   double worst = 0.0;
   for (double dt : {0.001, 0.002, 0.004, 0.01, 0.033, 0.1}) {
@@ -45,7 +44,7 @@ TEST(QuaternionEkf, TransitionJacobianMatchesCentralDifferences) {
 }
 
 TEST(QuaternionEkf, PredictionIsEq26AndKeepsTheNorm) {
-  std::mt19937_64 rng(22);
+  sim::RandomStream rng(22);
   for (int trial = 0; trial < 100; ++trial) {
     const Vector10d x = random_state(rng);
     const double dt = 0.002 * (1 + trial % 7);
@@ -92,11 +91,10 @@ TEST(QuaternionEkf, StateStaysUnitAndCovarianceSymmetricPositiveDefinite) {
   const auto trajectory = trajectory::SinusoidTrajectory::standard(20.0);
   sim::PoseNoise noise(0.0, 1e-5, 9);
   ekf.initialize(trajectory.at(0.0).q_base);
-  std::mt19937_64 rng(23);
-  std::uniform_real_distribution<double> jitter(0.0005, 0.02);
+  sim::RandomStream rng(23);
   double t = 0.0;
   for (int k = 0; k < 4000; ++k) {
-    const double dt = jitter(rng);
+    const double dt = rng.uniform(0.0005, 0.02);
     t += dt;
     ekf.update(noise.orientation(trajectory.at(t).q_base), dt);
     EXPECT_NEAR(ekf.state().head<4>().norm(), 1.0, 1e-15);
@@ -120,11 +118,10 @@ TEST(QuaternionEkf, UpdateEqualsTheLiteralEkfEquations) {
   Eigen::Matrix<double, 4, 10> C = Eigen::Matrix<double, 4, 10>::Zero();
   C.leftCols<4>().setIdentity();
   const Eigen::Matrix4d R = params.measurement_noise.asDiagonal();
-  std::mt19937_64 rng(24);
-  std::uniform_real_distribution<double> jitter(0.001, 0.004);
+  sim::RandomStream rng(24);
   double t = 0.0, worst_x = 0.0, worst_P = 0.0;
   for (int k = 0; k < 1500; ++k) {
-    const double dt = jitter(rng);
+    const double dt = rng.uniform(0.001, 0.004);
     t += dt;
     const Eigen::Quaterniond q = noise.orientation(trajectory.at(t).q_base);
     ekf.update(q, dt);
@@ -145,9 +142,9 @@ TEST(QuaternionEkf, UpdateEqualsTheLiteralEkfEquations) {
     worst_P = std::max(worst_P, ((P - ekf.covariance()).cwiseAbs().array() /
                                  (sd * sd.transpose()).array()).maxCoeff());
   }
-  // Measured: x within 2.3e-11, P within 7.7e-13 of its entries' scale.
-  EXPECT_LT(worst_x, 1e-9);
-  EXPECT_LT(worst_P, 1e-10);
+  // Measured: x within 3.1e-11, P within 7.8e-13 of its entries' scale.
+  EXPECT_LT(worst_x, 1e-10);
+  EXPECT_LT(worst_P, 2.5e-12);
   std::printf("literal EKF: worst |dx| %.2e, worst relative |dP| %.2e\n", worst_x, worst_P);
 }
 

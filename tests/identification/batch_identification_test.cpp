@@ -165,9 +165,9 @@ TEST(Excitation, LimitsHoldOnADenseGrid) {
     dev = dev.cwiseMax((x.p_base - p.p_center).cwiseAbs());
   }
   const identification::ExcitationReport& r = traj.report();
-  // Measured (default params, seed 1): candidate 5 of 12, cond 2.9 (16 unknowns, exact
-  // motion); peaks 0.72 m/s, 2.59 m/s², 2.49 rad/s, 9.73 rad/s², 1.09 rad, excursion
-  // 0.12 0.198 0.11 m: the workspace in y and ω bind.
+  // Measured (default params, seed 1): candidate 0 of 12, cond 3.19 (16 unknowns, exact
+  // motion); peaks 0.443 m/s, 2.04 m/s², 2.49 rad/s, 8.46 rad/s², 1.15 rad, excursion
+  // 0.062 0.198 0.095 m: the workspace in y and ω bind.
   std::printf("excitation: candidate %d, cond %.2f; peaks %.3f m/s %.3f m/s^2 %.3f rad/s "
               "%.3f rad/s^2 %.3f rad, excursion %.3f %.3f %.3f m\n",
               r.candidate, r.condition_number, v, a, w, dw, r.peak_angle, dev(0), dev(1), dev(2));
@@ -192,11 +192,12 @@ TEST(Excitation, DerivativesMatchFiniteDifferences) {
   const double h = 1e-5;
   for (double t : {0.7, 1.9, 5.3, 12.1, 22.9}) {
     const trajectory::TrajectoryPoint x0 = traj.at(t - h), x = traj.at(t), x1 = traj.at(t + h);
-    EXPECT_LT((x.v_base - (x1.p_base - x0.p_base) / (2 * h)).norm(), 1e-7) << t;
-    EXPECT_LT((x.a_base - (x1.v_base - x0.v_base) / (2 * h)).norm(), 1e-7) << t;
+    // Measured (worst of the five times): 9.5e-11, 8.6e-10, 3.5e-10, 3.6e-9.
+    EXPECT_LT((x.v_base - (x1.p_base - x0.p_base) / (2 * h)).norm(), 3e-10) << t;
+    EXPECT_LT((x.a_base - (x1.v_base - x0.v_base) / (2 * h)).norm(), 2.5e-9) << t;
     const Eigen::AngleAxisd d(x0.q_base.conjugate() * x1.q_base);  // body-frame rotation
-    EXPECT_LT((x.omega_body - d.angle() * d.axis() / (2 * h)).norm(), 1e-6) << t;
-    EXPECT_LT((x.domega_body - (x1.omega_body - x0.omega_body) / (2 * h)).norm(), 1e-6) << t;
+    EXPECT_LT((x.omega_body - d.angle() * d.axis() / (2 * h)).norm(), 1e-9) << t;
+    EXPECT_LT((x.domega_body - (x1.omega_body - x0.omega_body) / (2 * h)).norm(), 1e-8) << t;
   }
 }
 
@@ -205,7 +206,7 @@ TEST(Excitation, TheSearchKeepsTheBestConditionedCandidate) {
   one.candidates = 1;
   const identification::ExcitationTrajectory first(one);
   EXPECT_LE(excitation().report().condition_number, first.report().condition_number);
-  EXPECT_LT(excitation().report().condition_number, 100.0);
+  EXPECT_LT(excitation().report().condition_number, 8.0);  // measured 3.19
 }
 
 TEST(Excitation, RejectsBadConfiguration) {
@@ -235,9 +236,11 @@ TEST(BatchIdentification, RecoversExactParametersFromExactData) {
   const double inertia_scale = truth.inertia_sensor().trace() / 3.0;
   for (int j = 0; j < 10; ++j) {
     const double scale = j < InertialParameters::kInertia ? std::abs(phi(j)) : inertia_scale;
-    EXPECT_LT(std::abs(r.load.vector()(j) - phi(j)), 1e-6 * scale) << j;
+    EXPECT_LT(std::abs(r.load.vector()(j) - phi(j)), 1e-11 * scale) << j;  // roundoff, 8e-14
   }
-  EXPECT_LT((r.offset - kTrueOffset).cwiseAbs().maxCoeff(), 1e-6 * kTrueOffset.cwiseAbs().maxCoeff());
+  // The readings come from the simulator's own Newton–Euler model, the fit from the regressor:
+  // they agree to roundoff (measured 1.6e-14 of the offset, 8e-14 of Φ's scale).
+  EXPECT_LT((r.offset - kTrueOffset).cwiseAbs().maxCoeff(), 1e-12 * kTrueOffset.cwiseAbs().maxCoeff());
   // The residuals come from the accumulated sums (Σr² − 2xᵀb + xᵀNx, with Σr² ≈ 1e6): their
   // floor is cancellation, measured 1.4e-6 N, against readings of ~20 N.
   EXPECT_LT(r.residual_rms.maxCoeff(), 1e-5);
@@ -250,7 +253,7 @@ TEST(BatchIdentification, KnownOffsetLeavesTenUnknowns) {
   p.offset = kTrueOffset;
   const IdentificationResult r = identify_exact(simulate(excitation(), truth, false), p);
   ASSERT_EQ(r.status, IdentificationStatus::kOk);
-  EXPECT_LT((r.load.vector() - truth.vector()).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT((r.load.vector() - truth.vector()).cwiseAbs().maxCoeff(), 1e-13);  // measured 4.4e-16
   EXPECT_EQ(r.offset, kTrueOffset);
   EXPECT_EQ(r.offset_std, Vector6d::Zero());
 }
@@ -274,8 +277,8 @@ TEST(BatchIdentification, ReadingConventionIsHonoured) {
   }
   const IdentificationResult r = id.solve();
   ASSERT_EQ(r.status, IdentificationStatus::kOk) << to_string(r.status) << " " << r.condition_number;
-  EXPECT_NEAR(r.load.mass(), truth.mass(), 1e-9);
-  EXPECT_LT((r.offset - kTrueOffset).norm(), 1e-8);
+  EXPECT_NEAR(r.load.mass(), truth.mass(), 1e-12);    // measured 6.0e-14
+  EXPECT_LT((r.offset - kTrueOffset).norm(), 1e-11);  // measured 5.6e-13
 }
 
 struct NoisyFits {
@@ -298,17 +301,17 @@ TEST(BatchIdentification, PaperNoiseLevelsThroughTheSmoother) {
   std::printf("  std: m %.2e kg, h %.2e %.2e %.2e kg m, I %.2e .. %.2e kg m^2; sigma^2 %.2f\n",
               r.phi_std(0), r.phi_std(1), r.phi_std(2), r.phi_std(3),
               r.phi_std.tail<6>().minCoeff(), r.phi_std.tail<6>().maxCoeff(), r.variance_factor);
-  // Measured (24 s at 500 Hz, seeded): mass 0.012 %, com 0.005 mm, I_c 1.0 % (Frobenius;
-  // diagonal 0.90 0.34 0.38 %), offset within 0.9 mN / 2e-5 N·m, residual rms 0.041 N,
-  // 0.0012 N·m (sensor σ 0.035 N, 8.9e-4 N·m), cond 3.8, consistent without projection.
-  // σ from σ̂²(AᵀWA)⁻¹: m 5.8e-5 kg (the error is 2.2σ: residuals are not white), σ̂² = 1.46.
+  // Measured (24 s at 500 Hz, seeded): mass 0.0060 %, com 0.0011 mm, I_c 0.71 % (Frobenius;
+  // diagonal 1.01 0.17 0.33 %), offset within 0.45 mN / 1.4e-5 N·m, residual rms 0.041 N,
+  // 0.0012 N·m (sensor σ 0.035 N, 8.9e-4 N·m), cond 4.3, consistent without projection.
+  // σ from σ̂²(AᵀWA)⁻¹: m 6.1e-5 kg (the error is 1.0σ), σ̂² = 1.44. Bounds ≈ 2.5× measured.
   ASSERT_EQ(r.status, IdentificationStatus::kOk);
   const Errors e = errors(r.load, truth);
-  EXPECT_LT(e.mass_rel, 0.005);
-  EXPECT_LT(e.com_mm, 1.0);
-  EXPECT_LT(e.inertia_rel, 0.10);
-  EXPECT_LT((r.offset - kTrueOffset).head<3>().cwiseAbs().maxCoeff(), 0.05);
-  EXPECT_LT((r.offset - kTrueOffset).tail<3>().cwiseAbs().maxCoeff(), 2e-3);
+  EXPECT_LT(e.mass_rel, 1.5e-4);
+  EXPECT_LT(e.com_mm, 0.003);
+  EXPECT_LT(e.inertia_rel, 0.02);
+  EXPECT_LT((r.offset - kTrueOffset).head<3>().cwiseAbs().maxCoeff(), 1.2e-3);
+  EXPECT_LT((r.offset - kTrueOffset).tail<3>().cwiseAbs().maxCoeff(), 4e-5);
   EXPECT_TRUE((r.phi_std.array() > 0.0).all());
   EXPECT_TRUE(r.phi_std.allFinite());
 }
@@ -317,9 +320,9 @@ TEST(BatchIdentification, ZeroLagEstimatesBeatTheCausalFilter) {
   const InertialParameters truth = cylinder();
   const NoisyFits& f = noisy_fits();
   print("noisy, causal filter", f.causal, truth);
-  // Measured, causal (PoseDifferentiator, 15/18 ms lag) vs RTS-smoothed: mass 0.055 % vs 0.012 %,
-  // com 0.051 vs 0.005 mm, I_c 15.6 % vs 1.0 %, force residual rms 0.14 vs 0.041 N, torque
-  // 0.0052 vs 0.0012 N·m. The lag mostly corrupts the inertia (ω̇ is the most delayed input).
+  // Measured, causal (PoseDifferentiator, 15/18 ms lag) vs RTS-smoothed: mass 0.089 % vs 0.006 %,
+  // com 0.011 vs 0.001 mm, I_c 6.7 % vs 0.71 %, force residual rms 0.14 vs 0.041 N, torque
+  // 0.0046 vs 0.0012 N·m. The lag mostly corrupts the inertia (ω̇ is the most delayed input).
   ASSERT_EQ(f.causal.status, IdentificationStatus::kOk);
   const Errors s = errors(f.smoothed.load, truth), c = errors(f.causal.load, truth);
   EXPECT_LT(f.smoothed.residual_rms.head<3>().maxCoeff(), f.causal.residual_rms.head<3>().maxCoeff());
@@ -365,12 +368,12 @@ TEST(BatchIdentification, InconsistentDataAreReportedAndProjected) {
   ASSERT_EQ(r.status, IdentificationStatus::kOk);
   EXPECT_FALSE(r.data_consistent);
   EXPECT_FALSE(r.consistency.empty());
-  EXPECT_LT((r.phi_unconstrained - phi).norm(), 1e-9);
+  EXPECT_LT((r.phi_unconstrained - phi).norm(), 1e-12);  // measured 1.5e-14
   EXPECT_NO_THROW(r.load.validate());
   EXPECT_NEAR(r.load.mass(), phi(0), 1e-12);
   // The projection moved only what it had to.
-  EXPECT_LT((r.load.com() - base.com()).norm(), 1e-9);
-  EXPECT_GT(r.residual_rms.tail<3>().maxCoeff(), 1e-5);
+  EXPECT_LT((r.load.com() - base.com()).norm(), 1e-13);  // measured 6.7e-16
+  EXPECT_GT(r.residual_rms.tail<3>().maxCoeff(), 1e-3);  // measured 2.5e-3 N·m
 }
 
 TEST(MakeConsistent, KeepsConsistentParametersAndClampsTheRest) {
@@ -447,8 +450,8 @@ TEST(BatchIdentification, FreeMotionResidualWithIdentifiedParameters) {
               with_true(0), with_true(1), with_true(2), with_true(3), with_true(4), with_true(5),
               with_identified(0), with_identified(1), with_identified(2), with_identified(3),
               with_identified(4), with_identified(5));
-  // Measured: 0.1360 0.1320 0.1491 N, 0.00501 0.00502 0.00104 N·m with the identified Φ against
-  // 0.1360 0.1319 0.1491 N, 0.00500 0.00501 0.00105 N·m with the true one: the residual is the
+  // Measured: 0.1364 0.1338 0.1535 N, 0.00508 0.00506 0.00104 N·m with the identified Φ against
+  // 0.1363 0.1339 0.1536 N, 0.00508 0.00506 0.00103 N·m with the true one: the residual is the
   // Kalman filter's lag, not the parameters.
   for (int i = 0; i < 6; ++i) EXPECT_LE(with_identified(i), 1.5 * with_true(i)) << i;
 }

@@ -90,15 +90,16 @@ TEST(RecursiveIdentification, ConvergesToTheBatchAnswerOnTheSameData) {
   std::printf("RLS - batch: mass %.2e kg, h %.2e kg m, I %.2e kg m^2, offset %.2e N %.2e Nm\n",
               std::abs(dx(0)), dx.segment<3>(1).norm(), dx.segment<6>(4).norm(),
               dx.tail<6>().head<3>().norm(), dx.tail<3>().norm());
-  // With λ = 1 the only difference is the prior (weight P₀⁻¹, negligible). Measured: ≤ 1e-8.
-  EXPECT_LT(std::abs(dx(0)), 1e-6 * b.phi_unconstrained(0));
-  EXPECT_LT(dx.segment<3>(1).norm(), 1e-7);
-  EXPECT_LT(dx.segment<6>(4).norm(), 1e-7);
-  EXPECT_LT(dx.tail<6>().norm(), 1e-5);
+  // With λ = 1 the only difference is the prior (weight P₀⁻¹, negligible). Measured: mass
+  // 1.8e-10 kg, h 1.8e-12 kg·m, I 6.7e-12 kg·m², offset 2.2e-9.
+  EXPECT_LT(std::abs(dx(0)), 5e-10 * b.phi_unconstrained(0));
+  EXPECT_LT(dx.segment<3>(1).norm(), 5e-12);
+  EXPECT_LT(dx.segment<6>(4).norm(), 2e-11);
+  EXPECT_LT(dx.tail<6>().norm(), 6e-9);
   // Its covariance is the batch's (AᵀWA)⁻¹ up to the variance factor σ̂².
   const IdentMatrix P_batch = b.covariance / b.variance_factor;
   EXPECT_NEAR(std::sqrt(rls.covariance()(0, 0)), std::sqrt(P_batch(0, 0)),
-              1e-3 * std::sqrt(P_batch(0, 0)));
+              1e-9 * std::sqrt(P_batch(0, 0)));  // measured 2.1e-10 of it
 }
 
 TEST(RecursiveIdentification, TracksAStepChangeOfTheMass) {
@@ -121,7 +122,7 @@ TEST(RecursiveIdentification, TracksAStepChangeOfTheMass) {
   // The old data fade as λ^k = e^(−t/τ), τ = 1 s: the 0.5 kg step is within 1 % (15 g) after
   // ≈ τ·ln(0.5/0.015) = 3.5 s if every sample informed the mass alike; the excitation's
   // information varies in time and couples m with h = m·c and I_s. Measured: within 1 % after
-  // 5.5 s; worst error 0.17 % before (6–12 s), 0.20 % after (18–21 s).
+  // 4.0 s; worst error 0.10 % before (6–12 s), 0.21 % after (18–21 s).
   EXPECT_LT(worst_before, 0.005);
   EXPECT_LT(worst_after, 0.005);
   EXPECT_GT(settle, 0.0);
@@ -146,7 +147,7 @@ TEST(RecursiveIdentification, CovarianceStaysBoundedAndSymmetricWithoutExcitatio
   }
   EXPECT_GT(Eigen::SelfAdjointEigenSolver<IdentMatrix>(rls.covariance()).eigenvalues()(0), 0.0);
   // The reading is explained: the unexcited directions did not drift the prediction.
-  EXPECT_LT((identification_regressor(rest, p.reading) * rls.estimate() - r).norm(), 1e-6);
+  EXPECT_LT((identification_regressor(rest, p.reading) * rls.estimate() - r).norm(), 1e-12);  // 1.5e-14
 }
 
 TEST(RecursiveIdentification, UpdateIsRealTimeSafe) {

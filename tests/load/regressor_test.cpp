@@ -1,20 +1,18 @@
 #include "loadcomp/load/regressor.hpp"
 
-#include <random>
-
 #include <gtest/gtest.h>
 
+#include "loadcomp/sim/random.hpp"
 #include "support/allocation_counter.hpp"
 
 namespace loadcomp::load {
 namespace {
 
-Eigen::Vector3d random_vector(std::mt19937_64& rng, double scale) {
-  std::uniform_real_distribution<double> u(-scale, scale);
-  return Eigen::Vector3d(u(rng), u(rng), u(rng));
+Eigen::Vector3d random_vector(sim::RandomStream& rng, double scale) {
+  return rng.uniform_vector<3>(-scale, scale);
 }
 
-SensorMotion random_motion(std::mt19937_64& rng) {
+SensorMotion random_motion(sim::RandomStream& rng) {
   SensorMotion m;
   m.a_sensor = random_vector(rng, 5.0);
   m.omega_sensor = random_vector(rng, 3.0);
@@ -23,13 +21,13 @@ SensorMotion random_motion(std::mt19937_64& rng) {
   return m;
 }
 
-InertialParameters random_load(std::mt19937_64& rng) {
-  std::uniform_real_distribution<double> u(0.2, 3.0);
+InertialParameters random_load(sim::RandomStream& rng) {
   const Eigen::Matrix3d R =
       Eigen::Quaterniond(Eigen::Vector4d(random_vector(rng, 1.0).homogeneous()).normalized())
           .toRotationMatrix();
   // Principal moments of a box with random sides: always physical.
-  const double m = u(rng), a = 0.1 * u(rng), b = 0.1 * u(rng), c = 0.1 * u(rng);
+  const double m = rng.uniform(0.2, 3.0), a = 0.1 * rng.uniform(0.2, 3.0),
+               b = 0.1 * rng.uniform(0.2, 3.0), c = 0.1 * rng.uniform(0.2, 3.0);
   const Eigen::Vector3d principal(m * (b * b + c * c) / 12, m * (a * a + c * c) / 12,
                                   m * (a * a + b * b) / 12);
   const Eigen::Matrix3d I_c = R * principal.asDiagonal() * R.transpose();
@@ -54,7 +52,7 @@ Vector6d newton_euler(const SensorMotion& s, const InertialParameters& load) {
 }
 
 TEST(Regressor, LinearFormEqualsDirectFormAndNewtonEuler) {
-  std::mt19937_64 rng(7);
+  sim::RandomStream rng(7);
   for (int trial = 0; trial < 200; ++trial) {
     const SensorMotion s = random_motion(rng);
     const InertialParameters load = random_load(rng);
@@ -83,7 +81,7 @@ TEST(Regressor, SignAtRestIsTheSensorPushingTheLoadUp) {
 }
 
 TEST(Regressor, JacobianMatchesCentralDifferences) {
-  std::mt19937_64 rng(11);
+  sim::RandomStream rng(11);
   for (int trial = 0; trial < 50; ++trial) {
     const SensorMotion s = random_motion(rng);
     const Vector10d phi = random_load(rng).vector();
@@ -105,12 +103,13 @@ TEST(Regressor, JacobianMatchesCentralDifferences) {
       minus(j) -= h;
       numeric.col(j) = (eval(plus) - eval(minus)) / (2 * h);
     }
-    EXPECT_NEAR((J - numeric).cwiseAbs().maxCoeff(), 0.0, 1e-7) << "trial " << trial;
+    // Central differences, h = 1e-6: measured ≤ 2.6e-9 over the trials.
+    EXPECT_NEAR((J - numeric).cwiseAbs().maxCoeff(), 0.0, 8e-9) << "trial " << trial;
   }
 }
 
 TEST(Regressor, DoesNotAllocate) {
-  std::mt19937_64 rng(3);
+  sim::RandomStream rng(3);
   const SensorMotion s = random_motion(rng);
   const Vector10d phi = random_load(rng).vector();
   Vector6d F;

@@ -1,16 +1,16 @@
 #include "loadcomp/math/quaternion.hpp"
 
 #include <cmath>
-#include <random>
 
 #include <gtest/gtest.h>
+
+#include "loadcomp/sim/random.hpp"
 
 namespace loadcomp::math {
 namespace {
 
-Eigen::Vector3d random_unit(std::mt19937_64& rng) {
-  std::normal_distribution<double> n;
-  return Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized();
+Eigen::Vector3d random_unit(sim::RandomStream& rng) {
+  return rng.normal_vector<3>().normalized();
 }
 
 double distance(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
@@ -31,18 +31,17 @@ Eigen::Quaterniond exp_series(const Eigen::Vector3d& v) {
 }
 
 TEST(ExpPure, MatchesEigenAngleAxis) {
-  std::mt19937_64 rng(1);
-  std::uniform_real_distribution<double> angle(-2.0 * M_PI, 2.0 * M_PI);
+  sim::RandomStream rng(1);
   for (int i = 0; i < 1000; ++i) {
     const Eigen::Vector3d u = random_unit(rng);
-    const double theta = angle(rng);
+    const double theta = rng.uniform(-2.0 * M_PI, 2.0 * M_PI);
     const Eigen::Quaterniond expected(Eigen::AngleAxisd(theta, u));
     EXPECT_LT(distance(exp_pure(0.5 * theta * u), expected), 1e-15) << theta;  // Eq. 6
   }
 }
 
 TEST(ExpPure, MatchesSeriesNearZeroOnBothSidesOfTheBranch) {
-  std::mt19937_64 rng(2);
+  sim::RandomStream rng(2);
   for (double norm : {0.0, 1e-12, 1e-8, 1e-6, 1e-5, 0.5 * kSmallAngle, 0.999 * kSmallAngle,
                       1.001 * kSmallAngle, 1e-3, 1e-2, 0.3}) {
     const Eigen::Vector3d v = norm * random_unit(rng);
@@ -53,12 +52,11 @@ TEST(ExpPure, MatchesSeriesNearZeroOnBothSidesOfTheBranch) {
 }
 
 TEST(ExpPure, JacobianMatchesCentralDifferences) {
-  std::mt19937_64 rng(3);
-  std::uniform_real_distribution<double> magnitude(0.0, 3.0);
+  sim::RandomStream rng(3);
   const double h = 1e-6;
   for (int i = 0; i < 300; ++i) {
     // Mix large vectors with ones inside the small-angle branch.
-    const double norm = i % 3 == 0 ? 1e-3 * magnitude(rng) * kSmallAngle : magnitude(rng);
+    const double norm = i % 3 == 0 ? 1e-3 * rng.uniform(0.0, 3.0) * kSmallAngle : rng.uniform(0.0, 3.0);
     const Eigen::Vector3d v = norm * random_unit(rng);
     Eigen::Matrix<double, 4, 3> J;
     const Eigen::Quaterniond e = exp_pure(v, &J);
@@ -72,21 +70,19 @@ TEST(ExpPure, JacobianMatchesCentralDifferences) {
 }
 
 TEST(LogUnit, InvertsExp) {
-  std::mt19937_64 rng(4);
-  std::uniform_real_distribution<double> magnitude(0.0, M_PI - 1e-6);
+  sim::RandomStream rng(4);
   for (int i = 0; i < 1000; ++i) {
-    const double norm = i % 4 == 0 ? 1e-7 * magnitude(rng) : magnitude(rng);
+    const double norm = i % 4 == 0 ? 1e-7 * rng.uniform(0.0, M_PI - 1e-6) : rng.uniform(0.0, M_PI - 1e-6);
     const Eigen::Vector3d v = norm * random_unit(rng);
     EXPECT_LT((log_unit(exp_pure(v)) - v).cwiseAbs().maxCoeff(), 1e-12) << norm;
   }
 }
 
 TEST(RotationVector, MatchesEigenAngleAxisForEitherSign) {
-  std::mt19937_64 rng(5);
-  std::uniform_real_distribution<double> angle(0.0, M_PI - 1e-6);
+  sim::RandomStream rng(5);
   for (int i = 0; i < 500; ++i) {
     const Eigen::Vector3d u = random_unit(rng);
-    const double theta = angle(rng);
+    const double theta = rng.uniform(0.0, M_PI - 1e-6);
     const Eigen::Quaterniond q(Eigen::AngleAxisd(theta, u));
     EXPECT_LT((rotation_vector(q) - theta * u).norm(), 1e-12);
     EXPECT_LT((rotation_vector(Eigen::Quaterniond(-q.coeffs())) - theta * u).norm(), 1e-12);
@@ -126,7 +122,7 @@ TEST(SameHemisphere, PicksTheSignNearestTheReference) {
 }
 
 TEST(ProductMatrices, MatchEigenProduct) {
-  std::mt19937_64 rng(6);
+  sim::RandomStream rng(6);
   for (int i = 0; i < 100; ++i) {
     const Eigen::Quaterniond q(Eigen::AngleAxisd(1.0 + i, random_unit(rng)));
     const Eigen::Quaterniond r(Eigen::AngleAxisd(2.0 - i, random_unit(rng)));

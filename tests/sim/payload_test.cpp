@@ -52,8 +52,8 @@ TEST(Payload, CompliantMountStartsAtRestAtItsStaticDeflection) {
   }
   std::printf("static deflection %.4f mm; max deviation from the rigid wrench over 1 s %.3g\n",
               1e3 * payload.deflection().norm(), dev);
-  EXPECT_NEAR(payload.deflection().z(), 1.042 * 9.81 / (1.042 * std::pow(2 * M_PI * 20.0, 2)), 1e-6);
-  EXPECT_LT(dev, 1e-6);
+  EXPECT_NEAR(payload.deflection().z(), 1.042 * 9.81 / (1.042 * std::pow(2 * M_PI * 20.0, 2)), 1e-15);
+  EXPECT_LT(dev, 1e-10);  // measured 4.3e-13 N
 }
 
 TEST(Payload, CompliantMountRingsAtItsNaturalFrequency) {
@@ -88,8 +88,9 @@ TEST(Payload, CompliantMountRingsAtItsNaturalFrequency) {
   const double zeta = delta / std::sqrt(4 * M_PI * M_PI + delta * delta);
   std::printf("ringing: %.3f Hz (expected %.3f), ζ %.4f, first peak %.2f N\n", f,
               20.0 * std::sqrt(1 - 0.05 * 0.05), zeta, peaks.front());
-  EXPECT_NEAR(f, 20.0 * std::sqrt(1 - 0.05 * 0.05), 0.1);
-  EXPECT_NEAR(zeta, 0.05, 0.005);
+  // Measured: 0.013 Hz and 3.0e-5 off.
+  EXPECT_NEAR(f, 20.0 * std::sqrt(1 - 0.05 * 0.05), 0.04);
+  EXPECT_NEAR(zeta, 0.05, 1e-4);
 }
 
 }  // namespace

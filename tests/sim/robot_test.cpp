@@ -42,7 +42,7 @@ TEST(Robot, PositionStepResponseIsTheCriticallyDampedLagExactly) {
   EXPECT_LT(max_err, 1e-12);
   EXPECT_LE(overshoot, 1e-15);
   EXPECT_NEAR(t90, 3.89 / l, 2 * kH);
-  EXPECT_NEAR(robot.motion().p_base.x(), step, 1e-12);  // unit DC gain
+  EXPECT_NEAR(robot.motion().p_base.x(), step, 1e-14);  // unit DC gain (measured 3.5e-17)
 }
 
 TEST(Robot, ReportedDerivativesAreThoseOfTheIntegratedMotion) {
@@ -68,10 +68,11 @@ TEST(Robot, ReportedDerivativesAreThoseOfTheIntegratedMotion) {
     edw = std::max(edw, ((m[k + 1].omega_body - m[k - 1].omega_body) / (2 * kH) - m[k].domega_body).norm());
   }
   std::printf("finite differences vs reported: v %.3g, a %.3g, ω %.3g, ω̇ %.3g\n", ev, ea, ew, edw);
-  EXPECT_LT(ev, 1e-6);
-  EXPECT_LT(ea, 1e-4);
-  EXPECT_LT(ew, 1e-5);
-  EXPECT_LT(edw, 5e-3);
+  // Measured: 1.7e-8, 1.3e-5, 6.5e-8, 6.4e-4 (central differences over 2·0.2 ms).
+  EXPECT_LT(ev, 5e-8);
+  EXPECT_LT(ea, 4e-5);
+  EXPECT_LT(ew, 2e-7);
+  EXPECT_LT(edw, 2e-3);
 }
 
 TEST(Robot, OrientationStepSettlesOnTheReference) {
@@ -90,7 +91,7 @@ TEST(Robot, OrientationStepSettlesOnTheReference) {
   }
   std::printf("orientation step: max relative error vs the linear lag %.3g\n", max_err);
   EXPECT_LT(max_err, 0.01);  // a fixed-axis rotation is the linear lag up to the Euler substeps
-  EXPECT_LT(robot.motion().q_base.angularDistance(ref.q), 1e-9);
+  EXPECT_LT(robot.motion().q_base.angularDistance(ref.q), 1e-12);  // measured 2.5e-15
 }
 
 TEST(Robot, MeasurementComposesTheFlangeAndAppliesNoiseAndSign) {
@@ -119,7 +120,7 @@ TEST(Robot, MeasurementComposesTheFlangeAndAppliesNoiseAndSign) {
     const auto m = r2.measure(k * 0.002);
     sum2 += (m.p_base_flange - s.p).squaredNorm();
     ASSERT_GE(m.q_base_flange.w(), 0.0);
-    ASSERT_NEAR(m.p_base_flange.x() * 1e6, std::round(m.p_base_flange.x() * 1e6), 1e-6);
+    ASSERT_NEAR(m.p_base_flange.x() * 1e6, std::round(m.p_base_flange.x() * 1e6), 1e-8);  // 5.8e-11
   }
   EXPECT_NEAR(std::sqrt(sum2 / (3 * n)), 1e-5, 3e-7);
 }

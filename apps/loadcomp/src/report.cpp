@@ -201,9 +201,9 @@ ReportResult run_report(const ReportOptions& options, std::ostream& progress) {
   merit.add("free_motion.torque_peak", "contact residual peak, torque", fm.residual.torque_peak(), "N·m", kAtMost, 0.1);
   merit.add("free_motion.false_detections", "rows with a nonzero human output", static_cast<double>(fm.false_detections), "rows",
             kAtMost, 0.0);
-  merit.add("free_motion.peak_speed", "peak speed of the load", fm.peak_speed, "m/s", kAtLeast, ctx.quick ? 0.0 : 0.95, "1 m/s");
+  merit.add("free_motion.peak_speed", "peak speed of the load", fm.peak_speed, "m/s", kAtLeast, 0.95, "1 m/s");
   merit.add("free_motion.peak_acceleration", "peak acceleration of the load", fm.peak_acceleration, "m/s²", kAtLeast,
-            ctx.quick ? 0.0 : 2.8, "3 m/s²");
+            2.8, "3 m/s²");
 
   merit.add("thresholds.adaptive_positives", "false positives, adaptive threshold (Eq. 32)",
             static_cast<double>(th.adaptive_positives), "rows", kAtMost, 0.0, "none");
