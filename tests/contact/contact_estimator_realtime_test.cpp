@@ -15,6 +15,7 @@
 #include "loadcomp/sim/ft_sensor.hpp"
 #include "loadcomp/trajectory/trajectory.hpp"
 #include "support/allocation_counter.hpp"
+#include "support/motion.hpp"
 #include "support/status_tally.hpp"
 
 namespace loadcomp::contact {
@@ -42,16 +43,8 @@ TEST(ContactEstimatorRealTime, EveryBranchRunsWithoutAllocating) {
   std::vector<Sample> samples;
   auto add = [&](double t_traj) {
     const trajectory::TrajectoryPoint x = traj.at(t_traj);
-    MotionEstimate m;
-    m.q_base_sensor = x.q_base;
-    m.v_base_sensor = x.v_base;
-    m.a_base_sensor = x.a_base;
-    m.omega_sensor = x.omega_body;
-    m.domega_sensor = x.domega_body;
-    m.a_base_sensor_std.setConstant(0.01);
-    m.omega_sensor_std.setConstant(1e-4);
-    m.domega_sensor_std.setConstant(1e-2);
-    samples.push_back({0.002 * static_cast<double>(samples.size()), sensor.read(x), m});
+    const double t = 0.002 * static_cast<double>(samples.size());
+    samples.push_back({t, sensor.read(x), test::exact_motion(x)});
   };
   for (int k = 0; k < 100; ++k) add(1.0 + k * 0.002);
   for (int k = 0; k < 300; ++k) add(0.1);

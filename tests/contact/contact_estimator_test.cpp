@@ -12,6 +12,7 @@
 #include "loadcomp/sim/ft_sensor.hpp"
 #include "loadcomp/trajectory/trajectory.hpp"
 #include "support/allocation_counter.hpp"
+#include "support/motion.hpp"
 
 namespace loadcomp::contact {
 namespace {
@@ -29,18 +30,7 @@ ContactEstimatorParams default_params() {
 }
 
 /// Exact pose derivatives of a trajectory point, with small σ.
-MotionEstimate exact(const trajectory::TrajectoryPoint& x) {
-  MotionEstimate d;
-  d.q_base_sensor = x.q_base;
-  d.v_base_sensor = x.v_base;
-  d.a_base_sensor = x.a_base;
-  d.omega_sensor = x.omega_body;
-  d.domega_sensor = x.domega_body;
-  d.a_base_sensor_std.setConstant(0.01);
-  d.omega_sensor_std.setConstant(1e-4);
-  d.domega_sensor_std.setConstant(1e-2);
-  return d;
-}
+constexpr auto& exact = test::exact_motion;
 
 sim::FtSensorParams sensor_params(load::ReadingConvention reading) {
   sim::FtSensorParams p;

@@ -196,7 +196,8 @@ TEST(AdmittanceController, NonDiagonalSpdMatchesMatrixExponential) {
     double max_v_err = 0.0, max_p_err = 0.0;
     for (int phase = 0; phase < 3; ++phase) {
       Vector6d F;
-      for (int i = 0; i < 6; ++i) F(i) = phase == 2 ? 0.0 : rng.normal(0.0, 3.0);  // the last: free decay
+      for (int i = 0; i < 6; ++i)
+        F(i) = phase == 2 ? 0.0 : rng.normal(0.0, 3.0);  // the last: free decay
       const Vector6d V_ss = p.damping.lu().solve(F);
       const Vector6d V0 = V, x0 = x;
       double s = 0.0;

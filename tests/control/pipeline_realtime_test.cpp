@@ -83,7 +83,8 @@ TEST(PipelineRealTime, EveryFaultBranchRunsWithoutAllocating) {
   const Vector6d push = (Vector6d() << 12.0, 0, 0, 0, 0, 0).finished();
   const std::vector<FaultCase> cases = {
       {"pose missing", kFaultPoseMissing, 50, [](Step& s, const Step&) { s.has_pose = false; }},
-      {"reading missing", kFaultWrenchMissing, 50, [](Step& s, const Step&) { s.has_wrench = false; }},
+      {"reading missing", kFaultWrenchMissing, 50,
+       [](Step& s, const Step&) { s.has_wrench = false; }},
       {"pose stale", kFaultPoseStale, 50, [](Step& s, const Step& first) { s.pose = first.pose; }},
       {"reading stale", kFaultWrenchStale, 50,
        [](Step& s, const Step& first) { s.wrench = first.wrench; }},
@@ -162,7 +163,8 @@ TEST(PipelineRealTime, EveryFaultBranchRunsWithoutAllocating) {
     SCOPED_TRACE(cases[i].name);
     ASSERT_FALSE(latched[fault_start[i] - 1]);  // moving under the push before the fault
     bool flagged = false;
-    for (int j = 0; j < cases[i].steps; ++j) flagged |= (faults[fault_start[i] + j] & cases[i].bit) != 0;
+    for (int j = 0; j < cases[i].steps; ++j)
+      flagged |= (faults[fault_start[i] + j] & cases[i].bit) != 0;
     EXPECT_TRUE(flagged);
     EXPECT_TRUE(latched[fault_start[i] + cases[i].steps - 1]);
     EXPECT_FALSE(latched[quiet_end[i]]);  // released after the quiet second

@@ -18,7 +18,8 @@ namespace loadcomp::estimation {
 namespace {
 
 TEST(PoseDifferentiatorRealTime, EveryBranchRunsWithoutAllocating) {
-  static_assert(noexcept(std::declval<PoseDifferentiator&>().update(std::declval<const FlangePoseSample&>())));
+  static_assert(noexcept(
+      std::declval<PoseDifferentiator&>().update(std::declval<const FlangePoseSample&>())));
   static_assert(noexcept(std::declval<PoseDifferentiator&>().reset()));
   PoseDifferentiatorParams params;
   params.flange_to_sensor.p = Eigen::Vector3d(0.0, 0.01, 0.05);

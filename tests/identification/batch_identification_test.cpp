@@ -240,7 +240,8 @@ TEST(BatchIdentification, RecoversExactParametersFromExactData) {
   }
   // The readings come from the simulator's own Newton–Euler model, the fit from the regressor:
   // they agree to roundoff (measured 1.6e-14 of the offset, 8e-14 of Φ's scale).
-  EXPECT_LT((r.offset - kTrueOffset).cwiseAbs().maxCoeff(), 1e-12 * kTrueOffset.cwiseAbs().maxCoeff());
+  EXPECT_LT((r.offset - kTrueOffset).cwiseAbs().maxCoeff(),
+            1e-12 * kTrueOffset.cwiseAbs().maxCoeff());
   // The residuals come from the accumulated sums (Σr² − 2xᵀb + xᵀNx, with Σr² ≈ 1e6): their
   // floor is cancellation, measured 1.4e-6 N, against readings of ~20 N.
   EXPECT_LT(r.residual_rms.maxCoeff(), 1e-5);

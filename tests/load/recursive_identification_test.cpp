@@ -147,7 +147,8 @@ TEST(RecursiveIdentification, CovarianceStaysBoundedAndSymmetricWithoutExcitatio
   }
   EXPECT_GT(Eigen::SelfAdjointEigenSolver<IdentMatrix>(rls.covariance()).eigenvalues()(0), 0.0);
   // The reading is explained: the unexcited directions did not drift the prediction.
-  EXPECT_LT((identification_regressor(rest, p.reading) * rls.estimate() - r).norm(), 1e-12);  // 1.5e-14
+  EXPECT_LT((identification_regressor(rest, p.reading) * rls.estimate() - r).norm(),
+            1e-12);  // measured 1.5e-14
 }
 
 TEST(RecursiveIdentification, UpdateIsRealTimeSafe) {

@@ -56,7 +56,8 @@ TEST(ExpPure, JacobianMatchesCentralDifferences) {
   const double h = 1e-6;
   for (int i = 0; i < 300; ++i) {
     // Mix large vectors with ones inside the small-angle branch.
-    const double norm = i % 3 == 0 ? 1e-3 * rng.uniform(0.0, 3.0) * kSmallAngle : rng.uniform(0.0, 3.0);
+    const double u = rng.uniform(0.0, 3.0);
+    const double norm = i % 3 == 0 ? 1e-3 * u * kSmallAngle : u;
     const Eigen::Vector3d v = norm * random_unit(rng);
     Eigen::Matrix<double, 4, 3> J;
     const Eigen::Quaterniond e = exp_pure(v, &J);
@@ -72,7 +73,8 @@ TEST(ExpPure, JacobianMatchesCentralDifferences) {
 TEST(LogUnit, InvertsExp) {
   sim::RandomStream rng(4);
   for (int i = 0; i < 1000; ++i) {
-    const double norm = i % 4 == 0 ? 1e-7 * rng.uniform(0.0, M_PI - 1e-6) : rng.uniform(0.0, M_PI - 1e-6);
+    const double u = rng.uniform(0.0, M_PI - 1e-6);
+    const double norm = i % 4 == 0 ? 1e-7 * u : u;
     const Eigen::Vector3d v = norm * random_unit(rng);
     EXPECT_LT((log_unit(exp_pure(v)) - v).cwiseAbs().maxCoeff(), 1e-12) << norm;
   }

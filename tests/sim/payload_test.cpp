@@ -52,7 +52,8 @@ TEST(Payload, CompliantMountStartsAtRestAtItsStaticDeflection) {
   }
   std::printf("static deflection %.4f mm; max deviation from the rigid wrench over 1 s %.3g\n",
               1e3 * payload.deflection().norm(), dev);
-  EXPECT_NEAR(payload.deflection().z(), 1.042 * 9.81 / (1.042 * std::pow(2 * M_PI * 20.0, 2)), 1e-15);
+  EXPECT_NEAR(payload.deflection().z(), 1.042 * 9.81 / (1.042 * std::pow(2 * M_PI * 20.0, 2)),
+              1e-15);  // measured 2.6e-17 m
   EXPECT_LT(dev, 1e-10);  // measured 4.3e-13 N
 }
 

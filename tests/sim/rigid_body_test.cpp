@@ -48,7 +48,7 @@ TEST(RigidBody, AgreesWithTheRegressorFormOnRandomMotions) {
                                                       body.inertia_com).vector());
     worst = std::max(worst, (twin - regressor).norm() / twin.norm());
   }
-  std::printf("largest ‖Newton–Euler − Eq. 28‖ / ‖wrench‖ over 20000 random bodies and motions: %.3g\n",
+  std::printf("largest ‖Newton–Euler − Eq. 28‖ / ‖wrench‖, 20000 random bodies and motions: %.3g\n",
               worst);
   EXPECT_LT(worst, 1e-14);  // measured 1.3e-15
 }

@@ -25,12 +25,14 @@ void count_one() noexcept { g_allocations.fetch_add(1, std::memory_order_relaxed
 // AddressSanitizer owns the allocator (its own malloc family and operator new): count through the
 // hook it calls on every allocation it makes, whatever the entry point.
 extern "C" int __sanitizer_install_malloc_and_free_hooks(
-    void (*malloc_hook)(const volatile void*, std::size_t), void (*free_hook)(const volatile void*));
+    void (*malloc_hook)(const volatile void*, std::size_t),
+    void (*free_hook)(const volatile void*));
 
 namespace {
 void on_malloc(const volatile void*, std::size_t) { count_one(); }
 void on_free(const volatile void*) {}
-[[maybe_unused]] const int g_hooks_installed = __sanitizer_install_malloc_and_free_hooks(&on_malloc, &on_free);
+[[maybe_unused]] const int g_hooks_installed =
+    __sanitizer_install_malloc_and_free_hooks(&on_malloc, &on_free);
 }  // namespace
 
 #else
@@ -140,7 +142,9 @@ void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { __libc
 void operator delete(void* p, const std::nothrow_t&) noexcept { __libc_free(p); }
 void operator delete[](void* p, const std::nothrow_t&) noexcept { __libc_free(p); }
 void operator delete(void* p, std::align_val_t, const std::nothrow_t&) noexcept { __libc_free(p); }
-void operator delete[](void* p, std::align_val_t, const std::nothrow_t&) noexcept { __libc_free(p); }
+void operator delete[](void* p, std::align_val_t, const std::nothrow_t&) noexcept {
+  __libc_free(p);
+}
 
 #endif  // LOADCOMP_ASAN
 

@@ -60,7 +60,8 @@ TEST(AllocationCounter, CountsEveryAllocatingEntryPointOnce) {
       {"new[] aligned", [] { auto* p = new OverAligned[3]; escape(p); delete[] p; }},
       {"new nothrow", [] { int* p = new (std::nothrow) int(3); escape(p); delete p; }},
       {"new[] nothrow", [] { int* p = new (std::nothrow) int[10]; escape(p); delete[] p; }},
-      {"new aligned nothrow", [] { auto* p = new (std::nothrow) OverAligned; escape(p); delete p; }},
+      {"new aligned nothrow",
+       [] { auto* p = new (std::nothrow) OverAligned; escape(p); delete p; }},
       {"new[] aligned nothrow",
        [] { auto* p = new (std::nothrow) OverAligned[3]; escape(p); delete[] p; }},
       {"operator new", [] { void* p = ::operator new(24); escape(p); ::operator delete(p, 24); }},
@@ -77,7 +78,8 @@ TEST(AllocationCounter, CountsEveryAllocatingEntryPointOnce) {
       {"std::vector", [] { std::vector<double> v(100); escape(v.data()); }},
       {"std::string", [] { std::string s(100, 'x'); escape(s.data()); }},
   };
-  for (const EntryPoint& e : entries) EXPECT_EQ(allocations_of(e.allocate_and_release), 1u) << e.name;
+  for (const EntryPoint& e : entries)
+    EXPECT_EQ(allocations_of(e.allocate_and_release), 1u) << e.name;
 }
 
 TEST(AllocationCounter, CountsEachReallocationAndNoRelease) {

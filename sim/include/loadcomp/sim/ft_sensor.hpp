@@ -36,8 +36,9 @@ struct FtSensorParams {
 /// reading = clamp(quantise(s·W_sl + F_o(t) + n), ±range), with W_sl = F_nc(true motion) − W_env
 /// the wrench the sensor applies to the load (Newton–Euler: W_sl + W_env = F_nc, Eq. 28, computed
 /// by the simulator's own newton_euler_wrench, not by the controller's load::non_contact_wrench),
-/// s = reading_sign(reading), n the noise (a RandomStream seeded with `seed`, fx … tz in order). The true motion is the TrajectoryPoint's
-/// (a_s = Rᵀa_base, g_s = Rᵀg_base, ω, ω̇ in sensor axes).
+/// s = reading_sign(reading), n the noise (a RandomStream seeded with `seed`, fx … tz in order).
+/// The true motion is the TrajectoryPoint's (a_s = Rᵀa_base, g_s = Rᵀg_base, ω, ω̇ in sensor
+/// axes).
 class FtSensor {
  public:
   using Params = FtSensorParams;
