@@ -5,7 +5,9 @@
 #                       an Eigen heap allocation inside a test::AllocationCounter scope aborts where
 #                       it happens, and every eigen_assert (sizes, indices) and assert is checked.
 #   LOADCOMP_SANITIZE   AddressSanitizer (with LeakSanitizer) and UndefinedBehaviorSanitizer, the
-#                       float-to-integer overflow check included; every finding is fatal.
+#                       float-to-integer overflow check included; every finding is fatal. GCC's
+#                       -Wmaybe-uninitialized is off there: the instrumentation makes it report
+#                       false positives (GCC 12 in std::regex); the normal build keeps it.
 # The flags go into CMAKE_CXX_FLAGS and the linker flags, so that all targets are compiled alike
 # (one definition of Eigen's allocator everywhere: the guard on a test alone would be an ODR
 # mismatch), and into LOADCOMP_CHECK_FLAGS for code built against the install tree
@@ -23,7 +25,7 @@ endif()
 if(LOADCOMP_SANITIZE)
   string(APPEND LOADCOMP_CHECK_FLAGS
          " -fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=all"
-         " -fno-omit-frame-pointer")
+         " -fno-omit-frame-pointer -Wno-maybe-uninitialized")
 endif()
 string(STRIP "${LOADCOMP_CHECK_FLAGS}" LOADCOMP_CHECK_FLAGS)
 if(LOADCOMP_CHECK_FLAGS)
