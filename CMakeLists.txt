@@ -10,6 +10,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 include(CMakeDependentOption)
+include(cmake/Checks.cmake)  # LOADCOMP_RT_CHECKS, LOADCOMP_SANITIZE
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 

@@ -25,7 +25,7 @@ const int kBuiltinScenarioCount = @scenario_count@;
 ")
 
 loadcomp_add_library(sim
-  SOURCES src/pose_noise.cpp src/ft_sensor.cpp src/robot.cpp src/payload.cpp src/human.cpp
+  SOURCES src/pose_noise.cpp src/rigid_body.cpp src/ft_sensor.cpp src/robot.cpp src/payload.cpp src/human.cpp
           src/closed_loop.cpp src/scenario.cpp ${CMAKE_CURRENT_BINARY_DIR}/builtin_scenarios.cpp
           src/generate.cpp src/rt_check.cpp
   PUBLIC loadcomp::loadcomp loadcomp::io loadcomp::identification

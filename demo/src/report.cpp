@@ -112,7 +112,7 @@ ReportResult run_report(const ReportOptions& options, std::ostream& progress) {
   banner("hand_guiding (Fig. 8): closed loop, pushes and impacts");
   e.hand_guiding = run_hand_guiding(ctx);
 
-  result.merits = figures_of_merit(e, options.quick);
+  result.merits = figures_of_merit(e);
   for (const FigureOfMerit& m : result.merits)
     if (!m.ok())
       result.failures.push_back(m.id + " = " + num(m.value) + " " + m.unit + " is outside its bound " + bound_text(m));

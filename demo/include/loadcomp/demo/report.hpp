@@ -65,8 +65,8 @@ struct ReportResult {
 ReportResult run_report(const ReportOptions& options, std::ostream& progress);
 
 /// The figures of merit of the experiments with their sanity bounds (docs/demo.md gives their
-/// rationale); quick: the bounds that need the full-length scenarios are dropped.
-std::vector<FigureOfMerit> figures_of_merit(const Experiments& experiments, bool quick);
+/// rationale); the same bounds with --quick.
+std::vector<FigureOfMerit> figures_of_merit(const Experiments& experiments);
 
 /// Writes report.md for a result whose experiments, merits, figures and replay are filled in.
 /// Throws std::runtime_error if the file cannot be written.
