@@ -1,6 +1,7 @@
 // Pipeline::step and reset through every fault branch — missing pose and reading, stale pose and
 // reading, invalid pose (non-finite, not unit, time back), invalid reading (NaN, time back),
-// saturation (a new and a repeated reading), a step time that repeats or is NaN — plus a refused
+// saturation (a new and a repeated reading), a step time that repeats or is NaN, a robot away
+// from the reference (position, orientation) — plus a refused
 // offset window, readings before the first pose, the latch and its release, inside one
 // allocation-counting scope; in the LOADCOMP_RT_CHECKS build the scope also closes Eigen's malloc
 // guard. Each branch is checked to have run.
@@ -105,6 +106,13 @@ TEST(PipelineRealTime, EveryFaultBranchRunsWithoutAllocating) {
        }},
       {"step time repeats", kFaultTime, 1, [](Step& s, const Step&) { s.t -= kDt; }},
       {"step time NaN", kFaultTime, 1, [](Step& s, const Step&) { s.t = kNaN; }},
+      {"robot far from the reference", kFaultTrackingPosition, 10,
+       [](Step& s, const Step&) { s.pose.p_base_flange.x() += 1.0; }},
+      {"robot turned from the reference", kFaultTrackingOrientation, 10,
+       [](Step& s, const Step&) {
+         s.pose.q_base_flange =
+             s.pose.q_base_flange * Eigen::Quaterniond(Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitZ()));
+       }},
   };
 
   Script script;
@@ -129,6 +137,8 @@ TEST(PipelineRealTime, EveryFaultBranchRunsWithoutAllocating) {
   Pipeline pipeline([] {
     PipelineParams p;
     p.contact.compensation.load = sim::aluminium_cylinder();
+    // The scripted robot stands still under the push: the reference runs up to 0.13 m ahead.
+    p.max_tracking_error_position = 0.5;
     return p;
   }());
   std::vector<std::uint32_t> faults(s.size(), 0);

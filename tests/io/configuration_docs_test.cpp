@@ -100,7 +100,8 @@ YAML::Node at(YAML::Node node, const std::string& dotted) {
 
 // Rows `| `key` | … | `default` | …` under a heading that names the section (`### `contact``,
 // `#### `differentiator.linear``, `### Top level`): a default cell that starts with a code span
-// is a YAML value (`0.5`, `[0, 0, -9.81]`); cells in words ("zeros", "all `true`") are skipped.
+// is a YAML value (`0.5`, `[0, 0, -9.81]`); cells in words ("zeros", "all `true`") are skipped,
+// and so are the sections config/default.yaml does not hold.
 TEST(ConfigurationDocs, DefaultsInTheKeyTablesEqualDefaultYaml) {
   const YAML::Node file = YAML::Load(slurp("config/default.yaml"));
   std::istringstream page(slurp("docs/configuration.md"));
@@ -112,7 +113,9 @@ TEST(ConfigurationDocs, DefaultsInTheKeyTablesEqualDefaultYaml) {
     std::smatch m;
     if (std::regex_match(line, m, heading)) {
       section = m[1].matched ? m[1].str() + "." : "";
-      in_keys = true;
+      // A section without defaults (drivers: the cell's hardware) is not in the file; its
+      // tables document the code's defaults of each robot and sensor type.
+      in_keys = section.empty() || at(file, section.substr(0, section.find('.'))).IsDefined();
       default_column = -1;
       continue;
     }
