@@ -13,7 +13,8 @@ loadcomp_add_core_library(load
           load/recursive_identification.cpp
   DEPENDS loadcomp_math)
 loadcomp_add_core_library(contact
-  SOURCES contact/uncertainty_threshold.cpp contact/butterworth.cpp
+  SOURCES contact/uncertainty_threshold.cpp contact/second_order_sections.cpp
+          contact/butterworth.cpp contact/low_pass.cpp contact/contact_filter.cpp
           contact/offset_estimator.cpp contact/contact_estimator.cpp
   DEPENDS loadcomp_load)
 loadcomp_add_core_library(control

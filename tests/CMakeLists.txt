@@ -34,6 +34,11 @@ loadcomp_add_test(compensation_test load/compensation_test.cpp LIBS loadcomp::si
 loadcomp_add_test(dead_zone_test contact/dead_zone_test.cpp)
 loadcomp_add_test(uncertainty_threshold_test contact/uncertainty_threshold_test.cpp)
 loadcomp_add_test(butterworth_test contact/butterworth_test.cpp)
+loadcomp_add_test(low_pass_test contact/low_pass_test.cpp)
+loadcomp_add_test(running_median_test contact/running_median_test.cpp)
+loadcomp_add_test(rate_limiter_test contact/rate_limiter_test.cpp)
+loadcomp_add_test(sliding_max_test contact/sliding_max_test.cpp)
+loadcomp_add_test(contact_filter_test contact/contact_filter_test.cpp)
 loadcomp_add_test(free_motion_test contact/free_motion_test.cpp LIBS loadcomp::sim)
 # The loadcomp command-line tool (apps/loadcomp).
 if(TARGET loadcomp_cli)

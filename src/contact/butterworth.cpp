@@ -1,6 +1,7 @@
 #include "loadcomp/contact/butterworth.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <string>
 #include <limits>
@@ -114,11 +115,11 @@ ButterworthDesign::ButterworthDesign(const ButterworthParams& params)
     poles.push(Complex(0.0, 0.0));
     zeros.push(Complex(0.0, 0.0));
   }
-  section_count_ = (N + 1) / 2;
+  list_.count = (N + 1) / 2;
   poles = cplxreal(poles);
   zeros = cplxreal(zeros);
 
-  for (int si = section_count_ - 1; si >= 0; --si) {
+  for (int si = list_.count - 1; si >= 0; --si) {
     const Complex p1 = poles.take(poles.nearest_unit_circle(false));
     Complex p2;
     if (p1.imag() == 0.0)
@@ -128,26 +129,20 @@ ButterworthDesign::ButterworthDesign(const ButterworthParams& params)
     // Every zero is real here (−1, and 0 for odd N), so z1 and z2 are the two nearest to p1.
     const Complex z1 = zeros.take(zeros.nearest_to(p1, false));
     const Complex z2 = zeros.take(zeros.nearest_to(p1, true));
-    SecondOrderSection& s = sections_[si];
+    SecondOrderSection& s = list_.sections[si];
     s.b0 = 1.0;
     s.b1 = -(z1 + z2).real();
     s.b2 = (z1 * z2).real();
     s.a1 = -(p1 + p2).real();
     s.a2 = (p1 * p2).real();
   }
-  sections_[0].b0 *= gain;
-  sections_[0].b1 *= gain;
-  sections_[0].b2 *= gain;
+  list_.sections[0].b0 *= gain;
+  list_.sections[0].b1 *= gain;
+  list_.sections[0].b2 *= gain;
 }
 
 std::complex<double> ButterworthDesign::response(double frequency) const noexcept {
-  const Complex z_inv = std::exp(Complex(0.0, -2.0 * std::numbers::pi * frequency / params_.sample_rate));
-  Complex H(1.0, 0.0);
-  for (int k = 0; k < section_count_; ++k) {
-    const SecondOrderSection& s = sections_[k];
-    H *= (s.b0 + z_inv * (s.b1 + z_inv * s.b2)) / (1.0 + z_inv * (s.a1 + z_inv * s.a2));
-  }
-  return H;
+  return contact::response(list_, frequency, params_.sample_rate);
 }
 
 }  // namespace loadcomp::contact

@@ -2,10 +2,9 @@
 /// @file Low-pass Butterworth filter of any order, designed at run time, run as second-order
 /// sections (paper Sec. IV: the filter that separates intentional human input from impacts).
 
-#include <array>
 #include <complex>
 
-#include <Eigen/Core>
+#include "loadcomp/contact/second_order_sections.hpp"
 
 namespace loadcomp::contact {
 
@@ -16,12 +15,6 @@ struct ButterworthParams {
 
   /// Throws std::invalid_argument naming the offending field.
   void validate() const;
-};
-
-/// One second-order section, H(z) = (b0 + b1 z⁻¹ + b2 z⁻²) / (1 + a1 z⁻¹ + a2 z⁻²).
-struct SecondOrderSection {
-  double b0 = 1.0, b1 = 0.0, b2 = 0.0;
-  double a1 = 0.0, a2 = 0.0;
 };
 
 /// The digital low-pass Butterworth of order N as ⌈N/2⌉ second-order sections, exactly as
@@ -38,77 +31,47 @@ struct SecondOrderSection {
 /// Design happens in the constructor (not real-time); the object is then read-only.
 class ButterworthDesign {
  public:
-  static constexpr int kMaxOrder = 16;
-  static constexpr int kMaxSections = kMaxOrder / 2;
+  static constexpr int kMaxOrder = 2 * kMaxSections;
 
   /// Validates params; throws std::invalid_argument naming the field.
   explicit ButterworthDesign(const ButterworthParams& params);
 
-  int section_count() const noexcept { return section_count_; }
-  const SecondOrderSection& section(int i) const noexcept { return sections_[i]; }
+  int section_count() const noexcept { return list_.count; }
+  const SecondOrderSection& section(int i) const noexcept { return list_.sections[i]; }
+  const SectionList& sections() const noexcept { return list_; }
   /// H(e^{i2πf/f_s}) at frequency f (Hz), the product of the sections.
   std::complex<double> response(double frequency) const noexcept;
   const ButterworthParams& params() const noexcept { return params_; }
 
  private:
   ButterworthParams params_;
-  int section_count_ = 0;
-  std::array<SecondOrderSection, kMaxSections> sections_{};
+  SectionList list_;
 };
 
-/// The Butterworth low-pass on `Channels` independent channels, each a cascade of the design's
-/// second-order sections in Direct Form II transposed:
-///   y = b0·u + s1,   s1 ← b1·u − a1·y + s2,   s2 ← b2·u − a2·y,
-/// the output of one section being the input of the next. The state starts at zero (zero input
-/// gives zero output); reset_to(x) instead starts it at the steady state of a constant input x.
-/// filter(), reset() and reset_to() are real-time safe.
+/// The Butterworth low-pass on `Channels` independent channels: the design's sections run by a
+/// SectionCascade (Direct Form II transposed, zero initial state). filter(), reset() and
+/// reset_to() are real-time safe.
 template <int Channels>
 class ButterworthFilter {
  public:
   using Vector = Eigen::Matrix<double, Channels, 1>;
 
   /// Validates params; throws std::invalid_argument naming the field.
-  explicit ButterworthFilter(const ButterworthParams& params) : design_(params) { reset(); }
+  explicit ButterworthFilter(const ButterworthParams& params)
+      : design_(params), cascade_(design_.sections()) {}
 
   /// One step on all channels: returns the filtered sample.
-  Vector filter(const Vector& input) noexcept {
-    Vector u = input;
-    for (int k = 0; k < design_.section_count(); ++k) {
-      const SecondOrderSection& c = design_.section(k);
-      const Vector y = c.b0 * u + s1_[k];
-      s1_[k] = c.b1 * u - c.a1 * y + s2_[k];
-      s2_[k] = c.b2 * u - c.a2 * y;
-      u = y;
-    }
-    return u;
-  }
-
+  Vector filter(const Vector& input) noexcept { return cascade_.filter(input); }
   /// Zero state.
-  void reset() noexcept {
-    for (int k = 0; k < ButterworthDesign::kMaxSections; ++k) {
-      s1_[k].setZero();
-      s2_[k].setZero();
-    }
-  }
-
+  void reset() noexcept { cascade_.reset(); }
   /// The state a constant input x would leave after a long time: the output is then x·H(1).
-  void reset_to(const Vector& x) noexcept {
-    Vector u = x;
-    for (int k = 0; k < design_.section_count(); ++k) {
-      const SecondOrderSection& c = design_.section(k);
-      const double gain = (c.b0 + c.b1 + c.b2) / (1.0 + c.a1 + c.a2);
-      const Vector y = gain * u;
-      s2_[k] = c.b2 * u - c.a2 * y;
-      s1_[k] = c.b1 * u - c.a1 * y + s2_[k];
-      u = y;
-    }
-  }
+  void reset_to(const Vector& x) noexcept { cascade_.reset_to(x); }
 
   const ButterworthDesign& design() const noexcept { return design_; }
 
  private:
   ButterworthDesign design_;
-  std::array<Vector, ButterworthDesign::kMaxSections> s1_, s2_;
+  SectionCascade<Channels> cascade_;
 };
 
 }  // namespace loadcomp::contact
