@@ -69,35 +69,82 @@ sensor:
   reading: sensor_on_load
   # N ×3, N·m ×3; |reading_i| >= range_i is saturation. ATI Mini45: ±145, ±145, ±290 N, ±5 N·m.
   range: [145.0, 145.0, 290.0, 5.0, 5.0, 5.0]
+  # N ×3, N·m ×3, σ of the reading's noise (quantisation included): a term of the contact
+  # threshold (Eq. 31). ATI Mini45: 0.03 N, 8e-4 N·m. >= 0.
+  noise_std: [0.03, 0.03, 0.03, 8.0e-4, 8.0e-4, 8.0e-4]
 
 # Contact estimation (paper Sec. IV, Eq. 30–33): the load's non-contact wrench is removed from the
-# reading, the rest is low-passed and passed through an adaptive dead-zone.
+# reading, the rest is filtered and passed through an adaptive dead-zone. The paper's own chain
+# and threshold: config/paper.yaml.
 contact:
   # The sensor's offset F_o (Eq. 30), in the reading's own sign.
   offset:
-    # estimate: mean of (reading − model) over the first `window` s, which must be at rest
-    #           without contact (loadcomp replay refuses the log otherwise);
+    # estimate: mean of (reading − load at rest) over the first `window` s, which must be at
+    #           rest without contact (loadcomp replay refuses the log otherwise);
     # tare:     the sensor was zeroed at rest at the first sample's pose without contact;
     # fixed:    `value` below.
     mode: estimate
     window: 0.5                     # s, length of the rest window; > 0 (mode: estimate)
     # "At rest" during the window (mode: estimate); each > 0. The differentiator's estimates:
     max_speed: 0.01                 # m/s, ‖v‖
-    max_acceleration: 0.6           # m/s², ‖a‖ (the filter's σ of a at rest is ≈ 0.29)
+    max_acceleration: 0.6           # m/s², ‖a‖ (its noise at rest reaches 0.36 with the paper's pose noise)
     max_angular_speed: 0.03         # rad/s, ‖ω‖
     max_angular_acceleration: 1.0   # rad/s², ‖ω̇‖
-    # N ×3, N·m ×3: standard deviation of (reading − model) over the window (sensor noise is
-    # ~0.05 N, ~1e-3 N·m; more means something moved or touched the load).
-    max_residual_std: [0.25, 0.25, 0.25, 0.01, 0.01, 0.01]
+    # The residual is the reading minus the load's gravity at the estimated orientation: the
+    # sensor's noise and whatever touches or accelerates the load, whatever the load's mass.
+    # N ×3, N·m ×3, its standard deviation over the window (the sensor's noise; more is vibration).
+    max_residual_std: [0.25, 0.25, 0.25, 0.02, 0.02, 0.02]
+    # N ×3, N·m ×3, how far the mean of each fifth of the window may stray from the window's
+    # mean: a push that starts, ends or varies inside the window, or a motion, moves it.
+    max_residual_drift: [0.1, 0.1, 0.1, 0.005, 0.005, 0.005]
+    # N ×3, N·m ×3, the largest offset the sensor has: a larger estimate (a push held through
+    # the window) is refused. Default: 5 % of an ATI Mini45's range; > 0.
+    max_offset: [7.0, 7.0, 14.0, 0.25, 0.25, 0.25]
+    # true: the sensor may have been zeroed with the load on at an unknown pose, so an offset
+    # that is the load's weight at some orientation (plus max_offset) is accepted too. A push
+    # of about the load's weight then passes for such a tare.
+    tare_under_load: false
     value: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]  # N ×3, N·m ×3, F_o (mode: fixed only)
-  # Butterworth low-pass of the contact estimate, run at `rate` (the paper: 4th order, 2.5 Hz).
+  # The stages before the low-pass, against impacts (the paper has none: median_window 0,
+  # rate_limit .inf).
+  filter:
+    # s, running median over this window (the nearest odd number of samples at `rate`): removes
+    # pulses shorter than half of it and delays by half of it (0.05: knocks up to 24 ms vanish
+    # whole, 24 ms more delay). 0 = off; >= 0.
+    median_window: 0.0
+    # N/s ×3, N·m/s ×3, fastest change that passes: a push of F in a ramp of T s changes at
+    # most at π·F/(2T) (30 N in 0.3 s: 157 N/s). > 0, .inf = off.
+    rate_limit: [150.0, 150.0, 150.0, 30.0, 30.0, 30.0]
+  # The low-pass, run at `rate`: critically_damped (order equal real poles, no overshoot) or
+  # butterworth (the paper's: order 4, cutoff 2.5 Hz, 170 ms of delay).
   low_pass:
-    order: 4                        # 1 … 16
-    cutoff: 2.5                     # Hz; > 0 and < rate / 2
-  # N ×3, N·m ×3: F_min of Eq. 32, the threshold's constant margin (the paper's); >= 0.
+    type: critically_damped
+    order: 2                        # 1 … 16
+    cutoff: 15.0                    # Hz, −3 dB; > 0 and < rate / 2
+  # The threshold F_th = scale ⊙ ΔF_nc + F_min (Eq. 31–32); ΔF_nc adds in quadrature the
+  # differentiator's σ (× confidence) through the load model, load.uncertainty, the tilt below,
+  # sensor.noise_std and the estimated offset's own error.
+  # N ×3, N·m ×3: F_min of Eq. 32, the constant margin (the paper's); >= 0.
   f_min: [0.4, 0.4, 0.4, 0.1, 0.1, 0.1]
-  # ΔΘ = confidence·σ for the Kalman estimates in Eq. 31 (2 → 95 %, the paper's); > 0.
+  # ΔΘ = confidence·σ for every estimate in Eq. 31 (2 → 95 %, the paper's); > 0.
   confidence: 2.0
+  # rad, σ of the estimated orientation's error (it tilts gravity in sensor axes); >= 0.
+  orientation_std: 1.0e-4
+  # true: the load parameters' error counts from the pose where the offset was estimated or
+  # tared (it is part of the offset there), plus the estimated offset's own error; false: Eq. 31
+  # as the paper has it.
+  relative_to_offset: true
+  # How the estimates' errors add within ΔF_nc: quadrature (Eq. 31, independent errors) or
+  # linear (their magnitudes: the bound for errors that move together, as a differentiator's
+  # lag does across a, ω and ω̇ — choose it once its σ includes the lag).
+  propagation: quadrature
+  # Per component, the factor on ΔF_nc; contact::ThresholdCalibration fits it to a log
+  # without contact. > 0.
+  scale: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
+  # true: the dead-zone uses the largest F_th over the filter's memory (the median's window
+  # and 99 % of the low-pass's impulse response: 46 ms here), which covers every error the
+  # filtered estimate still holds; false: the sample's F_th (the paper's).
+  threshold_hold: true
 
 # Admittance controller (paper Sec. II, Eq. 1: Λ_d·V̇ + D_d·V = F_c), in the compliance frame:
 # translation of the sensor origin in base axes, rotation about the sensor origin in

@@ -16,6 +16,7 @@ loadcomp_add_core_library(contact
   SOURCES contact/uncertainty_threshold.cpp contact/second_order_sections.cpp
           contact/butterworth.cpp contact/low_pass.cpp contact/contact_filter.cpp
           contact/offset_estimator.cpp contact/contact_estimator.cpp
+          contact/threshold_calibration.cpp
   DEPENDS loadcomp_load)
 loadcomp_add_core_library(control
   SOURCES control/admittance_controller.cpp control/pipeline.cpp

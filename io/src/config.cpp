@@ -123,6 +123,15 @@ class Section {
     return true;
   }
 
+  /// Reads a boolean (true/false) if the key is present; returns whether it was.
+  bool read(std::string_view key, bool& value) {
+    const Entry* entry = consume(key);
+    if (entry == nullptr) return false;
+    if (!entry->value.IsScalar() || !YAML::convert<bool>::decode(entry->value, value))
+      fail_at(entry->key, dotted(key), "expected true or false, got " + describe(entry->value));
+    return true;
+  }
+
   /// Reads a sequence of exactly N booleans (true/false) if the key is present.
   template <std::size_t N>
   bool read(std::string_view key, std::array<bool, N>& value) {
@@ -379,7 +388,20 @@ void read_load(Section& section, contact::ContactEstimatorParams& params) {
 void read_sensor(Section& section, contact::ContactEstimatorParams& params) {
   section.read("reading", params.compensation.reading, kReadings);
   section.read("range", params.sensor_range, Bound::kPositive);
+  section.read("noise_std", params.threshold.sensor_noise_std, Bound::kNonNegative);
 }
+
+constexpr std::array<std::pair<std::string_view, contact::UncertaintyThresholdParams::Propagation>, 2>
+    kPropagations = {{
+        {"quadrature", contact::UncertaintyThresholdParams::Propagation::kQuadrature},
+        {"linear", contact::UncertaintyThresholdParams::Propagation::kLinear},
+    }};
+
+constexpr std::array<std::pair<std::string_view, contact::LowPassParams::Type>, 2> kLowPassTypes = {{
+    {"butterworth", contact::LowPassParams::Type::kButterworth},
+    {"critically_damped", contact::LowPassParams::Type::kCriticallyDamped},
+}};
+
 
 void read_contact(Section& section, Config& config) {
   contact::ContactEstimatorParams& p = config.contact;
@@ -392,9 +414,17 @@ void read_contact(Section& section, Config& config) {
     offset.read("max_angular_acceleration", p.offset_estimation.max_angular_acceleration,
                 Bound::kPositive);
     offset.read("max_residual_std", p.offset_estimation.max_residual_std, Bound::kPositive);
+    offset.read("max_residual_drift", p.offset_estimation.max_residual_drift, Bound::kPositive);
+    offset.read("max_offset", p.offset_estimation.max_offset, Bound::kPositive);
+    offset.read("tare_under_load", p.offset_estimation.tare_under_load);
     offset.read("value", p.compensation.offset, Bound::kAny);
   });
+  section.section("filter", [&p](Section& filter) {
+    filter.read("median_window", p.filter.median_window, Bound::kNonNegative);
+    filter.read("rate_limit", p.filter.rate_limit, Bound::kPositiveOrInfinite);
+  });
   section.section("low_pass", [&p](Section& low_pass) {
+    low_pass.read("type", p.low_pass.type, kLowPassTypes);
     if (low_pass.read("order", p.low_pass.order, Bound::kPositive) &&
         p.low_pass.order > contact::ButterworthDesign::kMaxOrder)
       low_pass.fail("order", "must be at most " +
@@ -404,6 +434,11 @@ void read_contact(Section& section, Config& config) {
   });
   section.read("f_min", p.threshold.f_min, Bound::kNonNegative);
   section.read("confidence", p.threshold.confidence, Bound::kPositive);
+  section.read("scale", p.threshold.scale, Bound::kPositive);
+  section.read("orientation_std", p.threshold.orientation_std, Bound::kNonNegative);
+  section.read("relative_to_offset", p.threshold.relative_to_offset);
+  section.read("propagation", p.threshold.propagation, kPropagations);
+  section.read("threshold_hold", p.threshold_hold);
 }
 
 constexpr std::array<std::pair<std::string_view, control::AngularAxes>, 2> kAngularAxes = {{

@@ -10,35 +10,59 @@ void ContactEstimatorParams::validate() const {
   compensation.validate();
   threshold.validate();
   low_pass.validate();
+  filter.validate(low_pass.sample_rate);
   offset_estimation.validate();
   require_positive(sensor_range, "sensor_range");
+}
+
+ContactEstimatorParams ContactEstimatorParams::with_paper_chain() const {
+  ContactEstimatorParams p = *this;
+  p.filter = ContactFilterParams::paper();
+  const double sample_rate = low_pass.sample_rate;
+  p.low_pass = LowPassParams::paper();
+  p.low_pass.sample_rate = sample_rate;
+  const UncertaintyThresholdParams paper = UncertaintyThresholdParams::paper();
+  p.threshold.sensor_noise_std = paper.sensor_noise_std;
+  p.threshold.orientation_std = paper.orientation_std;
+  p.threshold.relative_to_offset = paper.relative_to_offset;
+  p.threshold.propagation = paper.propagation;
+  p.threshold.scale = paper.scale;
+  p.threshold_hold = false;
+  return p;
 }
 
 ContactEstimator::ContactEstimator(const Params& params)
     : params_(validated(params)),
       compensation_(params.compensation),
       threshold_(params.threshold, params.compensation.load),
-      low_pass_(params.low_pass),
-      offset_estimator_(params.offset_estimation),
+      filter_(params.filter, params.low_pass),
+      threshold_hold_(params.threshold_hold ? filter_.memory_samples() : 1),
+      offset_estimator_(params.offset_estimation, params.compensation),
       offset_ready_(!params.estimate_offset) {}
 
 void ContactEstimator::reset() noexcept {
-  low_pass_.reset();
+  filter_.reset();
+  threshold_hold_.reset();
   started_ = false;
   if (params_.estimate_offset) {
     offset_estimator_.reset();
     offset_ready_ = false;
+    threshold_.clear_reference();
   }
   estimate_ = ContactEstimate{};
 }
 
 void ContactEstimator::set_offset(const Vector6d& offset) noexcept {
   compensation_.set_offset(offset);
+  threshold_.clear_reference();
   offset_ready_ = true;
 }
 
 void ContactEstimator::set_tared_at(const Eigen::Quaterniond& q_base_sensor_init) noexcept {
-  compensation_.set_tared_at(q_base_sensor_init.normalized().toRotationMatrix());
+  const Eigen::Matrix3d R_base_sensor_init = q_base_sensor_init.normalized().toRotationMatrix();
+  compensation_.set_tared_at(R_base_sensor_init);
+  threshold_.set_reference(R_base_sensor_init.transpose() * params_.compensation.g_base,
+                           Vector6d::Zero());
   offset_ready_ = true;
 }
 
@@ -61,8 +85,9 @@ Status ContactEstimator::update(double t, const Vector6d& reading_sensor,
       load::to_sensor_motion(R_base_sensor, motion.a_base_sensor, motion.omega_sensor,
                              motion.domega_sensor, params_.compensation.g_base);
   e.nc = compensation_.non_contact(m);
-  e.threshold = threshold_.threshold(m, R_base_sensor, motion.a_base_sensor_std,
-                                     motion.omega_sensor_std, motion.domega_sensor_std);
+  e.uncertainty = threshold_.uncertainty(m, R_base_sensor, motion.a_base_sensor_std,
+                                         motion.omega_sensor_std, motion.domega_sensor_std);
+  e.threshold = threshold_hold_.filter(threshold_.threshold(e.uncertainty));
 
   Status status = Status::kOk;
   if (!offset_ready_) {
@@ -70,12 +95,13 @@ Status ContactEstimator::update(double t, const Vector6d& reading_sensor,
       offset_estimator_.reset();
       status = Status::kSaturated;
     } else {
-      status = offset_estimator_.add(t, reading_sensor - compensation_.sign() * e.nc, motion);
+      status = offset_estimator_.add(t, reading_sensor, motion);
     }
     if (status == Status::kOk) {
       compensation_.set_offset(offset_estimator_.offset());
+      threshold_.set_reference(offset_estimator_.gravity_sensor(), offset_estimator_.offset_std());
       offset_ready_ = true;
-      low_pass_.reset();
+      filter_.reset();
       status = Status::kInitialized;
     } else {
       e.contact.setZero();
@@ -87,7 +113,7 @@ Status ContactEstimator::update(double t, const Vector6d& reading_sensor,
   }
   e.offset_ready = true;
   e.contact = compensation_.contact(reading_sensor, e.nc);
-  e.filtered = low_pass_.filter(e.contact);
+  e.filtered = filter_.filter(e.contact);
   e.human = dead_zone(e.filtered, e.threshold);
   if (e.saturated) {
     e.human.setZero();

@@ -3,6 +3,21 @@
 #include "loadcomp/core/validate.hpp"
 
 namespace loadcomp::contact {
+namespace {
+Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d S;
+  S << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
+  return S;
+}
+}  // namespace
+
+UncertaintyThresholdParams UncertaintyThresholdParams::paper() {
+  UncertaintyThresholdParams p;
+  p.sensor_noise_std.setZero();
+  p.orientation_std = 0.0;
+  p.relative_to_offset = false;
+  return p;
+}
 
 void UncertaintyThresholdParams::validate() const {
   require_non_negative(f_min, "threshold.f_min");
@@ -10,6 +25,10 @@ void UncertaintyThresholdParams::validate() const {
   require_finite(load_relative, "threshold.load_relative");
   require(load_relative >= 0.0, "threshold.load_relative", "must be non-negative");
   require_non_negative(load_absolute, "threshold.load_absolute");
+  require_non_negative(sensor_noise_std, "threshold.sensor_noise_std");
+  require_finite(orientation_std, "threshold.orientation_std");
+  require(orientation_std >= 0.0, "threshold.orientation_std", "must be non-negative");
+  require_positive(scale, "threshold.scale");
 }
 
 UncertaintyThreshold::UncertaintyThreshold(const Params& params,
@@ -18,23 +37,56 @@ UncertaintyThreshold::UncertaintyThreshold(const Params& params,
   delta_phi_ = params_.load_relative * phi_.cwiseAbs() + params_.load_absolute;
 }
 
-Vector6d UncertaintyThreshold::uncertainty(const load::SensorMotion& motion,
+void UncertaintyThreshold::set_reference(const Eigen::Vector3d& g_sensor_reference,
+                                         const Vector6d& offset_std) noexcept {
+  has_reference_ = true;
+  g_reference_ = g_sensor_reference;
+  offset_std_ = offset_std;
+}
+
+void UncertaintyThreshold::clear_reference() noexcept {
+  has_reference_ = false;
+  g_reference_.setZero();
+  offset_std_.setZero();
+}
+
+ThresholdTerms UncertaintyThreshold::terms(const load::SensorMotion& motion,
                                            const Eigen::Matrix3d& R_base_sensor,
                                            const Eigen::Vector3d& a_base_sensor_std,
                                            const Eigen::Vector3d& omega_sensor_std,
                                            const Eigen::Vector3d& domega_sensor_std) const noexcept {
   const load::NonContactJacobian J = load::non_contact_jacobian(motion, phi_);
-  const double k2 = params_.confidence * params_.confidence;
-  // Σ_s = Rᵀ diag(σ_a²) R: the base-axis covariance of a, in sensor axes.
-  const Eigen::Matrix3d cov_a_sensor =
-      k2 * R_base_sensor.transpose() * a_base_sensor_std.cwiseAbs2().asDiagonal() * R_base_sensor;
+  const double k = params_.confidence;
+  ThresholdTerms t;
+
   const Eigen::Matrix<double, 6, 3> J_a = J.block<6, 3>(0, load::kThetaA);
-  Eigen::Matrix<double, 16, 1> var_rest;  // ΔΘ² of ω, ω̇, Φ
-  var_rest << k2 * omega_sensor_std.cwiseAbs2(), k2 * domega_sensor_std.cwiseAbs2(),
-      delta_phi_.cwiseAbs2();
-  const Vector6d var = (J_a * cov_a_sensor).cwiseProduct(J_a).rowwise().sum() +
-                       J.block<6, 16>(0, load::kThetaOmega).cwiseAbs2() * var_rest;
-  return var.cwiseMax(0.0).cwiseSqrt();
+  const Eigen::Matrix<double, 6, 3> J_w = J.block<6, 3>(0, load::kThetaOmega);
+  const Eigen::Matrix<double, 6, 3> J_dw = J.block<6, 3>(0, load::kThetaDomega);
+  const Eigen::Matrix<double, 6, 3> J_theta = J_a * skew(motion.a_sensor - motion.g_sensor);
+  load::SensorMotion relative = motion;
+  if (params_.relative_to_offset) relative.g_sensor -= g_reference_;
+  const load::Regressor V = load::regressor(relative);
+  // The base-axis errors of a, each moving a_s along a column of Rᵀ.
+  const Eigen::Matrix<double, 6, 3> J_a_base = J_a * R_base_sensor.transpose();
+  if (params_.propagation == UncertaintyThresholdParams::Propagation::kLinear) {
+    t.motion = k * (J_a_base.cwiseAbs() * a_base_sensor_std.cwiseAbs() +
+                    J_w.cwiseAbs() * omega_sensor_std.cwiseAbs() +
+                    J_dw.cwiseAbs() * domega_sensor_std.cwiseAbs());
+    t.orientation = k * params_.orientation_std * J_theta.cwiseAbs().rowwise().sum();
+    t.load = V.cwiseAbs() * delta_phi_;
+  } else {
+    // Σ_a = Rᵀ diag(σ_a²) R, propagated whole: Σ_l (J_a Rᵀ)_il² σ_a,l².
+    const Vector6d var_motion = J_a_base.cwiseAbs2() * a_base_sensor_std.cwiseAbs2() +
+                                J_w.cwiseAbs2() * omega_sensor_std.cwiseAbs2() +
+                                J_dw.cwiseAbs2() * domega_sensor_std.cwiseAbs2();
+    t.motion = k * var_motion.cwiseSqrt();
+    t.orientation = k * params_.orientation_std * J_theta.rowwise().norm();
+    t.load = (V.cwiseAbs2() * delta_phi_.cwiseAbs2()).cwiseSqrt();
+  }
+
+  if (params_.relative_to_offset) t.offset = k * offset_std_.cwiseAbs();
+  t.sensor = k * params_.sensor_noise_std;
+  return t;
 }
 
 }  // namespace loadcomp::contact

@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include "contact/exact_motion.hpp"
 #include "loadcomp/sim/ft_sensor.hpp"
 #include "loadcomp/trajectory/trajectory.hpp"
 #include "support/allocation_counter.hpp"
@@ -29,18 +30,7 @@ ContactEstimatorParams default_params() {
 }
 
 /// Exact pose derivatives of a trajectory point, with small σ.
-MotionEstimate exact(const trajectory::TrajectoryPoint& x) {
-  MotionEstimate d;
-  d.q_base_sensor = x.q_base;
-  d.v_base_sensor = x.v_base;
-  d.a_base_sensor = x.a_base;
-  d.omega_sensor = x.omega_body;
-  d.domega_sensor = x.domega_body;
-  d.a_base_sensor_std.setConstant(0.01);
-  d.omega_sensor_std.setConstant(1e-4);
-  d.domega_sensor_std.setConstant(1e-2);
-  return d;
-}
+MotionEstimate exact(const trajectory::TrajectoryPoint& x) { return exact_motion(x, 0.01, 1e-4, 1e-2); }
 
 sim::FtSensorParams sensor_params(load::ReadingConvention reading) {
   sim::FtSensorParams p;
@@ -66,6 +56,26 @@ TEST(ContactEstimator, ValidatesParams) {
   p = default_params();
   p.offset_estimation.duration = -1.0;
   EXPECT_THROW(ContactEstimator{p}, std::invalid_argument);
+}
+
+TEST(ContactEstimator, PaperChainKeepsTheRateAndTheLoadsUncertainty) {
+  ContactEstimatorParams p = default_params();
+  p.low_pass.sample_rate = 1000.0;
+  p.threshold.load_relative = 0.05;
+  p.threshold.f_min(0) = 0.7;
+  const ContactEstimatorParams paper = p.with_paper_chain();
+  EXPECT_EQ(paper.low_pass.type, LowPassParams::Type::kButterworth);
+  EXPECT_EQ(paper.low_pass.order, 4);
+  EXPECT_EQ(paper.low_pass.cutoff, 2.5);
+  EXPECT_EQ(paper.low_pass.sample_rate, 1000.0);
+  EXPECT_EQ(paper.filter.median_window, 0.0);
+  EXPECT_FALSE(paper.threshold_hold);
+  EXPECT_FALSE(paper.threshold.relative_to_offset);
+  EXPECT_EQ(paper.threshold.sensor_noise_std.norm(), 0.0);
+  EXPECT_EQ(paper.threshold.orientation_std, 0.0);
+  EXPECT_EQ(paper.threshold.load_relative, 0.05);
+  EXPECT_EQ(paper.threshold.f_min(0), 0.7);
+  EXPECT_NO_THROW(ContactEstimator{paper});
 }
 
 TEST(ContactEstimator, StatusesThroughOffsetEstimationAndBothConventions) {
@@ -193,6 +203,91 @@ TEST(ContactEstimator, TareAtRestMatchesKnownOffset) {
   other.q_base = Eigen::Quaterniond(Eigen::AngleAxisd(-1.2, Eigen::Vector3d::UnitY()));
   ASSERT_EQ(est.update(0.0, sensor.read(other) - tare, exact(other)), Status::kOk);
   EXPECT_NEAR(est.estimate().contact.norm(), 0.0, 1e-10);
+}
+
+TEST(ContactEstimator, HeavyLoadThresholdCountsTheParameterErrorFromTheOffsetPose) {
+  // 25 kg, centre of mass 15 cm out, its model 2 % off; exact motion with σ_a = 0.01 m/s².
+  const load::InertialParameters heavy = load::InertialParameters::from_com_inertia(
+      25.0, Eigen::Vector3d(0, 0, 0.15), load::InertialParameters::solid_cylinder_inertia(25.0, 0.15, 0.2));
+  Vector10d phi_model = heavy.vector();
+  for (int j = 0; j < 10; ++j) phi_model(j) *= (j % 2 == 0) ? 1.02 : 0.98;
+  ContactEstimatorParams p;
+  p.compensation.load = load::InertialParameters::from_vector(phi_model);
+  p.sensor_range << 2500, 2500, 2500, 400, 400, 400;
+  ContactEstimatorParams paper = p;
+  paper.threshold.relative_to_offset = false;
+  sim::FtSensorParams sp = sensor_params(load::ReadingConvention::kSensorOnLoad);
+  sp.range = p.sensor_range;
+  for (const ContactEstimatorParams& params : {p, paper}) {
+    ContactEstimator est(params);
+    sim::FtSensor sensor(sp, heavy);
+    trajectory::TrajectoryPoint x;
+    int k = 0;
+    for (; k < 400 && est.update(k * 0.002, sensor.read(x), exact(x)) != Status::kInitialized; ++k) {
+    }
+    const ContactEstimate& e = est.estimate();
+    ASSERT_TRUE(e.offset_ready);
+    // Rest at the offset's pose: the 2 % of 245 N is part of the offset, and the residual is
+    // the sensor's noise; Eq. 31 alone still charges Δm·g = 4.9 N to f_z. (After the filter's
+    // memory: until then the threshold holds the larger one from before the offset.)
+    for (int j = 0; j < 100; ++j, ++k) est.update(k * 0.002, sensor.read(x), exact(x));
+    EXPECT_NEAR((e.threshold - (params.threshold.scale.cwiseProduct(e.uncertainty) + params.threshold.f_min)).norm(),
+                0.0, 1e-12);
+    const double f_min = params.threshold.f_min(2);
+    if (params.threshold.relative_to_offset) {
+      EXPECT_LT(e.threshold(2), f_min + 0.6);
+      EXPECT_LT(std::abs(e.contact(2)), 0.2);
+    } else {
+      EXPECT_GT(e.threshold(2), f_min + 0.02 * 25 * 9.81);
+    }
+    // Tilted by 40°: the contact error is (V(g) − V(g_ref))·ΔΦ and stays inside the threshold.
+    x.q_base = Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitX()));
+    for (int j = 0; j < 200; ++j, ++k) {
+      ASSERT_EQ(est.update(k * 0.002, sensor.read(x), exact(x)), Status::kOk);
+      ASSERT_TRUE((e.contact.cwiseAbs().array() < e.threshold.array()).all()) << e.contact.transpose();
+    }
+    EXPECT_GT(e.threshold(1), f_min + 1.0);  // Δm·g·sin 40° ≈ 3.2 N now counts on f_y
+  }
+  // A tare at a pose is a reference too; a given offset is none.
+  ContactEstimatorParams fixed = p;
+  fixed.estimate_offset = false;
+  ContactEstimator est(fixed);
+  const Eigen::Quaterniond q0(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitY()));
+  trajectory::TrajectoryPoint at_q0;
+  at_q0.q_base = q0;
+  est.set_tared_at(q0);
+  sim::FtSensor sensor(sp, heavy);
+  ASSERT_EQ(est.update(0.0, sensor.read(at_q0), exact(at_q0)), Status::kOk);
+  const double tared = est.estimate().threshold(2);
+  est.set_offset(Vector6d::Zero());
+  ASSERT_EQ(est.update(0.002, sensor.read(at_q0), exact(at_q0)), Status::kOk);
+  EXPECT_GT(est.estimate().threshold(2), tared + 3.0);
+}
+
+TEST(ContactEstimator, ThresholdIsHeldOverTheFiltersMemory) {
+  // A burst of large σ for one sample: the held threshold keeps it for the filter's memory (the
+  // filtered estimate still holds that sample's error), the paper's returns at once.
+  for (bool hold : {true, false}) {
+    ContactEstimatorParams p = default_params();
+    p.estimate_offset = false;
+    p.threshold_hold = hold;
+    ContactEstimator est(p);
+    const int memory = ContactFilter(p.filter, p.low_pass).memory_samples();
+    trajectory::TrajectoryPoint rest;
+    sim::FtSensor sensor(sensor_params(load::ReadingConvention::kSensorOnLoad), cylinder());
+    int k = 0;
+    for (; k < 100; ++k) ASSERT_EQ(est.update(k * 0.002, sensor.read(rest), exact(rest)), Status::kOk);
+    const double quiet = est.estimate().threshold(0);
+    MotionEstimate burst = exact(rest);
+    burst.a_base_sensor_std.setConstant(5.0);
+    ASSERT_EQ(est.update(k * 0.002, sensor.read(rest), burst), Status::kOk);
+    const double high = est.estimate().threshold(0);
+    EXPECT_GT(high, quiet + 5.0);
+    int held = 0;
+    for (++k; est.estimate().threshold(0) > quiet + 1e-9 && held < 1000; ++k, ++held)
+      ASSERT_EQ(est.update(k * 0.002, sensor.read(rest), exact(rest)), Status::kOk);
+    EXPECT_EQ(held, hold ? memory : 1) << hold;  // the burst's sample, then memory − 1 more
+  }
 }
 
 TEST(ContactEstimator, UpdateDoesNotAllocate) {

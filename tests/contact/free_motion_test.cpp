@@ -3,6 +3,8 @@
 // 3 m/s², rotations up to 90°) at 500 Hz; the robot reports the pose with σ = 10 µm / 1e-5 rad
 // noise, a real PoseDifferentiator (default, the paper's tuning) differentiates it, and the
 // ContactEstimator starts from an untared sensor whose offset it estimates at the initial rest.
+// The chain and threshold are the paper's (config/paper.yaml: 4th-order 2.5 Hz Butterworth,
+// Eq. 31–32 as printed); tests/contact/detection_chain_test.cpp measures the default chain.
 
 #include <algorithm>
 #include <cmath>
@@ -60,7 +62,7 @@ std::vector<Sample> run(const load::InertialParameters& model, const ContactFn& 
   sim::FtSensor sensor(sp, cylinder());
   ContactEstimatorParams ep;
   ep.compensation.load = model;
-  ContactEstimator est(ep);
+  ContactEstimator est(ep.with_paper_chain());
 
   std::vector<Sample> out;
   const int n = static_cast<int>(traj.duration() * kRate);
@@ -131,11 +133,26 @@ TEST(FreeMotion, ExactParametersLeaveAResidualNearZero) {
     if (r[k].status == Status::kInitialized) ready_at = static_cast<int>(k);
   ASSERT_GE(ready_at, 0);
   EXPECT_NEAR(r[ready_at].t, contact::OffsetEstimatorParams{}.duration, 0.03);
-  // Measured: |error| ≤ 0.0027 N, 1.2e-4 N·m (sensor noise σ 0.03 N / 8e-4 N·m, the 0.3 s window
-  // this bound was measured with; the default 0.5 s window averages more samples).
-  std::printf("offset error %s\n", format(offset - kTrueOffset).c_str());
+  // The window is the reading minus the load's gravity: after the differentiator's first
+  // estimates (refused as motion) it ends 20 ms into the first move, whose inertial wrench it
+  // then holds too (mostly I·ω̇ on τ_y). That part, from the true motion, plus the sensor's
+  // noise averaged over the window (σ 0.03 N / 8e-4 N·m over 251 samples) is the error.
+  const int n = 251;
+  ASSERT_GE(ready_at, n - 1);
+  sim::FtSensor truth(sim::FtSensorParams{}, cylinder());
+  const trajectory::MinimumJerkTrajectory traj = trajectory::MinimumJerkTrajectory::standard();
+  Vector6d inertial = Vector6d::Zero();
+  for (int k = ready_at - n + 1; k <= ready_at; ++k) {
+    const trajectory::TrajectoryPoint x = traj.at(r[k].t);
+    trajectory::TrajectoryPoint still;
+    still.q_base = x.q_base;
+    inertial += (truth.non_contact(x) - truth.non_contact(still)) / n;
+  }
+  std::printf("offset error %s\n  of which the window's motion %s\n",
+              format(offset - kTrueOffset).c_str(), format(inertial).c_str());
   EXPECT_LT((offset - kTrueOffset).head<3>().cwiseAbs().maxCoeff(), 0.01);
-  EXPECT_LT((offset - kTrueOffset).tail<3>().cwiseAbs().maxCoeff(), 4e-4);
+  EXPECT_LT((offset - kTrueOffset - inertial).head<3>().cwiseAbs().maxCoeff(), 4 * 0.03 / std::sqrt(n));
+  EXPECT_LT((offset - kTrueOffset - inertial).tail<3>().cwiseAbs().maxCoeff(), 4 * 8e-4 / std::sqrt(n));
 
   const Stats raw = error_stats(r, [](const Sample& x) { return x.est.contact; });
   const Stats filt = error_stats(r, [](const Sample& x) { return x.est.filtered; });

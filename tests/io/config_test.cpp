@@ -41,6 +41,15 @@ void expect_same(const Config& actual, const Config& expected) {
   EXPECT_EQ(c.threshold.confidence, d.threshold.confidence);
   EXPECT_EQ(c.threshold.load_relative, d.threshold.load_relative);
   EXPECT_EQ(c.threshold.load_absolute, d.threshold.load_absolute);
+  EXPECT_EQ(c.threshold.sensor_noise_std, d.threshold.sensor_noise_std);
+  EXPECT_EQ(c.threshold.orientation_std, d.threshold.orientation_std);
+  EXPECT_EQ(c.threshold.relative_to_offset, d.threshold.relative_to_offset);
+  EXPECT_EQ(c.threshold.scale, d.threshold.scale);
+  EXPECT_EQ(c.threshold.propagation, d.threshold.propagation);
+  EXPECT_EQ(c.threshold_hold, d.threshold_hold);
+  EXPECT_EQ(c.filter.median_window, d.filter.median_window);
+  EXPECT_EQ(c.filter.rate_limit, d.filter.rate_limit);
+  EXPECT_EQ(c.low_pass.type, d.low_pass.type);
   EXPECT_EQ(c.low_pass.order, d.low_pass.order);
   EXPECT_EQ(c.low_pass.cutoff, d.low_pass.cutoff);
   EXPECT_EQ(c.low_pass.sample_rate, d.low_pass.sample_rate);
@@ -51,6 +60,9 @@ void expect_same(const Config& actual, const Config& expected) {
   EXPECT_EQ(c.offset_estimation.max_angular_acceleration,
             d.offset_estimation.max_angular_acceleration);
   EXPECT_EQ(c.offset_estimation.max_residual_std, d.offset_estimation.max_residual_std);
+  EXPECT_EQ(c.offset_estimation.max_residual_drift, d.offset_estimation.max_residual_drift);
+  EXPECT_EQ(c.offset_estimation.max_offset, d.offset_estimation.max_offset);
+  EXPECT_EQ(c.offset_estimation.tare_under_load, d.offset_estimation.tare_under_load);
   EXPECT_EQ(c.estimate_offset, d.estimate_offset);
   EXPECT_EQ(c.sensor_range, d.sensor_range);
   EXPECT_EQ(actual.offset_mode, expected.offset_mode);
@@ -156,13 +168,21 @@ load:
 sensor:
   reading: load_on_sensor
   range: [100, 100, 200, 4, 4, 4]
+  noise_std: [0.1, 0.1, 0.2, 0.01, 0.01, 0.02]
 contact:
   offset: {mode: fixed, window: 1.0, max_speed: 0.02, max_acceleration: 0.5,
            max_angular_speed: 0.05, max_angular_acceleration: 2.0,
-           max_residual_std: [1, 1, 1, 0.1, 0.1, 0.1], value: [1, 2, 3, 0.1, 0.2, 0.3]}
-  low_pass: {order: 2, cutoff: 5}
+           max_residual_std: [1, 1, 1, 0.1, 0.1, 0.1], max_residual_drift: [2, 2, 2, 0.2, 0.2, 0.3],
+           max_offset: [50, 50, 60, 2, 2, 3], tare_under_load: true, value: [1, 2, 3, 0.1, 0.2, 0.3]}
+  filter: {median_window: 0.03, rate_limit: [100, 200, .inf, 10, 20, 30]}
+  low_pass: {type: butterworth, order: 2, cutoff: 5}
   f_min: [1, 1, 1, 0.2, 0.2, 0.2]
   confidence: 3
+  orientation_std: 2.0e-4
+  relative_to_offset: false
+  propagation: linear
+  scale: [0.5, 0.6, 0.7, 1.5, 1.6, 1.7]
+  threshold_hold: false
 )");
   const contact::ContactEstimatorParams& c = config.contact;
   const Vector10d phi = c.compensation.load.vector();
@@ -178,6 +198,7 @@ contact:
   EXPECT_EQ(c.compensation.reading, load::ReadingConvention::kLoadOnSensor);
   EXPECT_EQ(c.compensation.g_base, Eigen::Vector3d(0, 0, -9.8));
   EXPECT_EQ(c.sensor_range(2), 200.0);
+  EXPECT_EQ(c.threshold.sensor_noise_std, (Vector6d() << 0.1, 0.1, 0.2, 0.01, 0.01, 0.02).finished());
   EXPECT_EQ(config.offset_mode, OffsetMode::kFixed);
   EXPECT_FALSE(c.estimate_offset);
   EXPECT_EQ(c.compensation.offset(5), 0.3);
@@ -187,12 +208,42 @@ contact:
   EXPECT_EQ(c.offset_estimation.max_angular_speed, 0.05);
   EXPECT_EQ(c.offset_estimation.max_angular_acceleration, 2.0);
   EXPECT_EQ(c.offset_estimation.max_residual_std(3), 0.1);
+  EXPECT_EQ(c.offset_estimation.max_residual_drift(5), 0.3);
+  EXPECT_EQ(c.offset_estimation.max_offset(2), 60.0);
+  EXPECT_TRUE(c.offset_estimation.tare_under_load);
+  EXPECT_EQ(c.filter.median_window, 0.03);
+  EXPECT_EQ(c.filter.rate_limit, (Vector6d() << 100, 200, INFINITY, 10, 20, 30).finished());
+  EXPECT_EQ(c.low_pass.type, contact::LowPassParams::Type::kButterworth);
   EXPECT_EQ(c.low_pass.order, 2);
   EXPECT_EQ(c.low_pass.cutoff, 5.0);
   EXPECT_EQ(c.low_pass.sample_rate, 1000.0);
   EXPECT_EQ(c.threshold.f_min(0), 1.0);
   EXPECT_EQ(c.threshold.confidence, 3.0);
+  EXPECT_EQ(c.threshold.orientation_std, 2e-4);
+  EXPECT_FALSE(c.threshold.relative_to_offset);
+  EXPECT_EQ(c.threshold.scale(5), 1.7);
+  EXPECT_EQ(c.threshold.propagation, contact::UncertaintyThresholdParams::Propagation::kLinear);
+  EXPECT_FALSE(c.threshold_hold);
   EXPECT_EQ(parse_config("contact: {offset: {mode: tare}}").offset_mode, OffsetMode::kTare);
+  EXPECT_EQ(parse_config("contact: {low_pass: {type: critically_damped}}").contact.low_pass.type,
+            contact::LowPassParams::Type::kCriticallyDamped);
+}
+
+TEST(Config, PaperYamlIsThePapersChainAndThreshold) {
+  // config/paper.yaml: everything default except the contact chain and threshold, which are
+  // ContactEstimatorParams::with_paper_chain().
+  const Config paper = load_config(LOADCOMP_SOURCE_DIR "/config/paper.yaml");
+  Config expected;
+  expected.contact = expected.contact.with_paper_chain();
+  expect_same(paper, expected);
+  EXPECT_EQ(paper.contact.threshold.f_min, contact::UncertaintyThresholdParams::paper().f_min);
+  EXPECT_EQ(paper.contact.low_pass.type, contact::LowPassParams::Type::kButterworth);
+  EXPECT_EQ(paper.contact.low_pass.order, 4);
+  EXPECT_EQ(paper.contact.low_pass.cutoff, 2.5);
+  EXPECT_EQ(paper.contact.filter.median_window, 0.0);
+  EXPECT_TRUE((paper.contact.filter.rate_limit.array() == INFINITY).all());
+  EXPECT_EQ(paper.contact.threshold.sensor_noise_std.norm(), 0.0);
+  EXPECT_FALSE(paper.contact.threshold.relative_to_offset);
 }
 
 TEST(Config, ReadsTheAdmittanceAndPipelineKeys) {
@@ -399,6 +450,8 @@ INSTANTIATE_TEST_SUITE_P(
                   "got 'sensor'"},
         Rejection{"sensor:\n  range: [145, 145, 290, 5, 5, 0]\n",
                   "cfg.yaml:2: sensor.range[5]: must be positive"},
+        Rejection{"sensor:\n  noise_std: [0.03, 0.03, 0.03, 8e-4, 8e-4, -8e-4]\n",
+                  "cfg.yaml:2: sensor.noise_std[5]: must be non-negative"},
         // Contact estimation.
         Rejection{"contact:\n  offset:\n    mode: zero\n",
                   "cfg.yaml:3: contact.offset.mode: expected one of estimate, tare, fixed, got "
@@ -409,6 +462,35 @@ INSTANTIATE_TEST_SUITE_P(
                   "cfg.yaml:3: contact.offset.max_acceleration: must be positive"},
         Rejection{"contact:\n  offset:\n    max_residual_std: [1, 1, 1, 1, 1, 0]\n",
                   "cfg.yaml:3: contact.offset.max_residual_std[5]: must be positive"},
+        Rejection{"contact:\n  offset:\n    max_residual_drift: [1, 1, 1, 1, 1, -1]\n",
+                  "cfg.yaml:3: contact.offset.max_residual_drift[5]: must be positive"},
+        Rejection{"contact:\n  offset:\n    max_offset: [1, 1, 1, 1, .inf, 1]\n",
+                  "cfg.yaml:3: contact.offset.max_offset[4]: must be finite"},
+        Rejection{"contact:\n  filter:\n    median_window: -0.05\n",
+                  "cfg.yaml:3: contact.filter.median_window: must be non-negative"},
+        Rejection{"contact:\n  filter:\n    median_window: 0.5\n",
+                  "cfg.yaml: contact.filter.median_window: is 251 samples at 500"},
+        Rejection{"contact:\n  filter:\n    rate_limit: [150, 150, 150, 30, 30, 0]\n",
+                  "cfg.yaml:3: contact.filter.rate_limit[5]: must be positive (or .inf"},
+        Rejection{"contact:\n  filter:\n    median: 0.05\n",
+                  "cfg.yaml:3: contact.filter.median: unknown key (expected one of: median_window, "
+                  "rate_limit)"},
+        Rejection{"contact:\n  low_pass:\n    type: bessel\n",
+                  "cfg.yaml:3: contact.low_pass.type: expected one of butterworth, "
+                  "critically_damped, got 'bessel'"},
+        Rejection{"contact:\n  scale: [1, 1, 1, 1, 1, 0]\n",
+                  "cfg.yaml:2: contact.scale[5]: must be positive"},
+        Rejection{"contact:\n  orientation_std: -1e-4\n",
+                  "cfg.yaml:2: contact.orientation_std: must be non-negative"},
+        Rejection{"contact:\n  offset:\n    tare_under_load: maybe\n",
+                  "cfg.yaml:3: contact.offset.tare_under_load: expected true or false, got 'maybe'"},
+        Rejection{"contact:\n  propagation: worst_case\n",
+                  "cfg.yaml:2: contact.propagation: expected one of quadrature, linear, got "
+                  "'worst_case'"},
+        Rejection{"contact:\n  threshold_hold: [true]\n",
+                  "cfg.yaml:2: contact.threshold_hold: expected true or false, got a sequence"},
+        Rejection{"contact:\n  relative_to_offset: 2\n",
+                  "cfg.yaml:2: contact.relative_to_offset: expected true or false, got '2'"},
         Rejection{"contact:\n  offset:\n    value: [0, 0, 0, 0, 0, .nan]\n",
                   "cfg.yaml:3: contact.offset.value[5]: must be finite"},
         Rejection{"contact:\n  offset:\n    duration: 0.5\n",

@@ -4,8 +4,10 @@
 
 #include <Eigen/Core>
 
-#include "loadcomp/contact/butterworth.hpp"
+#include "loadcomp/contact/contact_filter.hpp"
+#include "loadcomp/contact/low_pass.hpp"
 #include "loadcomp/contact/offset_estimator.hpp"
+#include "loadcomp/contact/sliding_max.hpp"
 #include "loadcomp/contact/uncertainty_threshold.hpp"
 #include "loadcomp/core/motion.hpp"
 #include "loadcomp/load/compensation.hpp"
@@ -17,7 +19,14 @@ namespace loadcomp::contact {
 struct ContactEstimatorParams {
   load::CompensationParams compensation;  ///< load Φ (must be set), gravity, reading sign, F_o
   UncertaintyThresholdParams threshold;   ///< Eq. 31–32
-  ButterworthParams low_pass;             ///< 4th order, 2.5 Hz, 500 Hz by default
+  /// The stages before the low-pass (running median, rate limit); see ContactFilter.
+  ContactFilterParams filter;
+  /// The low-pass; its sample_rate is that of the whole chain (the loop rate).
+  LowPassParams low_pass;
+  /// true: the dead-zone's threshold is the largest F_th over the filter's memory
+  /// (ContactFilter::memory_samples()), so that it covers every error the filtered estimate
+  /// still holds; false: F_th of the sample (the paper's).
+  bool threshold_hold = true;
   OffsetEstimatorParams offset_estimation;
   /// true: estimate F_o from the first rest window (the outputs are zero until then);
   /// false: use compensation.offset (or set_offset() / set_tared_at()) from the first sample.
@@ -25,6 +34,12 @@ struct ContactEstimatorParams {
   /// N ×3, N·m ×3: |reading_i| ≥ range_i is saturation. Default: ATI Mini45 (±145 N x, y,
   /// ±290 N z, ±5 N·m).
   Vector6d sensor_range = (Vector6d() << 145.0, 145.0, 290.0, 5.0, 5.0, 5.0).finished();
+
+  /// These params with the paper's chain and threshold (Sec. IV–V, config/paper.yaml): the
+  /// 4th-order 2.5 Hz Butterworth alone (sample rate kept), Eq. 31–32 as printed (no sensor
+  /// noise, tilt or offset terms, quadrature, scale 1; F_min, confidence and the load's
+  /// uncertainty kept), no hold.
+  ContactEstimatorParams with_paper_chain() const;
 
   /// Throws std::invalid_argument naming the offending field.
   void validate() const;
@@ -35,8 +50,9 @@ struct ContactEstimate {
   double t = 0.0;                           ///< s
   Vector6d nc = Vector6d::Zero();           ///< Eq. 28: F̂_nc, the sensor's wrench on the load
   Vector6d contact = Vector6d::Zero();      ///< Eq. 30: the environment's wrench on the load, raw
-  Vector6d filtered = Vector6d::Zero();     ///< F̂_c_f: contact after the low-pass
-  Vector6d threshold = Vector6d::Zero();    ///< Eq. 32: F_th
+  Vector6d filtered = Vector6d::Zero();     ///< F̂_c_f: contact after the filter
+  Vector6d uncertainty = Vector6d::Zero();  ///< Eq. 31: ΔF̂_nc (UncertaintyThreshold's terms)
+  Vector6d threshold = Vector6d::Zero();    ///< Eq. 32: F_th = scale ⊙ ΔF̂_nc + F_min (held)
   Vector6d human = Vector6d::Zero();        ///< Eq. 33: F̂_c_h, the input to the admittance control
   bool saturated = false;                   ///< a component of the reading reached its range
   bool offset_ready = false;                ///< F_o known; before that contact..human are zero
@@ -46,18 +62,22 @@ struct ContactEstimate {
 ///   F̂_nc = V_s(â_s, ω̂_s, ω̂̇_s, g_s)·Φ̂                 (Eq. 28–29; â_s = R̂ᵀ·â_base, g_s = R̂ᵀ·g_base)
 ///   F̂_c  = F̂_nc − s·(F_s − F_o)                       (Eq. 30 with explicit signs, see
 ///                                                       load::Compensation)
-///   F̂_c_f = Butterworth(F̂_c)                          (low-pass)
-///   F_th = ΔF̂_nc + F_min                               (Eq. 31–32, UncertaintyThreshold)
+///   F̂_c_f = ContactFilter(F̂_c)                        (median, rate limit, low-pass)
+///   F_th = scale ⊙ ΔF̂_nc + F_min                       (Eq. 31–32, UncertaintyThreshold),
+///          with threshold_hold its largest value over the filter's memory (SlidingMax)
 ///   F̂_c_h = dead_zone(F̂_c_f, F_th)                    (Eq. 33)
 /// The output wrench is the one the human applies to the load, positive along the push.
 ///
 /// Input: the reading F_s (sensor frame, in the configured convention) at time t and the
 /// estimated motion of the same instant (MotionEstimate: R̂ = q_base_sensor, â_base with σ in
-/// base axes, ω̂, ω̂̇ with σ in sensor axes; an estimation::PoseDerivatives is one). The low-pass assumes samples at low_pass.sample_rate.
+/// base axes, ω̂, ω̂̇ with σ in sensor axes; an estimation::PoseDerivatives is one). The filter
+/// assumes samples at low_pass.sample_rate.
 ///
 /// Offset: with estimate_offset, the first samples go to an OffsetEstimator: the status is
 /// kNotReady while it collects and kNotAtRest when it refuses a window (it then starts again);
 /// the sample that completes it returns kInitialized and the outputs start (filter at zero).
+/// The threshold's parameter error is then measured from the window's gravity direction (also
+/// from the tare's with set_tared_at(); set_offset() gives it no reference).
 ///
 /// Statuses: kOk; kInitialized (offset just estimated); kNotReady / kNotAtRest (offset still
 /// unknown; nc and threshold are computed, the other outputs zero); kSaturated: some |F_s^i| ≥
@@ -93,7 +113,8 @@ class ContactEstimator {
   Params params_;
   load::Compensation compensation_;
   UncertaintyThreshold threshold_;
-  ButterworthFilter<6> low_pass_;
+  ContactFilter filter_;
+  SlidingMax<6> threshold_hold_;
   OffsetEstimator offset_estimator_;
   bool offset_ready_ = false;
   bool started_ = false;
