@@ -8,7 +8,8 @@ pkg_check_modules(BFL REQUIRED IMPORTED_TARGET orocos-bfl)
 # differentiator_bench.cpp provides main(): it checks the BFL peer against LinearKalmanFilter
 # before any benchmark runs.
 # pipeline_bench.cpp: the contact estimator, the admittance controller and the whole pipeline.
-add_executable(loadcomp_bench differentiator_bench.cpp pipeline_bench.cpp)
+# contact_bench.cpp: the contact filter chains and thresholds, the paper's against the default.
+add_executable(loadcomp_bench differentiator_bench.cpp pipeline_bench.cpp contact_bench.cpp)
 target_link_libraries(loadcomp_bench PRIVATE loadcomp::loadcomp loadcomp::baseline loadcomp::sim
                       PkgConfig::BFL benchmark::benchmark loadcomp_warnings)
 # replay_bench.cpp belongs to the command-line tool's engineer; the EXISTS guard keeps configure
