@@ -16,7 +16,9 @@ endif()
 # pipeline_bench.cpp: the contact estimator, the admittance controller and the whole pipeline.
 # replay_bench.cpp: a one-hour log replayed file to file (io::replay), and the CSV number
 # formatting it spends its time in.
-add_executable(loadcomp_bench differentiator_bench.cpp pipeline_bench.cpp replay_bench.cpp)
+# contact_bench.cpp: the contact filter chains and thresholds, the paper's against the default.
+add_executable(loadcomp_bench differentiator_bench.cpp pipeline_bench.cpp replay_bench.cpp
+               contact_bench.cpp)
 target_link_libraries(loadcomp_bench PRIVATE loadcomp::loadcomp loadcomp::baseline loadcomp::sim
                       loadcomp::io PkgConfig::BFL benchmark::benchmark loadcomp_warnings)
 # egm_codec_bench.cpp: the robot codecs of one cycle, loadcomp's EGM codec beside libprotobuf and

@@ -7,17 +7,19 @@
 
 namespace loadcomp::test {
 
-/// The point's exact derivatives with small σ (0.01 m/s², 1e-4 rad/s, 1e-2 rad/s² per axis).
-inline MotionEstimate exact_motion(const trajectory::TrajectoryPoint& x) {
+/// The point's exact derivatives with σ = a_std, omega_std, domega_std on every axis (by default
+/// small: 0.01 m/s², 1e-4 rad/s, 1e-2 rad/s²).
+inline MotionEstimate exact_motion(const trajectory::TrajectoryPoint& x, double a_std = 0.01,
+                                   double omega_std = 1e-4, double domega_std = 1e-2) {
   MotionEstimate d;
   d.q_base_sensor = x.q_base;
   d.v_base_sensor = x.v_base;
   d.a_base_sensor = x.a_base;
   d.omega_sensor = x.omega_body;
   d.domega_sensor = x.domega_body;
-  d.a_base_sensor_std.setConstant(0.01);
-  d.omega_sensor_std.setConstant(1e-4);
-  d.domega_sensor_std.setConstant(1e-2);
+  d.a_base_sensor_std.setConstant(a_std);
+  d.omega_sensor_std.setConstant(omega_std);
+  d.domega_sensor_std.setConstant(domega_std);
   return d;
 }
 

@@ -109,7 +109,7 @@ struct CycleRecord {
 /// following cycle the run is still connecting; after it they end the run (kRobotStopped).
 /// Start-up: the sensor stream is requested before the first cycle; the pipeline holds the
 /// reference at the first pose until the sensor streams and the offset is estimated at rest
-/// (contact.estimate_offset) and it releases the motion (kRunning).
+/// (contact.offset.mode: estimate) and it releases the motion (kRunning).
 /// Stops: the duration, request_shutdown() or the interrupt flag decelerate to rest (the reading
 /// is withheld, which stops the pipeline at its acceleration limits) until the reference stands,
 /// the robot is within 0.2 mm of it and its reported flange moved less than 0.1 mm and 1 mrad
