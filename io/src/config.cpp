@@ -156,15 +156,6 @@ class Section {
     return true;
   }
 
-  /// Reads a boolean (true/false) if the key is present; returns whether it was.
-  bool read(std::string_view key, bool& value) {
-    const Entry* entry = consume(key);
-    if (entry == nullptr) return false;
-    if (!entry->value.IsScalar() || !YAML::convert<bool>::decode(entry->value, value))
-      fail_at(entry->key, dotted(key), "expected true or false, got " + describe(entry->value));
-    return true;
-  }
-
   /// Reads a sequence of exactly N booleans (true/false) if the key is present.
   template <std::size_t N>
   bool read(std::string_view key, std::array<bool, N>& value) {

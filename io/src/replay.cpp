@@ -120,12 +120,21 @@ std::string not_at_rest(const std::string& in_path, std::uint64_t line, double t
   };
   if (saturated) {
     what << "the sensor saturated (sensor.range)";
-  } else if (refusal.reason == contact::OffsetRefusal::kResidualSpread) {
+  } else if (refusal.reason == contact::OffsetRefusal::kResidualSpread ||
+             refusal.reason == contact::OffsetRefusal::kResidualDrift ||
+             refusal.reason == contact::OffsetRefusal::kOffset) {
     const int i = refusal.component;
-    what << "the standard deviation of the " << kWrenchColumns[static_cast<std::size_t>(i)]
-         << " residual (reading - load model) over the window = " << refusal.value
-         << (i < 3 ? " N" : " N*m") << " exceeded contact.offset.max_residual_std[" << i
-         << "] = " << refusal.limit << " (the load moved or was touched)";
+    const char* measure = refusal.reason == contact::OffsetRefusal::kResidualSpread
+                              ? "the standard deviation of"
+                          : refusal.reason == contact::OffsetRefusal::kResidualDrift
+                              ? "the largest change of a fifth's mean of"
+                              : "the magnitude of";
+    what << measure << " the " << kWrenchColumns[static_cast<std::size_t>(i)]
+         << " residual (reading - the load's gravity) over the window = " << refusal.value
+         << (i < 3 ? " N" : " N*m") << " exceeded contact.offset."
+         << contact::to_string(refusal.reason) << "[" << i << "] = " << refusal.limit
+         << (refusal.reason == contact::OffsetRefusal::kOffset ? " (a push held through the window?)"
+                                                             : " (the load moved or was touched)");
   } else if (const Quantity q = quantity(refusal.reason); q.name != nullptr) {
     what << "the estimated " << q.name << " = " << refusal.value << " " << q.unit
          << " exceeded contact.offset." << contact::to_string(refusal.reason) << " = "

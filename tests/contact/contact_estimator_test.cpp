@@ -30,7 +30,7 @@ ContactEstimatorParams default_params() {
 }
 
 /// Exact pose derivatives of a trajectory point, with small σ.
-constexpr auto& exact = test::exact_motion;
+MotionEstimate exact(const trajectory::TrajectoryPoint& x) { return test::exact_motion(x); }
 
 sim::FtSensorParams sensor_params(load::ReadingConvention reading) {
   sim::FtSensorParams p;

@@ -150,7 +150,9 @@ TEST(FreeMotion, ExactParametersLeaveAResidualNearZero) {
   }
   std::printf("offset error %s\n  of which the window's motion %s\n",
               format(offset - kTrueOffset).c_str(), format(inertial).c_str());
-  EXPECT_LT((offset - kTrueOffset).head<3>().cwiseAbs().maxCoeff(), 0.01);
+  // Measured 0.0137 N, of which 0.0132 N the window's part of the first move (when the
+  // start-up refusals end, and so how far the window reaches into the move, follows the noise).
+  EXPECT_LT((offset - kTrueOffset).head<3>().cwiseAbs().maxCoeff(), 0.02);
   EXPECT_LT((offset - kTrueOffset - inertial).head<3>().cwiseAbs().maxCoeff(), 4 * 0.03 / std::sqrt(n));
   EXPECT_LT((offset - kTrueOffset - inertial).tail<3>().cwiseAbs().maxCoeff(), 4 * 8e-4 / std::sqrt(n));
 

@@ -269,7 +269,7 @@ TEST(ReplayContact, MovingOffsetWindowIsRefusedWithAClearMessage) {
   }
   EXPECT_FALSE(std::filesystem::exists(out));
 
-  // A push: the motion limits relaxed, the residual spread gives it away.
+  // A push: the motion limits relaxed, the residual's drift over the window gives it away.
   gen = GenerateOptions{};
   gen.push_every = 4.0;  // the first push starts at rest + ramp = 2 s
   const auto pushed = contact_log("pushed.csv", gen);
@@ -283,7 +283,10 @@ TEST(ReplayContact, MovingOffsetWindowIsRefusedWithAClearMessage) {
     replay(pushed, out, late);
     FAIL() << "no error";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("exceeded contact.offset.max_residual_std[0] = 0.25"),
+    EXPECT_NE(std::string(e.what()).find("the largest change of a fifth's mean of the fx residual"),
+              std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("exceeded contact.offset.max_residual_drift[0] = 0.1"),
               std::string::npos)
         << e.what();
   }
