@@ -16,6 +16,7 @@ target_link_libraries(loadcomp_test_support PUBLIC loadcomp::loadcomp GTest::gte
 target_compile_definitions(loadcomp_test_support PUBLIC EIGEN_RUNTIME_NO_MALLOC)
 
 loadcomp_add_test(quaternion_test math/quaternion_test.cpp)
+loadcomp_add_test(so3_test estimation/so3_test.cpp)
 loadcomp_add_test(linear_kalman_filter_test estimation/linear_kalman_filter_test.cpp LIBS loadcomp::sim)
 loadcomp_add_test(quaternion_ekf_test estimation/quaternion_ekf_test.cpp LIBS loadcomp::sim)
 loadcomp_add_test(pose_differentiator_test estimation/pose_differentiator_test.cpp LIBS loadcomp::sim)
