@@ -1,10 +1,12 @@
-/// @file Per-step latency of the pose differentiator and of its parts, of the KDL baseline, and
-/// of the same 9-state linear Kalman filter written with orocos BFL (the peer).
+/// @file Per-step latency of the pose differentiator in every variant (model × orientation
+/// filter) and of its filters alone, of the KDL baseline, and of the paper's 9-state linear Kalman
+/// filter written with orocos BFL (the peer).
 ///
 /// Every benchmark iteration is one step on a precomputed 500 Hz pose stream: the standard
 /// sinusoid with pose noise σ = 10 µm, 1e-5 rad, cycled through with time still increasing.
-/// Before the benchmarks run, main() feeds the stream to LinearKalmanFilter and to the BFL filter
-/// and aborts if their estimates differ, so that the peer is known to do the same work.
+/// Before the benchmarks run, main() feeds the stream to LinearKalmanFilter<3> with the paper's
+/// Q (per second, = Sec. V's per step at 2 ms) and to the BFL filter and aborts if their
+/// estimates differ, so that the peer is known to do the same work.
 /// Run: loadcomp_bench --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
 
 #include <cmath>
@@ -21,6 +23,7 @@
 #include <pdf/linearanalyticconditionalgaussian.h>
 
 #include "loadcomp/baseline/kdl_differentiator.hpp"
+#include "loadcomp/estimation/error_state_quaternion_filter.hpp"
 #include "loadcomp/estimation/linear_kalman_filter.hpp"
 #include "loadcomp/estimation/pose_differentiator.hpp"
 #include "loadcomp/estimation/quaternion_ekf.hpp"
@@ -29,11 +32,31 @@
 
 namespace {
 
+using loadcomp::estimation::AngularFilter;
+using loadcomp::estimation::DifferentiatorModel;
 using loadcomp::estimation::FlangePoseSample;
-using loadcomp::estimation::LinearKalmanFilter;
-using loadcomp::estimation::LinearKalmanFilterParams;
+using loadcomp::estimation::PoseDifferentiator;
+using loadcomp::estimation::PoseDifferentiatorParams;
 
 constexpr double kDt = 0.002;  // s, 500 Hz (the paper's rate)
+
+/// The paper's model and tuning (Sec. V): Q_l = diag(0, 1e-6, 1e-2) per 2 ms step, R_l = 1e-10.
+struct PaperLinear {
+  Eigen::Matrix<double, 9, 1> q_step =
+      (Eigen::Matrix<double, 9, 1>() << 0, 0, 0, 1e-6, 1e-6, 1e-6, 1e-2, 1e-2, 1e-2).finished();
+  Eigen::Vector3d measurement_noise = Eigen::Vector3d::Constant(1e-10);
+  double initial_velocity_std = 1.0, initial_acceleration_std = 10.0;
+};
+
+/// LinearKalmanFilter<3> with the paper's Q per second.
+loadcomp::estimation::LinearKalmanFilter<3> paper_linear_filter(const PaperLinear& paper) {
+  loadcomp::estimation::LinearKalmanFilterParams<3> p;
+  for (int axis = 0; axis < 3; ++axis)
+    for (int i = 0; i < 3; ++i) p.noise[axis].density(i) = paper.q_step(3 * i + axis) / kDt;
+  p.measurement_noise = paper.measurement_noise;
+  p.initial_rate_std << paper.initial_velocity_std, paper.initial_acceleration_std;
+  return loadcomp::estimation::LinearKalmanFilter<3>(p);
+}
 
 /// 10 s of noisy sensor poses at 500 Hz.
 const std::vector<FlangePoseSample>& stream() {
@@ -54,7 +77,7 @@ const std::vector<FlangePoseSample>& stream() {
 /// BFL's matrices and vectors index from 1.
 class BflLinearFilter {
  public:
-  BflLinearFilter(const LinearKalmanFilterParams& params, const Eigen::Vector3d& p0, double dt) {
+  BflLinearFilter(const PaperLinear& params, const Eigen::Vector3d& p0, double dt) {
     MatrixWrapper::Matrix A(9, 9);  // Eq. 21
     A = 0.0;
     for (unsigned i = 1; i <= 9; ++i) A(i, i) = 1.0;
@@ -65,7 +88,7 @@ class BflLinearFilter {
     }
     MatrixWrapper::SymmetricMatrix Q(9);  // Q_l per nominal step, here Δt = Δt_nom
     Q = 0.0;
-    for (unsigned i = 1; i <= 9; ++i) Q(i, i) = params.process_noise(i - 1);
+    for (unsigned i = 1; i <= 9; ++i) Q(i, i) = params.q_step(i - 1);
     MatrixWrapper::ColumnVector zero9(9);
     zero9 = 0.0;
     system_pdf_ = std::make_unique<BFL::LinearAnalyticConditionalGaussian>(
@@ -126,7 +149,7 @@ class BflLinearFilter {
   MatrixWrapper::ColumnVector z_;
 };
 
-Eigen::Matrix<double, 9, 1> state_of(const LinearKalmanFilter& f) {
+Eigen::Matrix<double, 9, 1> state_of(const loadcomp::estimation::LinearKalmanFilter<3>& f) {
   Eigen::Matrix<double, 9, 1> x;
   x << f.position(), f.velocity(), f.acceleration();
   return x;
@@ -135,8 +158,8 @@ Eigen::Matrix<double, 9, 1> state_of(const LinearKalmanFilter& f) {
 /// Runs the whole stream through both filters; aborts unless they agree.
 void verify_bfl_peer() {
   const auto& s = stream();
-  const LinearKalmanFilterParams params;
-  LinearKalmanFilter ours(params, kDt);
+  const PaperLinear params;
+  auto ours = paper_linear_filter(params);
   ours.initialize(s[0].p_base_flange);
   BflLinearFilter bfl(params, s[0].p_base_flange, kDt);
   double max_p = 0, max_v = 0, max_a = 0, max_a_rel = 0;
@@ -149,7 +172,7 @@ void verify_bfl_peer() {
     max_a = std::max(max_a, d.tail<3>().cwiseAbs().maxCoeff());
     max_a_rel = std::max(max_a_rel, d.tail<3>().norm() / std::max(1.0, ours.acceleration().norm()));
   }
-  std::printf("BFL peer vs LinearKalmanFilter over %zu steps: max |dp| %.2e m, |dv| %.2e m/s, "
+  std::printf("BFL peer vs LinearKalmanFilter<3> over %zu steps: max |dp| %.2e m, |dv| %.2e m/s, "
               "|da| %.2e m/s^2\n", s.size(), max_p, max_v, max_a);
   if (!(max_p < 1e-9 && max_v < 1e-9 && max_a_rel < 1e-9)) {
     std::fprintf(stderr, "BFL peer disagrees with LinearKalmanFilter: aborting\n");
@@ -173,25 +196,40 @@ struct Cursor {
   }
 };
 
-void BM_LinearKalmanFilterUpdate(benchmark::State& state) {
+/// One filter alone, one update per iteration on the stream's positions or orientations.
+template <typename Filter, typename Measurement>
+void run_filter(benchmark::State& state, Filter filter, Measurement measurement) {
   const auto& s = stream();
-  LinearKalmanFilter f({}, kDt);
-  f.initialize(s[0].p_base_flange);
+  filter.initialize(measurement(s[0]));
   std::size_t k = 1;
   for (auto _ : state) {
-    f.update(s[k].p_base_flange, kDt);
-    benchmark::DoNotOptimize(f);
+    filter.update(measurement(s[k]), kDt);
+    benchmark::DoNotOptimize(filter);
     if (++k == s.size()) k = 0;
   }
 }
-BENCHMARK(BM_LinearKalmanFilterUpdate);
+
+const auto position = [](const FlangePoseSample& x) { return x.p_base_flange; };
+const auto orientation = [](const FlangePoseSample& x) { return x.q_base_flange; };
+
+void BM_LinearKalmanFilterUpdate(benchmark::State& state) {
+  run_filter(state, paper_linear_filter(PaperLinear{}), position);
+}
+BENCHMARK(BM_LinearKalmanFilterUpdate)->Name("BM_LinearKalmanFilter3Update");
+
+void BM_LinearKalmanFilter4Update(benchmark::State& state) {
+  loadcomp::estimation::LinearKalmanFilterParams<4> p;
+  for (auto& axis : p.noise) axis.psd(3) = 200.0;
+  run_filter(state, loadcomp::estimation::LinearKalmanFilter<4>(p), position);
+}
+BENCHMARK(BM_LinearKalmanFilter4Update);
 
 void BM_BflLinearFilterUpdate(benchmark::State& state) {
   const auto& s = stream();
   std::vector<MatrixWrapper::ColumnVector> z(s.size(), MatrixWrapper::ColumnVector(3));
   for (std::size_t k = 0; k < s.size(); ++k)
     for (unsigned i = 1; i <= 3; ++i) z[k](i) = s[k].p_base_flange(i - 1);
-  BflLinearFilter f({}, s[0].p_base_flange, kDt);
+  BflLinearFilter f(PaperLinear{}, s[0].p_base_flange, kDt);
   std::size_t k = 1;
   for (auto _ : state) {
     f.update(z[k]);
@@ -202,22 +240,38 @@ void BM_BflLinearFilterUpdate(benchmark::State& state) {
 BENCHMARK(BM_BflLinearFilterUpdate);
 
 void BM_QuaternionEkfUpdate(benchmark::State& state) {
-  const auto& s = stream();
-  loadcomp::estimation::QuaternionEkf f({}, kDt);
-  f.initialize(s[0].q_base_flange);
-  std::size_t k = 1;
-  for (auto _ : state) {
-    f.update(s[k].q_base_flange, kDt);
-    benchmark::DoNotOptimize(f);
-    if (++k == s.size()) k = 0;
-  }
+  run_filter(state, loadcomp::estimation::QuaternionEkf({}, kDt), orientation);
 }
 BENCHMARK(BM_QuaternionEkfUpdate);
 
-void BM_PoseDifferentiatorUpdate(benchmark::State& state) {
-  loadcomp::estimation::PoseDifferentiatorParams params;
+template <int N>
+void run_error_state_filter(benchmark::State& state, loadcomp::estimation::Propagation propagation) {
+  loadcomp::estimation::ErrorStateQuaternionFilterParams<N> p;
+  p.propagation = propagation;
+  for (auto& axis : p.noise) axis.psd(N - 1) = N == 4 ? 1000.0 : 10.0;
+  run_filter(state, loadcomp::estimation::ErrorStateQuaternionFilter<N>(p), orientation);
+}
+void BM_ErrorStateQuaternionFilter3Update(benchmark::State& state,
+                                          loadcomp::estimation::Propagation propagation) {
+  run_error_state_filter<3>(state, propagation);
+}
+void BM_ErrorStateQuaternionFilter4Update(benchmark::State& state,
+                                          loadcomp::estimation::Propagation propagation) {
+  run_error_state_filter<4>(state, propagation);
+}
+BENCHMARK_CAPTURE(BM_ErrorStateQuaternionFilter3Update, eskf, loadcomp::estimation::Propagation::kExtended);
+BENCHMARK_CAPTURE(BM_ErrorStateQuaternionFilter4Update, eskf, loadcomp::estimation::Propagation::kExtended);
+BENCHMARK_CAPTURE(BM_ErrorStateQuaternionFilter3Update, ukf, loadcomp::estimation::Propagation::kUnscented);
+BENCHMARK_CAPTURE(BM_ErrorStateQuaternionFilter4Update, ukf, loadcomp::estimation::Propagation::kUnscented);
+
+/// The whole differentiator (frame composition, both filters, the σ) in one variant.
+void BM_PoseDifferentiatorUpdate(benchmark::State& state, DifferentiatorModel model,
+                                 AngularFilter filter) {
+  PoseDifferentiatorParams params;
   params.nominal_dt = kDt;
-  loadcomp::estimation::PoseDifferentiator d(params);
+  params.model = model;
+  params.angular.filter = filter;
+  PoseDifferentiator d(params);
   d.update(stream()[0]);
   Cursor cursor;
   for (auto _ : state) {
@@ -225,7 +279,17 @@ void BM_PoseDifferentiatorUpdate(benchmark::State& state) {
     benchmark::DoNotOptimize(d.estimate());
   }
 }
-BENCHMARK(BM_PoseDifferentiatorUpdate);
+BENCHMARK_CAPTURE(BM_PoseDifferentiatorUpdate, paper/ekf, DifferentiatorModel::kPaper, AngularFilter::kEkf);
+BENCHMARK_CAPTURE(BM_PoseDifferentiatorUpdate, paper/eskf, DifferentiatorModel::kPaper, AngularFilter::kEskf);
+BENCHMARK_CAPTURE(BM_PoseDifferentiatorUpdate, paper/ukf, DifferentiatorModel::kPaper, AngularFilter::kUkf);
+BENCHMARK_CAPTURE(BM_PoseDifferentiatorUpdate, constant_acceleration/eskf,
+                  DifferentiatorModel::kConstantAcceleration, AngularFilter::kEskf);
+BENCHMARK_CAPTURE(BM_PoseDifferentiatorUpdate, constant_acceleration/ukf,
+                  DifferentiatorModel::kConstantAcceleration, AngularFilter::kUkf);
+BENCHMARK_CAPTURE(BM_PoseDifferentiatorUpdate, constant_jerk/eskf, DifferentiatorModel::kConstantJerk,
+                  AngularFilter::kEskf);
+BENCHMARK_CAPTURE(BM_PoseDifferentiatorUpdate, constant_jerk/ukf, DifferentiatorModel::kConstantJerk,
+                  AngularFilter::kUkf);
 
 void BM_KdlDifferentiatorUpdate(benchmark::State& state) {
   loadcomp::baseline::KdlDifferentiator d({});

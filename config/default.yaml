@@ -2,8 +2,9 @@
 # Every key is optional; a key left out keeps the default shown here.
 # Reference: docs/configuration.md. Units are SI; frames are named per key.
 
-# Hz, nominal rate of the filter and control loop. Sets differentiator.nominal_dt = 1/rate,
-# the step at which the process noises below are given, and the sample rate of contact.low_pass. > 0.
+# Hz, nominal rate of the filter and control loop. Sets differentiator.nominal_dt = 1/rate
+# (every process noise below is per second and does not depend on it) and the sample rate of
+# contact.low_pass. > 0.
 rate: 500
 
 # m/s², gravity acceleration in the robot base frame: the only source of gravity (the load
@@ -15,29 +16,64 @@ flange_to_sensor:
   translation: [0.0, 0.0, 0.0]    # m, p_flange_sensor, flange axes
   rotation: [1.0, 0.0, 0.0, 0.0]  # q_flange_sensor, (w, x, y, z), unit (|norm - 1| <= 1e-3, normalised)
 
-# Pose differentiator: velocities and accelerations of the sensor frame (paper Sec. III).
+# Pose differentiator: velocities and accelerations of the sensor frame and their σ (paper
+# Sec. III). Reference and measurements: docs/estimation.md.
 differentiator:
+  # Kinematic model of both filters:
+  #   paper:                 constant acceleration, the paper's diagonal Q (Sec. V) per second;
+  #                          with angular.filter: ekf it reproduces the paper at 500 Hz
+  #   constant_acceleration: constant acceleration driven by white jerk (exactly discretised)
+  #   constant_jerk:         [p, v, a, j] and [q, ω, ω̇, ω̈] driven by white snap (exactly discretised)
+  # The default is the paper's: the contact thresholds below are tuned to its σ (with
+  # constant_jerk the jerk model's smaller σ lets the 2 % parameter errors through; docs/estimation.md).
+  model: paper
   max_dt: 0.5                        # s, a longer gap between samples restarts the filters; >= 1/rate
 
-  # Linear Kalman filter on p_base_sensor (Eq. 14-22), state [p, v, a] in base axes.
+  # Position filter on p_base_sensor, state [p, v, a (, j)] per base axis [x, y, z].
   linear:
-    # diag(Q_l) per nominal step, order [p_x p_y p_z v_x v_y v_z a_x a_y a_z]
-    # (m², m²/s², m²/s⁴); >= 0.
-    process_noise: [0.0, 0.0, 0.0, 1.0e-6, 1.0e-6, 1.0e-6, 1.0e-2, 1.0e-2, 1.0e-2]
-    # diag(R_l), variance of the measured position per axis (m²); > 0.
+    # R_l, variance of the reported position per axis (m²), every model; > 0.
     measurement_noise: [1.0e-10, 1.0e-10, 1.0e-10]
     initial_velocity_std: 1.0        # m/s, prior σ of v at (re)start; > 0
     initial_acceleration_std: 10.0   # m/s², prior σ of a at (re)start; > 0
+    initial_jerk_std: 10.0           # m/s³, prior σ of j at (re)start (constant_jerk); > 0
+    paper:
+      # diag(Q_l) per second, [p_x p_y p_z v_x v_y v_z a_x a_y a_z] (m²/s, m²/s³, m²/s⁵),
+      # Q = Δt·diag: Sec. V's per-step values (0, 1e-6, 1e-2) ÷ 2 ms. >= 0.
+      process_noise: [0.0, 0.0, 0.0, 5.0e-4, 5.0e-4, 5.0e-4, 5.0, 5.0, 5.0]
+    constant_acceleration:
+      jerk_psd: [2.0, 2.0, 2.0]      # m²/s⁵, PSD of the white jerk per axis; > 0
+    constant_jerk:
+      snap_psd: [200.0, 200.0, 200.0]  # m²/s⁷, PSD of the white snap per axis; > 0
+      # m²/s⁵, PSD of a white jerk added on ȧ; >= 0. Positive values lower the +6.5 dB gain
+      # peak of â near 10 Hz at a cost in accuracy (docs/estimation.md).
+      jerk_psd: [0.0, 0.0, 0.0]
 
-  # Quaternion EKF on q_base_sensor (Eq. 23-27), state [q, ω, ω̇], ω and ω̇ in sensor axes.
+  # Orientation filter on q_base_sensor, rates in sensor axes [x, y, z].
   angular:
-    # diag(Q_a) per nominal step, order [q_w q_x q_y q_z ω_x ω_y ω_z ω̇_x ω̇_y ω̇_z]
-    # (1, rad²/s², rad²/s⁴); >= 0.
-    process_noise: [0.0, 0.0, 0.0, 0.0, 1.0e-6, 1.0e-6, 1.0e-6, 1.0e-2, 1.0e-2, 1.0e-2]
-    # diag(R_a), variance of each measured quaternion coefficient (w, x, y, z); > 0.
+    # ekf:  the paper's additive-quaternion EKF (Eq. 23-27), model paper only;
+    # eskf: error-state EKF on SO(3) (nominal quaternion + rotation error);
+    # ukf:  unscented filter on SO(3) (sigma points through exp/log).
+    # Default: ekf with model paper; eskf when model is another and filter is not given.
+    filter: ekf
+    # ekf: diag(R_a), variance of each measured quaternion coefficient (w, x, y, z); > 0.
     measurement_noise: [1.0e-10, 1.0e-10, 1.0e-10, 1.0e-10]
+    # eskf, ukf: variance of the reported orientation's rotation-vector error per sensor axis
+    # (rad²); > 0. (A coefficient variance σ² of the ekf is a rotation variance 4σ².)
+    rotation_noise: [1.0e-10, 1.0e-10, 1.0e-10]
     initial_omega_std: 1.0           # rad/s, prior σ of ω at (re)start; > 0
     initial_domega_std: 10.0         # rad/s², prior σ of ω̇ at (re)start; > 0
+    initial_ddomega_std: 10.0        # rad/s³, prior σ of ω̈ at (re)start (constant_jerk); > 0
+    paper:
+      # diag(Q_a) per second, [q_w q_x q_y q_z ω_x ω_y ω_z ω̇_x ω̇_y ω̇_z] (1/s, rad²/s³,
+      # rad²/s⁵): Sec. V's per-step values ÷ 2 ms. eskf/ukf use 4·q_x, 4·q_y, 4·q_z for the
+      # rotation error. >= 0.
+      process_noise: [0.0, 0.0, 0.0, 0.0, 5.0e-4, 5.0e-4, 5.0e-4, 5.0, 5.0, 5.0]
+    constant_acceleration:
+      jerk_psd: [10.0, 10.0, 10.0]   # rad²/s⁵, PSD of the white angular jerk per axis; > 0
+    constant_jerk:
+      # rad²/s⁷, PSD of the white angular snap (d³ω/dt³, the rate of ω̈) per axis; > 0.
+      snap_psd: [1000.0, 1000.0, 1000.0]
+      jerk_psd: [0.0, 0.0, 0.0]      # rad²/s⁵, PSD of a white jerk added on ω̈; >= 0
 
 # The load carried by the F/T sensor (paper Eq. 29), in the sensor frame. Default: the paper's
 # aluminium cylinder, 1.042 kg, 11.5 cm diameter, 3.6 cm high, its axis along the sensor's z and

@@ -292,20 +292,59 @@ void read_flange_to_sensor(Section& section, Pose& flange_to_sensor) {
   }
 }
 
+constexpr std::array<std::pair<std::string_view, estimation::DifferentiatorModel>, 3> kModels = {{
+    {"paper", estimation::DifferentiatorModel::kPaper},
+    {"constant_acceleration", estimation::DifferentiatorModel::kConstantAcceleration},
+    {"constant_jerk", estimation::DifferentiatorModel::kConstantJerk},
+}};
+constexpr std::array<std::pair<std::string_view, estimation::AngularFilter>, 3> kAngularFilters = {{
+    {"ekf", estimation::AngularFilter::kEkf},
+    {"eskf", estimation::AngularFilter::kEskf},
+    {"ukf", estimation::AngularFilter::kUkf},
+}};
+
+/// The per-model noise sections `paper`, `constant_acceleration`, `constant_jerk` of
+/// differentiator.linear and differentiator.angular (their fields have the same names).
+template <typename ModelParams>
+void read_model_noise(Section& section, ModelParams& p) {
+  section.section("paper", [&](Section& paper) {
+    paper.read("process_noise", p.paper.process_noise, Bound::kNonNegative);
+  });
+  section.section("constant_acceleration", [&](Section& ca) {
+    ca.read("jerk_psd", p.constant_acceleration.jerk_psd, Bound::kPositive);
+  });
+  section.section("constant_jerk", [&](Section& cj) {
+    cj.read("snap_psd", p.constant_jerk.snap_psd, Bound::kPositive);
+    cj.read("jerk_psd", p.constant_jerk.jerk_psd, Bound::kNonNegative);
+  });
+}
+
 void read_differentiator(Section& section, estimation::PoseDifferentiatorParams& params) {
+  section.read("model", params.model, kModels);
   section.read("max_dt", params.max_dt, Bound::kPositive);
   section.section("linear", [&p = params.linear](Section& linear) {
-    linear.read("process_noise", p.process_noise, Bound::kNonNegative);
     linear.read("measurement_noise", p.measurement_noise, Bound::kPositive);
     linear.read("initial_velocity_std", p.initial_velocity_std, Bound::kPositive);
     linear.read("initial_acceleration_std", p.initial_acceleration_std, Bound::kPositive);
+    linear.read("initial_jerk_std", p.initial_jerk_std, Bound::kPositive);
+    read_model_noise(linear, p);
   });
-  section.section("angular", [&p = params.angular](Section& angular) {
-    angular.read("process_noise", p.process_noise, Bound::kNonNegative);
+  bool filter_given = false;
+  section.section("angular", [&p = params.angular, &params, &filter_given](Section& angular) {
+    filter_given = angular.read("filter", p.filter, kAngularFilters);
+    if (filter_given && p.filter == estimation::AngularFilter::kEkf &&
+        params.model != estimation::DifferentiatorModel::kPaper)
+      angular.fail("filter", "ekf (the paper's additive-quaternion EKF) needs model: paper");
     angular.read("measurement_noise", p.measurement_noise, Bound::kPositive);
+    angular.read("rotation_noise", p.rotation_noise, Bound::kPositive);
     angular.read("initial_omega_std", p.initial_omega_std, Bound::kPositive);
     angular.read("initial_domega_std", p.initial_domega_std, Bound::kPositive);
+    angular.read("initial_ddomega_std", p.initial_ddomega_std, Bound::kPositive);
+    read_model_noise(angular, p);
   });
+  // The ekf exists for the paper's model only: another model takes the error-state filter.
+  if (!filter_given && params.model != estimation::DifferentiatorModel::kPaper)
+    params.angular.filter = estimation::AngularFilter::kEskf;
 }
 
 constexpr std::array<std::pair<std::string_view, load::ReadingConvention>, 2> kReadings = {{

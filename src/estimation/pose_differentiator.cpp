@@ -6,19 +6,175 @@
 
 namespace loadcomp::estimation {
 
+std::string_view to_string(DifferentiatorModel model) noexcept {
+  switch (model) {
+    case DifferentiatorModel::kPaper: return "paper";
+    case DifferentiatorModel::kConstantAcceleration: return "constant_acceleration";
+    case DifferentiatorModel::kConstantJerk: return "constant_jerk";
+  }
+  return "unknown";
+}
+
+std::string_view to_string(AngularFilter filter) noexcept {
+  switch (filter) {
+    case AngularFilter::kEkf: return "ekf";
+    case AngularFilter::kEskf: return "eskf";
+    case AngularFilter::kUkf: return "ukf";
+  }
+  return "unknown";
+}
+
+void LinearModelParams::validate() const {
+  require_positive(measurement_noise, "linear.measurement_noise");
+  require_positive(initial_velocity_std, "linear.initial_velocity_std");
+  require_positive(initial_acceleration_std, "linear.initial_acceleration_std");
+  require_positive(initial_jerk_std, "linear.initial_jerk_std");
+  require_non_negative(paper.process_noise, "linear.paper.process_noise");
+  require_positive(constant_acceleration.jerk_psd, "linear.constant_acceleration.jerk_psd");
+  require_positive(constant_jerk.snap_psd, "linear.constant_jerk.snap_psd");
+  require_non_negative(constant_jerk.jerk_psd, "linear.constant_jerk.jerk_psd");
+}
+
+void AngularModelParams::validate() const {
+  require_positive(measurement_noise, "angular.measurement_noise");
+  require_positive(rotation_noise, "angular.rotation_noise");
+  require_positive(initial_omega_std, "angular.initial_omega_std");
+  require_positive(initial_domega_std, "angular.initial_domega_std");
+  require_positive(initial_ddomega_std, "angular.initial_ddomega_std");
+  require_non_negative(paper.process_noise, "angular.paper.process_noise");
+  require_positive(constant_acceleration.jerk_psd, "angular.constant_acceleration.jerk_psd");
+  require_positive(constant_jerk.snap_psd, "angular.constant_jerk.snap_psd");
+  require_non_negative(constant_jerk.jerk_psd, "angular.constant_jerk.jerk_psd");
+}
+
 void PoseDifferentiatorParams::validate() const {
   linear.validate();
   angular.validate();
+  require(angular.filter != AngularFilter::kEkf || model == DifferentiatorModel::kPaper,
+          "angular.filter", "ekf (the paper's additive-quaternion EKF) needs model paper; use eskf or ukf");
   require_positive(nominal_dt, "nominal_dt");
   require_positive(max_dt, "max_dt");
   require(max_dt >= nominal_dt, "max_dt", "must be at least nominal_dt");
   require_pose(flange_to_sensor, "flange_to_sensor");
 }
 
+namespace {
+
+constexpr bool is_paper(const PoseDifferentiatorParams& p) {
+  return p.model == DifferentiatorModel::kPaper;
+}
+
+/// The white noise of one axis' chain in the continuous models (LinearModelParams and
+/// AngularModelParams name their fields alike).
+template <int N, typename ModelParams>
+void continuous_noise(const ModelParams& m, int axis, ChainNoise<N>& noise) {
+  if constexpr (N == 3) {
+    noise.psd(2) = m.constant_acceleration.jerk_psd(axis);
+  } else {
+    noise.psd(2) = m.constant_jerk.jerk_psd(axis);
+    noise.psd(3) = m.constant_jerk.snap_psd(axis);
+  }
+}
+
+/// Per-axis continuous noise of the position filter.
+template <int N>
+std::array<ChainNoise<N>, 3> linear_noise(const PoseDifferentiatorParams& p) {
+  std::array<ChainNoise<N>, 3> noise{};
+  for (int axis = 0; axis < 3; ++axis) {
+    if (is_paper(p)) {
+      for (int i = 0; i < N; ++i) noise[axis].density(i) = p.linear.paper.process_noise(3 * i + axis);
+    } else {
+      continuous_noise<N>(p.linear, axis, noise[axis]);
+    }
+  }
+  return noise;
+}
+
+/// Per-axis continuous noise of the orientation error [θ, ω, ω̇(, ω̈)].
+template <int N>
+std::array<ChainNoise<N>, 3> angular_noise(const PoseDifferentiatorParams& p) {
+  std::array<ChainNoise<N>, 3> noise{};
+  const Vector10d& q = p.angular.paper.process_noise;
+  for (int axis = 0; axis < 3; ++axis) {
+    if (is_paper(p)) {
+      if constexpr (N == 3) noise[axis].density << 4.0 * q(1 + axis), q(4 + axis), q(7 + axis);
+    } else {
+      continuous_noise<N>(p.angular, axis, noise[axis]);
+    }
+  }
+  return noise;
+}
+
+template <int N>
+Eigen::Matrix<double, N - 1, 1> rate_std(double first, double second, double third) {
+  Eigen::Matrix<double, N - 1, 1> s;
+  if constexpr (N == 3) s << first, second;
+  else s << first, second, third;
+  return s;
+}
+
+template <int N>
+LinearKalmanFilter<N> make_linear(const PoseDifferentiatorParams& p) {
+  LinearKalmanFilterParams<N> lp;
+  lp.noise = linear_noise<N>(p);
+  lp.measurement_noise = p.linear.measurement_noise;
+  lp.initial_rate_std = rate_std<N>(p.linear.initial_velocity_std,
+                                    p.linear.initial_acceleration_std, p.linear.initial_jerk_std);
+  return LinearKalmanFilter<N>(lp);
+}
+
+LinearFilterVariant make_linear_filter(const PoseDifferentiatorParams& p) {
+  if (p.model == DifferentiatorModel::kConstantJerk) return make_linear<4>(p);
+  return make_linear<3>(p);
+}
+
+template <int N>
+ErrorStateQuaternionFilter<N> make_error_state(const PoseDifferentiatorParams& p) {
+  ErrorStateQuaternionFilterParams<N> ap;
+  ap.propagation =
+      p.angular.filter == AngularFilter::kUkf ? Propagation::kUnscented : Propagation::kExtended;
+  ap.noise = angular_noise<N>(p);
+  ap.rotation_noise = p.angular.rotation_noise;
+  ap.initial_rate_std = rate_std<N>(p.angular.initial_omega_std, p.angular.initial_domega_std,
+                                    p.angular.initial_ddomega_std);
+  return ErrorStateQuaternionFilter<N>(ap);
+}
+
+AngularFilterVariant make_angular_filter(const PoseDifferentiatorParams& p) {
+  if (p.angular.filter == AngularFilter::kEkf) {
+    QuaternionEkfParams ekf;
+    ekf.process_noise = p.angular.paper.process_noise;  // per second: nominal step 1 s
+    ekf.measurement_noise = p.angular.measurement_noise;
+    ekf.initial_omega_std = p.angular.initial_omega_std;
+    ekf.initial_domega_std = p.angular.initial_domega_std;
+    return QuaternionEkf(ekf, 1.0);
+  }
+  if (p.model == DifferentiatorModel::kConstantJerk) return make_error_state<4>(p);
+  return make_error_state<3>(p);
+}
+
+/// The d-th derivative and its variance from each orientation filter.
+Eigen::Vector3d rate_of(const QuaternionEkf& f, int d) noexcept {
+  return d == 1 ? f.omega() : f.domega();
+}
+Eigen::Vector3d variance_of(const QuaternionEkf& f, int d) noexcept {
+  return f.covariance().diagonal().segment<3>(d == 1 ? QuaternionEkf::kOmega : QuaternionEkf::kDomega);
+}
+template <int N>
+Eigen::Vector3d rate_of(const ErrorStateQuaternionFilter<N>& f, int d) noexcept {
+  return f.derivative(d);
+}
+template <int N>
+Eigen::Vector3d variance_of(const ErrorStateQuaternionFilter<N>& f, int d) noexcept {
+  return f.variance(d);
+}
+
+}  // namespace
+
 PoseDifferentiator::PoseDifferentiator(const Params& params)
     : params_(validated(params)),
-      linear_(params.linear, params.nominal_dt),
-      angular_(params.angular, params.nominal_dt) {
+      linear_(make_linear_filter(params)),
+      angular_(make_angular_filter(params)) {
   params_.flange_to_sensor.q.normalize();
 }
 
@@ -38,13 +194,13 @@ Status PoseDifferentiator::update(const FlangePoseSample& sample) noexcept {
   Status status = Status::kOk;
   const double dt = sample.t - t_last_;
   if (!initialized_ || dt > params_.max_dt) {
-    linear_.initialize(p_base_sensor);
-    angular_.initialize(q_base_sensor);
+    std::visit([&](auto& f) { f.initialize(p_base_sensor); }, linear_);
+    std::visit([&](auto& f) { f.initialize(q_base_sensor); }, angular_);
     initialized_ = true;
     status = Status::kInitialized;
   } else {
-    linear_.update(p_base_sensor, dt);
-    angular_.update(q_base_sensor, dt);
+    std::visit([&](auto& f) { f.update(p_base_sensor, dt); }, linear_);
+    std::visit([&](auto& f) { f.update(q_base_sensor, dt); }, angular_);
   }
   t_last_ = sample.t;
   publish(sample.t);
@@ -54,17 +210,24 @@ Status PoseDifferentiator::update(const FlangePoseSample& sample) noexcept {
 void PoseDifferentiator::publish(double t) noexcept {
   PoseDerivatives& e = estimate_;
   e.t = t;
-  e.p_base_sensor = linear_.position();
-  e.q_base_sensor = angular_.orientation();
-  e.v_base_sensor = linear_.velocity();
-  e.a_base_sensor = linear_.acceleration();
-  e.omega_sensor = angular_.omega();
-  e.domega_sensor = angular_.domega();
-  e.v_base_sensor_std = linear_.velocity_variance().cwiseSqrt();
-  e.a_base_sensor_std = linear_.acceleration_variance().cwiseSqrt();
-  const auto& P = angular_.covariance();
-  e.omega_sensor_std = P.diagonal().segment<3>(QuaternionEkf::kOmega).cwiseSqrt();
-  e.domega_sensor_std = P.diagonal().segment<3>(QuaternionEkf::kDomega).cwiseSqrt();
+  std::visit(
+      [&](const auto& f) {
+        e.p_base_sensor = f.position();
+        e.v_base_sensor = f.velocity();
+        e.a_base_sensor = f.acceleration();
+        e.v_base_sensor_std = f.variance(1).cwiseSqrt();
+        e.a_base_sensor_std = f.variance(2).cwiseSqrt();
+      },
+      linear_);
+  std::visit(
+      [&](const auto& f) {
+        e.q_base_sensor = f.orientation();
+        e.omega_sensor = rate_of(f, 1);
+        e.domega_sensor = rate_of(f, 2);
+        e.omega_sensor_std = variance_of(f, 1).cwiseSqrt();
+        e.domega_sensor_std = variance_of(f, 2).cwiseSqrt();
+      },
+      angular_);
 }
 
 }  // namespace loadcomp::estimation

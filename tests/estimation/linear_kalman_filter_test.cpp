@@ -3,6 +3,7 @@
 #include <random>
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/LU>
 
 #include <gtest/gtest.h>
 
@@ -11,52 +12,68 @@
 namespace loadcomp::estimation {
 namespace {
 
-using Matrix9d = Eigen::Matrix<double, 9, 9>;
-using Vector9d = Eigen::Matrix<double, 9, 1>;
-
-// The paper's 9-state filter written literally (Eq. 15–22; Eq. 19 in the Joseph form the filter
-// uses), the reference for the three-axis form.
+// The 3N-state filter written literally (Eq. 15–22, Eq. 19 in Joseph form), state order
+// [p v a (j)] with 3 base axes each: the reference for the per-axis form.
+template <int N>
 struct FullFilter {
-  Vector9d x = Vector9d::Zero();
-  Matrix9d P = Matrix9d::Zero();
-  LinearKalmanFilterParams params;
-  double nominal_dt;
+  using Vector = Eigen::Matrix<double, 3 * N, 1>;
+  using Matrix = Eigen::Matrix<double, 3 * N, 3 * N>;
+  Vector x = Vector::Zero();
+  Matrix P = Matrix::Zero();
+  LinearKalmanFilterParams<N> params;
 
   void initialize(const Eigen::Vector3d& p) {
     x.setZero();
-    x.head<3>() = p;
+    x.template head<3>() = p;
     P.setZero();
-    P.diagonal() << params.measurement_noise,
-        Eigen::Vector3d::Constant(params.initial_velocity_std * params.initial_velocity_std),
-        Eigen::Vector3d::Constant(params.initial_acceleration_std * params.initial_acceleration_std);
+    P.diagonal().template head<3>() = params.measurement_noise;
+    for (int k = 1; k < N; ++k)
+      P.diagonal().template segment<3>(3 * k).setConstant(params.initial_rate_std(k - 1) *
+                                                          params.initial_rate_std(k - 1));
   }
   void update(const Eigen::Vector3d& y, double dt) {
-    const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
-    Matrix9d A = Matrix9d::Zero();
-    A << I, dt * I, 0.5 * dt * dt * I,
-         Eigen::Matrix3d::Zero(), I, dt * I,
-         Eigen::Matrix3d::Zero(), Eigen::Matrix3d::Zero(), I;      // Eq. 21
-    Eigen::Matrix<double, 3, 9> C = Eigen::Matrix<double, 3, 9>::Zero();
-    C.leftCols<3>() = I;                                           // Eq. 22
-    const Matrix9d Q = (dt / nominal_dt * params.process_noise).asDiagonal();
+    Matrix F = Matrix::Zero(), Q = Matrix::Zero();
+    const ChainMatrix<N> Fa = chain_transition<N>(dt);
+    for (int axis = 0; axis < 3; ++axis) {
+      const ChainMatrix<N> Qa = chain_process_noise<N>(params.noise[axis], dt);
+      for (int r = 0; r < N; ++r)
+        for (int c = 0; c < N; ++c) {
+          F(3 * r + axis, 3 * c + axis) = Fa(r, c);
+          Q(3 * r + axis, 3 * c + axis) = Qa(r, c);
+        }
+    }
+    Eigen::Matrix<double, 3, 3 * N> C = Eigen::Matrix<double, 3, 3 * N>::Zero();
+    C.template leftCols<3>().setIdentity();
     const Eigen::Matrix3d R = params.measurement_noise.asDiagonal();
-    const Vector9d x_pred = A * x;                                 // Eq. 15
-    const Matrix9d P_pred = A * P * A.transpose() + Q;             // Eq. 16
-    const Eigen::Matrix<double, 9, 3> K =
-        P_pred * C.transpose() * (C * P_pred * C.transpose() + R).inverse();  // Eq. 17
-    x = x_pred + K * (y - C * x_pred);                             // Eq. 18
-    const Matrix9d I_KC = Matrix9d::Identity() - K * C;            // Eq. 19, Joseph form
+    const Vector x_pred = F * x;
+    const Matrix P_pred = F * P * F.transpose() + Q;
+    const Eigen::Matrix<double, 3 * N, 3> K =
+        P_pred * C.transpose() * (C * P_pred * C.transpose() + R).inverse();
+    x = x_pred + K * (y - C * x_pred);
+    const Matrix I_KC = Matrix::Identity() - K * C;
     P = I_KC * P_pred * I_KC.transpose() + K * R * K.transpose();
   }
 };
 
-TEST(LinearKalmanFilter, ThreeAxisFormEqualsTheNineStateForm) {
-  LinearKalmanFilterParams params;
-  // Different noise per axis: the decoupling must not rely on identical axes.
-  params.process_noise << 1e-9, 0, 2e-9, 1e-6, 3e-6, 5e-7, 1e-2, 4e-2, 2e-3;
+template <int N>
+LinearKalmanFilterParams<N> mixed_params() {
+  // Different noise per axis and level, the paper's density on one: the decoupling must not rely
+  // on identical axes.
+  LinearKalmanFilterParams<N> params;
+  params.noise[0].psd(N - 1) = 200.0;
+  params.noise[1].psd(N - 1) = 50.0;
+  params.noise[1].psd(N - 2) = 0.3;
+  params.noise[2].density(1) = 5e-4;
+  params.noise[2].density(2) = 5.0;
   params.measurement_noise << 1e-10, 4e-10, 2.5e-11;
-  LinearKalmanFilter filter(params, 0.002);
-  FullFilter full{.params = params, .nominal_dt = 0.002};
+  return params;
+}
+
+template <int N>
+void expect_per_axis_form_equals_full_form() {
+  const LinearKalmanFilterParams<N> params = mixed_params<N>();
+  LinearKalmanFilter<N> filter(params);
+  FullFilter<N> full{.params = params};
   const auto trajectory = trajectory::SinusoidTrajectory::standard();
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> jitter(0.5e-3, 6e-3);
@@ -73,18 +90,27 @@ TEST(LinearKalmanFilter, ThreeAxisFormEqualsTheNineStateForm) {
         trajectory.at(t).p_base + Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
     filter.update(y, dt);
     full.update(y, dt);
-    Vector9d x;
-    x << filter.position(), filter.velocity(), filter.acceleration();
-    max_x = std::max(max_x, (x - full.x).cwiseAbs().maxCoeff());
-    max_P = std::max(max_P, (filter.covariance() - full.P).cwiseAbs().maxCoeff());
+    typename FullFilter<N>::Vector x;
+    for (int d = 0; d < N; ++d) x.template segment<3>(3 * d) = filter.derivative(d);
+    const typename FullFilter<N>::Vector scale = full.P.diagonal().cwiseSqrt();
+    max_x = std::max(max_x, ((x - full.x).cwiseAbs().array() / scale.array()).maxCoeff());
+    max_P = std::max(max_P, ((filter.covariance() - full.P).cwiseAbs().array() /
+                             (scale * scale.transpose()).array()).maxCoeff());
   }
-  EXPECT_LT(max_x, 1e-12);
-  EXPECT_LT(max_P, 1e-12);
+  // Each difference relative to its σ (x) or √(P_ii·P_jj) (P).
+  EXPECT_LT(max_x, 1e-7) << "N " << N;
+  EXPECT_LT(max_P, 1e-9) << "N " << N;
 }
 
-TEST(LinearKalmanFilter, TracksConstantAccelerationWithoutSteadyStateError) {
-  // The model is exact for a parabola: after convergence the error vanishes.
-  LinearKalmanFilter filter(LinearKalmanFilterParams{}, 0.002);
+TEST(LinearKalmanFilter, PerAxisFormEqualsTheFullForm) {
+  expect_per_axis_form_equals_full_form<3>();
+  expect_per_axis_form_equals_full_form<4>();
+}
+
+TEST(LinearKalmanFilter, ConstantAccelerationModelTracksAParabolaExactly) {
+  LinearKalmanFilterParams<3> params;
+  for (auto& axis : params.noise) axis.psd(2) = 2.0;
+  LinearKalmanFilter<3> filter(params);
   const Eigen::Vector3d p0(0.3, -0.2, 0.5), v0(0.1, 0.2, -0.3), a0(1.5, -2.0, 0.7);
   filter.initialize(p0);
   const double dt = 0.002;
@@ -97,39 +123,66 @@ TEST(LinearKalmanFilter, TracksConstantAccelerationWithoutSteadyStateError) {
   EXPECT_LT((filter.acceleration() - a0).norm(), 1e-6);
 }
 
+TEST(LinearKalmanFilter, ConstantJerkModelTracksACubicExactly) {
+  // The constant-acceleration model lags a cubic: its â trails a by τ·j. The jerk model has
+  // no steady-state error on it.
+  LinearKalmanFilterParams<3> ca;
+  LinearKalmanFilterParams<4> cj;
+  for (auto& axis : ca.noise) axis.psd(2) = 2.0;
+  for (auto& axis : cj.noise) axis.psd(3) = 200.0;
+  LinearKalmanFilter<3> f3(ca);
+  LinearKalmanFilter<4> f4(cj);
+  const Eigen::Vector3d p0(0.3, -0.2, 0.5), v0(0.1, 0.2, -0.3), a0(1.5, -2.0, 0.7), j0(3.0, 1.0, -2.0);
+  const auto p = [&](double t) { return Eigen::Vector3d(p0 + v0 * t + a0 * t * t / 2 + j0 * t * t * t / 6); };
+  f3.initialize(p(0));
+  f4.initialize(p(0));
+  const double dt = 0.002;
+  for (int k = 1; k <= 2500; ++k) {
+    f3.update(p(k * dt), dt);
+    f4.update(p(k * dt), dt);
+  }
+  const double T = 2500 * dt;
+  const Eigen::Vector3d a_true = a0 + j0 * T;
+  EXPECT_LT((f4.acceleration() - a_true).norm(), 1e-5);
+  EXPECT_LT((f4.derivative(LinearKalmanFilter<4>::kJerk) - j0).norm(), 1e-4);
+  EXPECT_GT((f3.acceleration() - a_true).norm(), 0.01);
+}
+
 TEST(LinearKalmanFilter, CovarianceStaysSymmetricPositiveDefinite) {
-  LinearKalmanFilter filter(LinearKalmanFilterParams{}, 0.002);
+  LinearKalmanFilter<4> filter(mixed_params<4>());
   filter.initialize(Eigen::Vector3d::Zero());
   for (int k = 1; k <= 20000; ++k) {
     filter.update(Eigen::Vector3d::Constant(1e-5 * std::sin(k)), k % 7 == 0 ? 0.1 : 0.001);
     if (k % 1000 != 0) continue;
     const auto P = filter.covariance();
     EXPECT_EQ((P - P.transpose()).cwiseAbs().maxCoeff(), 0.0);
-    using Solver = Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 9, 9>>;
+    using Solver = Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 12, 12>>;
     EXPECT_GT(Solver(P).eigenvalues().minCoeff(), 0.0);
   }
 }
 
 TEST(LinearKalmanFilterParams, RejectsInvalidValuesNamingTheField) {
-  LinearKalmanFilterParams p;
-  p.process_noise(4) = -1.0;
+  LinearKalmanFilterParams<4> p;
+  p.noise[1].psd(3) = -1.0;
   EXPECT_THROW(
       {
         try {
           p.validate();
         } catch (const std::invalid_argument& e) {
-          EXPECT_NE(std::string(e.what()).find("linear.process_noise"), std::string::npos);
+          EXPECT_NE(std::string(e.what()).find("linear.noise[1].psd"), std::string::npos);
           throw;
         }
       },
       std::invalid_argument);
   p = {};
+  p.noise[0].density(2) = std::nan("");
+  EXPECT_THROW(p.validate(), std::invalid_argument);
+  p = {};
   p.measurement_noise(1) = 0.0;
   EXPECT_THROW(p.validate(), std::invalid_argument);
   p = {};
-  p.initial_velocity_std = std::nan("");
-  EXPECT_THROW(p.validate(), std::invalid_argument);
-  EXPECT_THROW(LinearKalmanFilter(LinearKalmanFilterParams{}, 0.0), std::invalid_argument);
+  p.initial_rate_std(2) = 0.0;
+  EXPECT_THROW(LinearKalmanFilter<4>{p}, std::invalid_argument);
 }
 
 }  // namespace

@@ -23,14 +23,25 @@ void expect_same(const Config& actual, const Config& expected) {
   EXPECT_EQ(a.max_dt, e.max_dt);
   EXPECT_EQ(a.flange_to_sensor.p, e.flange_to_sensor.p);
   EXPECT_EQ(a.flange_to_sensor.q.coeffs(), e.flange_to_sensor.q.coeffs());
-  EXPECT_EQ(a.linear.process_noise, e.linear.process_noise);
+  EXPECT_EQ(a.model, e.model);
   EXPECT_EQ(a.linear.measurement_noise, e.linear.measurement_noise);
   EXPECT_EQ(a.linear.initial_velocity_std, e.linear.initial_velocity_std);
   EXPECT_EQ(a.linear.initial_acceleration_std, e.linear.initial_acceleration_std);
-  EXPECT_EQ(a.angular.process_noise, e.angular.process_noise);
+  EXPECT_EQ(a.linear.initial_jerk_std, e.linear.initial_jerk_std);
+  EXPECT_EQ(a.linear.paper.process_noise, e.linear.paper.process_noise);
+  EXPECT_EQ(a.linear.constant_acceleration.jerk_psd, e.linear.constant_acceleration.jerk_psd);
+  EXPECT_EQ(a.linear.constant_jerk.snap_psd, e.linear.constant_jerk.snap_psd);
+  EXPECT_EQ(a.linear.constant_jerk.jerk_psd, e.linear.constant_jerk.jerk_psd);
+  EXPECT_EQ(a.angular.filter, e.angular.filter);
   EXPECT_EQ(a.angular.measurement_noise, e.angular.measurement_noise);
+  EXPECT_EQ(a.angular.rotation_noise, e.angular.rotation_noise);
   EXPECT_EQ(a.angular.initial_omega_std, e.angular.initial_omega_std);
   EXPECT_EQ(a.angular.initial_domega_std, e.angular.initial_domega_std);
+  EXPECT_EQ(a.angular.initial_ddomega_std, e.angular.initial_ddomega_std);
+  EXPECT_EQ(a.angular.paper.process_noise, e.angular.paper.process_noise);
+  EXPECT_EQ(a.angular.constant_acceleration.jerk_psd, e.angular.constant_acceleration.jerk_psd);
+  EXPECT_EQ(a.angular.constant_jerk.snap_psd, e.angular.constant_jerk.snap_psd);
+  EXPECT_EQ(a.angular.constant_jerk.jerk_psd, e.angular.constant_jerk.jerk_psd);
   const contact::ContactEstimatorParams& c = actual.contact;
   const contact::ContactEstimatorParams& d = expected.contact;
   EXPECT_EQ(c.compensation.load.vector(), d.compensation.load.vector());
@@ -99,35 +110,77 @@ flange_to_sensor:
   translation: [0.01, 0.02, 0.03]
   rotation: [0, 0, 0, 1]
 differentiator:
+  model: paper
   max_dt: 0.1
   linear:
-    process_noise: [1, 2, 3, 4, 5, 6, 7, 8, 9]
     measurement_noise:
       - 1e-9
       - 2e-9
       - 3e-9
     initial_velocity_std: 2
     initial_acceleration_std: 20
+    initial_jerk_std: 200
+    paper: {process_noise: [1, 2, 3, 4, 5, 6, 7, 8, 9]}
+    constant_acceleration: {jerk_psd: [4, 5, 6]}
+    constant_jerk: {snap_psd: [7, 8, 9], jerk_psd: [0.1, 0.2, 0.3]}
   angular:
-    process_noise: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]
+    filter: ekf
     measurement_noise: [1e-8, 2e-8, 3e-8, 4e-8]
+    rotation_noise: [5e-8, 6e-8, 7e-8]
     initial_omega_std: 3
     initial_domega_std: 30
+    initial_ddomega_std: 300
+    paper:
+      process_noise: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]
+    constant_acceleration:
+      jerk_psd: [11, 12, 13]
+    constant_jerk:
+      snap_psd: [14, 15, 16]
+      jerk_psd: [0.4, 0.5, 0.6]
 )");
   const estimation::PoseDifferentiatorParams& p = config.differentiator;
   EXPECT_EQ(config.rate, 1000.0);
   EXPECT_EQ(config.gravity_base, Eigen::Vector3d(0.1, 0.2, -9.8));
   EXPECT_EQ(p.flange_to_sensor.p, Eigen::Vector3d(0.01, 0.02, 0.03));
   EXPECT_EQ(p.flange_to_sensor.q.coeffs(), Eigen::Vector4d(0, 0, 1, 0));  // (x, y, z, w)
+  EXPECT_EQ(p.model, estimation::DifferentiatorModel::kPaper);
   EXPECT_EQ(p.max_dt, 0.1);
-  EXPECT_EQ(p.linear.process_noise(8), 9.0);
   EXPECT_EQ(p.linear.measurement_noise, Eigen::Vector3d(1e-9, 2e-9, 3e-9));
   EXPECT_EQ(p.linear.initial_velocity_std, 2.0);
   EXPECT_EQ(p.linear.initial_acceleration_std, 20.0);
-  EXPECT_EQ(p.angular.process_noise(9), 10.0);
+  EXPECT_EQ(p.linear.initial_jerk_std, 200.0);
+  EXPECT_EQ(p.linear.paper.process_noise(8), 9.0);
+  EXPECT_EQ(p.linear.constant_acceleration.jerk_psd, Eigen::Vector3d(4, 5, 6));
+  EXPECT_EQ(p.linear.constant_jerk.snap_psd, Eigen::Vector3d(7, 8, 9));
+  EXPECT_EQ(p.linear.constant_jerk.jerk_psd, Eigen::Vector3d(0.1, 0.2, 0.3));
+  EXPECT_EQ(p.angular.filter, estimation::AngularFilter::kEkf);
   EXPECT_EQ(p.angular.measurement_noise, Eigen::Vector4d(1e-8, 2e-8, 3e-8, 4e-8));
+  EXPECT_EQ(p.angular.rotation_noise, Eigen::Vector3d(5e-8, 6e-8, 7e-8));
   EXPECT_EQ(p.angular.initial_omega_std, 3.0);
   EXPECT_EQ(p.angular.initial_domega_std, 30.0);
+  EXPECT_EQ(p.angular.initial_ddomega_std, 300.0);
+  EXPECT_EQ(p.angular.paper.process_noise(9), 10.0);
+  EXPECT_EQ(p.angular.constant_acceleration.jerk_psd, Eigen::Vector3d(11, 12, 13));
+  EXPECT_EQ(p.angular.constant_jerk.snap_psd, Eigen::Vector3d(14, 15, 16));
+  EXPECT_EQ(p.angular.constant_jerk.jerk_psd, Eigen::Vector3d(0.4, 0.5, 0.6));
+}
+
+TEST(Config, ReadsEveryModelAndFilter) {
+  using estimation::AngularFilter;
+  using estimation::DifferentiatorModel;
+  EXPECT_EQ(parse_config("differentiator: {model: constant_acceleration}").differentiator.model,
+            DifferentiatorModel::kConstantAcceleration);
+  EXPECT_EQ(parse_config("differentiator: {model: constant_jerk}").differentiator.model,
+            DifferentiatorModel::kConstantJerk);
+  // Without `angular.filter` a model other than the paper's takes the error-state filter.
+  EXPECT_EQ(parse_config("differentiator: {model: constant_jerk}").differentiator.angular.filter,
+            AngularFilter::kEskf);
+  EXPECT_EQ(parse_config("differentiator: {model: paper}").differentiator.angular.filter,
+            AngularFilter::kEkf);
+  EXPECT_EQ(parse_config("differentiator: {angular: {filter: ukf}}").differentiator.angular.filter,
+            AngularFilter::kUkf);
+  EXPECT_EQ(parse_config("differentiator: {model: paper, angular: {filter: eskf}}")
+                .differentiator.angular.filter, AngularFilter::kEskf);
 }
 
 TEST(Config, DefaultsAreThePapersSetup) {
@@ -295,6 +348,21 @@ INSTANTIATE_TEST_SUITE_P(
         Rejection{"rat: 500", "cfg.yaml:1: rat: unknown key (expected one of: rate, gravity,"},
         Rejection{"differentiator:\n  linear:\n    proces_noise: [0]\n",
                   "cfg.yaml:3: differentiator.linear.proces_noise: unknown key"},
+        Rejection{"differentiator:\n  linear:\n    process_noise: [0, 0, 0, 0, 1e-6, 0, 0, 0, 1e-2]\n",
+                  "cfg.yaml:3: differentiator.linear.process_noise: unknown key (expected one of: "
+                  "measurement_noise, initial_velocity_std, initial_acceleration_std, "
+                  "initial_jerk_std, paper, constant_acceleration, constant_jerk)"},
+        Rejection{"differentiator:\n  angular:\n    constant_jerk:\n      crackle_psd: [1, 1, 1]\n",
+                  "cfg.yaml:4: differentiator.angular.constant_jerk.crackle_psd: unknown key "
+                  "(expected one of: snap_psd, jerk_psd)"},
+        Rejection{"differentiator:\n  model: constant_snap\n",
+                  "cfg.yaml:2: differentiator.model: expected one of paper, constant_acceleration, "
+                  "constant_jerk, got 'constant_snap'"},
+        Rejection{"differentiator:\n  angular:\n    filter: pf\n",
+                  "cfg.yaml:3: differentiator.angular.filter: expected one of ekf, eskf, ukf, got 'pf'"},
+        Rejection{"differentiator:\n  model: constant_jerk\n  angular:\n    filter: ekf\n",
+                  "cfg.yaml:4: differentiator.angular.filter: ekf (the paper's additive-quaternion "
+                  "EKF) needs model: paper"},
         Rejection{"flange_to_sensor:\n  translation: [0, 0, 0]\n  quaternion: [1, 0, 0, 0]\n",
                   "cfg.yaml:3: flange_to_sensor.quaternion: unknown key"},
         Rejection{"rate: 500\nrate: 250\n", "cfg.yaml:2: rate: duplicate key (first at line 1)"},
@@ -306,10 +374,10 @@ INSTANTIATE_TEST_SUITE_P(
                   "    measurement_noise: [1e-10, 1e-10, 1e-10]\n"
                   "    initial_velocity_std: 1.0\n"
                   "    initial_acceleration_std: 10.0\n"
+                  "    paper:\n"
                   "\n"
-                  "\n"
-                  "    process_noise: [0, 0, 0]\n",
-                  "cfg.yaml:12: differentiator.linear.process_noise: expected 9 values, got 3"},
+                  "      process_noise: [0, 0, 0]\n",
+                  "cfg.yaml:12: differentiator.linear.paper.process_noise: expected 9 values, got 3"},
         Rejection{"differentiator:\n  angular:\n    measurement_noise: [1, 1, 1, 1, 1]\n",
                   "cfg.yaml:3: differentiator.angular.measurement_noise: expected 4 values, got 5"},
         Rejection{"gravity: []", "cfg.yaml:1: gravity: expected 3 values, got 0"},
@@ -332,14 +400,24 @@ INSTANTIATE_TEST_SUITE_P(
         Rejection{"flange_to_sensor:\n  translation: [0, -.inf, 0]\n",
                   "cfg.yaml:2: flange_to_sensor.translation[1]: must be finite"},
         // Negative variances: the line is the element's in a block sequence.
-        Rejection{"differentiator:\n  linear:\n    process_noise:\n"
-                  "      - 0\n      - 0\n      - 0\n      - 1e-6\n      - -1e-6\n"
-                  "      - 1e-6\n      - 1e-2\n      - 1e-2\n      - 1e-2\n",
-                  "cfg.yaml:8: differentiator.linear.process_noise[4]: must be non-negative, "
-                  "got -1e-6"},
-        Rejection{"differentiator:\n  angular:\n"
-                  "    process_noise: [0, 0, 0, 0, 0, 0, 0, 0, 0, -1]\n",
-                  "cfg.yaml:3: differentiator.angular.process_noise[9]: must be non-negative"},
+        Rejection{"differentiator:\n  linear:\n    paper:\n      process_noise:\n"
+                  "        - 0\n        - 0\n        - 0\n        - 5e-4\n        - -5e-4\n"
+                  "        - 5e-4\n        - 5\n        - 5\n        - 5\n",
+                  "cfg.yaml:9: differentiator.linear.paper.process_noise[4]: must be non-negative, "
+                  "got -5e-4"},
+        Rejection{"differentiator:\n  angular:\n    paper:\n"
+                  "      process_noise: [0, 0, 0, 0, 0, 0, 0, 0, 0, -1]\n",
+                  "cfg.yaml:4: differentiator.angular.paper.process_noise[9]: must be non-negative"},
+        Rejection{"differentiator:\n  linear:\n    constant_jerk: {snap_psd: [200, 0, 200]}\n",
+                  "cfg.yaml:3: differentiator.linear.constant_jerk.snap_psd[1]: must be positive"},
+        Rejection{"differentiator:\n  angular:\n    constant_jerk: {jerk_psd: [0, -1, 0]}\n",
+                  "cfg.yaml:3: differentiator.angular.constant_jerk.jerk_psd[1]: must be non-negative"},
+        Rejection{"differentiator:\n  angular:\n    constant_acceleration: {jerk_psd: [0, 1, 1]}\n",
+                  "cfg.yaml:3: differentiator.angular.constant_acceleration.jerk_psd[0]: must be "
+                  "positive"},
+        Rejection{"differentiator:\n  angular:\n    rotation_noise: [1e-10, 0, 1e-10]\n",
+                  "cfg.yaml:3: differentiator.angular.rotation_noise[1]: must be positive"},
+
         Rejection{"differentiator:\n  linear:\n    measurement_noise: [1e-10, -1e-10, 1e-10]\n",
                   "cfg.yaml:3: differentiator.linear.measurement_noise[1]: must be positive"},
         Rejection{"differentiator:\n  angular:\n    measurement_noise: [0, 1, 1, 1]\n",
@@ -354,6 +432,10 @@ INSTANTIATE_TEST_SUITE_P(
                   "cfg.yaml:3: differentiator.angular.initial_omega_std: must be positive"},
         Rejection{"differentiator:\n  angular:\n    initial_domega_std: 0.0\n",
                   "cfg.yaml:3: differentiator.angular.initial_domega_std: must be positive"},
+        Rejection{"differentiator:\n  angular:\n    initial_ddomega_std: -1\n",
+                  "cfg.yaml:3: differentiator.angular.initial_ddomega_std: must be positive"},
+        Rejection{"differentiator:\n  linear:\n    initial_jerk_std: 0\n",
+                  "cfg.yaml:3: differentiator.linear.initial_jerk_std: must be positive"},
         Rejection{"rate: 0", "cfg.yaml:1: rate: must be positive, got 0"},
         Rejection{"rate: -500", "cfg.yaml:1: rate: must be positive, got -500"},
         Rejection{"differentiator:\n  max_dt: 0\n",

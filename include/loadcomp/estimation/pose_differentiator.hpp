@@ -1,24 +1,119 @@
 #pragma once
-/// @file The pose differentiator: velocities and accelerations of the sensor frame from the
-/// robot's reported flange pose alone (paper Sec. III, the first block of Fig. 2).
+/// @file The pose differentiator: velocities and accelerations of the sensor frame, with their σ,
+/// from the robot's reported flange pose alone (paper Sec. III, the first block of Fig. 2), with
+/// a choice of kinematic model and of orientation filter.
+
+#include <array>
+#include <string_view>
+#include <variant>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
 #include "loadcomp/core/motion.hpp"
-#include "loadcomp/estimation/linear_kalman_filter.hpp"
-#include "loadcomp/estimation/quaternion_ekf.hpp"
 #include "loadcomp/core/status.hpp"
 #include "loadcomp/core/types.hpp"
+#include "loadcomp/estimation/error_state_quaternion_filter.hpp"
+#include "loadcomp/estimation/linear_kalman_filter.hpp"
+#include "loadcomp/estimation/quaternion_ekf.hpp"
 
 namespace loadcomp::estimation {
 
+/// The kinematic model of both filters (`differentiator.model`).
+enum class DifferentiatorModel {
+  /// The paper's: constant acceleration, diagonal Q (Sec. V), given per second.
+  kPaper,
+  /// Constant acceleration, driven by white jerk (continuous, exactly discretised).
+  kConstantAcceleration,
+  /// Constant jerk: [p, v, a, j] and [q, ω, ω̇, ω̈], driven by white snap.
+  kConstantJerk,
+};
+
+/// The orientation filter (`differentiator.angular.filter`).
+enum class AngularFilter {
+  kEkf,   ///< the paper's additive-quaternion EKF (QuaternionEkf, Eq. 23–27); model paper only
+  kEskf,  ///< error-state EKF on SO(3) (ErrorStateQuaternionFilter, extended)
+  kUkf,   ///< unscented filter on SO(3) (ErrorStateQuaternionFilter, unscented)
+};
+
+std::string_view to_string(DifferentiatorModel model) noexcept;
+std::string_view to_string(AngularFilter filter) noexcept;
+
+/// Tuning of the position filter (`differentiator.linear`), base axes [x, y, z].
+struct LinearModelParams {
+  /// m², R_l: variance of the reported position per axis (every model). (10 µm)².
+  Eigen::Vector3d measurement_noise = Eigen::Vector3d::Constant(1e-10);
+  double initial_velocity_std = 1.0;       ///< m/s, prior σ of v at (re)start
+  double initial_acceleration_std = 10.0;  ///< m/s², prior σ of a
+  double initial_jerk_std = 10.0;          ///< m/s³, prior σ of j (constant_jerk)
+
+  /// Model paper: diag(Q_l) per second, [p_x p_y p_z v_x v_y v_z a_x a_y a_z] (m²/s, m²/s³,
+  /// m²/s⁵), Q = Δt·diag. Sec. V's per-step values ÷ 2 ms: at 500 Hz this is the paper's Q_l.
+  struct Paper {
+    Eigen::Matrix<double, 9, 1> process_noise =
+        (Eigen::Matrix<double, 9, 1>() << 0, 0, 0, 5e-4, 5e-4, 5e-4, 5.0, 5.0, 5.0).finished();
+  } paper;
+  /// Model constant_acceleration.
+  struct ConstantAcceleration {
+    Eigen::Vector3d jerk_psd = Eigen::Vector3d::Constant(2.0);  ///< m²/s⁵, white jerk; > 0
+  } constant_acceleration;
+  /// Model constant_jerk.
+  struct ConstantJerk {
+    Eigen::Vector3d snap_psd = Eigen::Vector3d::Constant(200.0);  ///< m²/s⁷, white snap; > 0
+    /// m²/s⁵, white jerk added on ȧ; ≥ 0. A positive value lowers the gain peak of â at the
+    /// cost of accuracy (docs/estimation.md).
+    Eigen::Vector3d jerk_psd = Eigen::Vector3d::Zero();
+  } constant_jerk;
+
+  /// Throws std::invalid_argument naming the offending field.
+  void validate() const;
+};
+
+/// Tuning of the orientation filter (`differentiator.angular`), sensor axes [x, y, z].
+struct AngularModelParams {
+  /// The default is the paper's; io::parse_config makes it eskf when `model` is not paper and
+  /// `filter` is not given.
+  AngularFilter filter = AngularFilter::kEkf;
+  /// ekf: diag(R_a), variance of each measured quaternion coefficient (w, x, y, z) (Eq. 27).
+  Eigen::Vector4d measurement_noise = Eigen::Vector4d::Constant(1e-10);
+  /// eskf, ukf: rad², variance of the reported orientation's rotation-vector error per sensor
+  /// axis, (1e-5 rad)². (A coefficient variance σ_c² of the ekf corresponds to 4·σ_c² here.)
+  Eigen::Vector3d rotation_noise = Eigen::Vector3d::Constant(1e-10);
+  double initial_omega_std = 1.0;      ///< rad/s, prior σ of ω at (re)start
+  double initial_domega_std = 10.0;    ///< rad/s², prior σ of ω̇
+  double initial_ddomega_std = 10.0;   ///< rad/s³, prior σ of ω̈ (constant_jerk)
+
+  /// Model paper: diag(Q_a) per second, [q_w q_x q_y q_z ω_x ω_y ω_z ω̇_x ω̇_y ω̇_z] (1/s,
+  /// rad²/s³, rad²/s⁵): Sec. V's per-step values ÷ 2 ms. eskf and ukf take 4·q_x, 4·q_y, 4·q_z
+  /// as the density of the rotation error (q_w has no counterpart; the paper's are all 0).
+  struct Paper {
+    Vector10d process_noise =
+        (Vector10d() << 0, 0, 0, 0, 5e-4, 5e-4, 5e-4, 5.0, 5.0, 5.0).finished();
+  } paper;
+  /// Model constant_acceleration.
+  struct ConstantAcceleration {
+    Eigen::Vector3d jerk_psd = Eigen::Vector3d::Constant(10.0);  ///< rad²/s⁵, white angular jerk; > 0
+  } constant_acceleration;
+  /// Model constant_jerk.
+  struct ConstantJerk {
+    /// rad²/s⁷, white angular snap (d³ω/dt³, the rate of the angular jerk ω̈); > 0.
+    Eigen::Vector3d snap_psd = Eigen::Vector3d::Constant(1000.0);
+    Eigen::Vector3d jerk_psd = Eigen::Vector3d::Zero();  ///< rad²/s⁵, white jerk on ω̇'s rate; ≥ 0
+  } constant_jerk;
+
+  /// Throws std::invalid_argument naming the offending field.
+  void validate() const;
+};
+
 struct PoseDifferentiatorParams {
-  LinearKalmanFilterParams linear;   ///< position filter (Eq. 14–22)
-  QuaternionEkfParams angular;       ///< orientation filter (Eq. 23–27)
-  double nominal_dt = 0.002;         ///< s, the step at which Q_l and Q_a are given (500 Hz)
-  double max_dt = 0.5;               ///< s, a longer gap between samples restarts the filters
-  Pose flange_to_sensor;             ///< sensor frame in the flange frame (p_flange_sensor, q_flange_sensor)
+  /// The paper's by default: the contact thresholds (Eq. 31) are tuned to its σ.
+  DifferentiatorModel model = DifferentiatorModel::kPaper;
+  LinearModelParams linear;    ///< position filter
+  AngularModelParams angular;  ///< orientation filter
+  /// s, the loop's nominal step (1/rate). Every process noise is per second and ignores it.
+  double nominal_dt = 0.002;
+  double max_dt = 0.5;  ///< s, a longer gap between samples restarts the filters
+  Pose flange_to_sensor;  ///< sensor frame in the flange frame (p_flange_sensor, q_flange_sensor)
 
   /// Throws std::invalid_argument naming the offending field.
   void validate() const;
@@ -39,15 +134,39 @@ struct PoseDerivatives : MotionEstimate {
   Eigen::Vector3d v_base_sensor_std = Eigen::Vector3d::Zero();  ///< m/s
 };
 
+/// The position filter of each model, and the orientation filter of each (model, filter).
+using LinearFilterVariant = std::variant<LinearKalmanFilter<3>, LinearKalmanFilter<4>>;
+using AngularFilterVariant =
+    std::variant<QuaternionEkf, ErrorStateQuaternionFilter<3>, ErrorStateQuaternionFilter<4>>;
+
 /// Composes the flange pose with the flange→sensor transform,
 ///   p_base_sensor = p_base_flange + R_base_flange·p_flange_sensor,
 ///   q_base_sensor = q_base_flange ⊗ q_flange_sensor,
-/// and runs the linear Kalman filter on p_base_sensor and the quaternion EKF on q_base_sensor.
+/// then runs the position filter on p_base_sensor and the orientation filter on q_base_sensor:
+///
+///   model                  position filter              orientation filter
+///   paper                  LinearKalmanFilter<3>,       ekf: QuaternionEkf (Eq. 23–27);
+///                          Q = Δt·diag (Eq. 14–22)      eskf, ukf: ErrorStateQuaternionFilter<3>
+///   constant_acceleration  LinearKalmanFilter<3>        ErrorStateQuaternionFilter<3>
+///   constant_jerk          LinearKalmanFilter<4>        ErrorStateQuaternionFilter<4>
+/// (eskf: extended propagation, ukf: unscented; the ekf needs model paper).
+///
+/// Every noise is per second (kinematic_chain.hpp): the sample rate does not re-tune the
+/// filters. QuaternionEkf gets Q_a per second by its nominal step of 1 s (P⁻ += Δt/1 s·Q_a).
 ///
 /// Δt comes from the timestamps. The first sample, and the first after a gap longer than
 /// max_dt, (re)starts both filters (Status::kInitialized). A sample with non-finite values, a
 /// quaternion whose norm is off by more than the tolerance, or a time not after the previous
 /// sample's is rejected with a status and leaves the state untouched.
+///
+/// The published σ (`*_std`, the input of Eq. 31) is √diag(P) of the filters, as in the paper;
+/// for the ekf, the ω and ω̇ blocks of its covariance.
+///
+/// Further measurements (the commanded flange pose through a model of the robot's position
+/// loop, an IMU with bias states) fit this structure: each filter separates predict(Δt) from
+/// correct(measurement), so a new input is an overload update(pose, input) that predicts once
+/// and corrects with both; a new model is a new alternative of the filter variants (fixed-size
+/// storage, no allocation).
 /// `update` is real-time safe: no allocation, no exceptions, no I/O.
 class PoseDifferentiator {
  public:
@@ -62,16 +181,16 @@ class PoseDifferentiator {
 
   bool initialized() const noexcept { return initialized_; }
   const PoseDerivatives& estimate() const noexcept { return estimate_; }
-  const LinearKalmanFilter& linear_filter() const noexcept { return linear_; }
-  const QuaternionEkf& angular_filter() const noexcept { return angular_; }
+  const LinearFilterVariant& linear_filter() const noexcept { return linear_; }
+  const AngularFilterVariant& angular_filter() const noexcept { return angular_; }
   const Params& params() const noexcept { return params_; }
 
  private:
   void publish(double t) noexcept;
 
   Params params_;
-  LinearKalmanFilter linear_;
-  QuaternionEkf angular_;
+  LinearFilterVariant linear_;
+  AngularFilterVariant angular_;
   bool initialized_ = false;
   double t_last_ = 0.0;
   PoseDerivatives estimate_;

@@ -20,12 +20,18 @@ struct PoseDerivativeTrack {
 PoseDerivativeTrack filter_pose_derivatives(const std::vector<FlangePoseSample>& poses,
                                             const PoseDifferentiatorParams& params);
 
-/// Zero-lag: a Rauch–Tung–Striebel smoother over the PoseDifferentiator's own models. The
-/// forward pass is the PoseDifferentiator itself; backwards, per accepted step k → k+1,
-///   P⁻ = F P_k Fᵀ + Q·Δt/Δt_nom,  G = P_k Fᵀ (P⁻)⁻¹,
-///   x̃_k = x_k + G (x̃_{k+1} − f(x_k)),  P̃_k = P_k + G (P̃_{k+1} − P⁻) Gᵀ,
-/// with F = A (Eq. 21) per axis of the linear filter and F = ∂f/∂x (Eq. 24) for the quaternion
-/// EKF (extended RTS: x̃_{k+1}'s quaternion brought to f(x_k)'s hemisphere, renormalised).
+/// Zero-lag: a Rauch–Tung–Striebel smoother over the PoseDifferentiator's own models (whichever
+/// `params.model` and `params.angular.filter` select). The forward pass is the
+/// PoseDifferentiator itself; backwards, per accepted step k → k+1,
+///   P⁻ = F P_k Fᵀ + Q(Δt),  G = P_k Fᵀ (P⁻)⁻¹,
+///   x̃_k = x_k ⊞ G (x̃_{k+1} ⊟ f(x_k)),  P̃_k = P_k + G (P̃_{k+1} − P⁻) Gᵀ,
+/// with, per filter:
+/// - LinearKalmanFilter<N>: F = F_chain(Δt) per axis, ⊞ and ⊟ plain sums;
+/// - QuaternionEkf: F = ∂f/∂x (Eq. 24), additive, x̃_{k+1}'s quaternion brought to f(x_k)'s
+///   hemisphere and the result renormalised (extended RTS);
+/// - ErrorStateQuaternionFilter<N> (eskf and ukf alike): F of its error transition, ⊞/⊟ its
+///   retraction and local difference (the unscented forward pass is smoothed with the same
+///   linearised backward pass).
 /// A filter restart (first sample, gap > max_dt) ends a segment. The `*_std` members are the
 /// smoothed √diag(P̃). Offline (payload identification, scoring): allocates.
 PoseDerivativeTrack smooth_pose_derivatives(const std::vector<FlangePoseSample>& poses,

@@ -53,7 +53,7 @@ struct Config {
 };
 
 /// Parses YAML text. Keys left out keep their defaults. Throws std::invalid_argument whose
-/// message names the source, the line and the key ("cfg.yaml:12: differentiator.linear.
+/// message names the source, the line and the key ("cfg.yaml:12: differentiator.linear.paper.
 /// process_noise: expected 9 values, got 3") for unknown keys, wrong sizes or types, non-finite
 /// numbers, negative variances or limits, a physically impossible load, a non-SPD admittance
 /// matrix and anything the blocks'

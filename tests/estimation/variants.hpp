@@ -1,0 +1,45 @@
+#pragma once
+/// @file The differentiator variants the estimation tests run side by side: every
+/// (model, orientation filter) pair the configuration accepts, with its default tuning.
+
+#include <string>
+#include <vector>
+
+#include "loadcomp/estimation/pose_differentiator.hpp"
+
+namespace loadcomp::test {
+
+struct Variant {
+  std::string name;  ///< "model/filter"
+  estimation::PoseDifferentiatorParams params;
+};
+
+inline estimation::PoseDifferentiatorParams variant_params(estimation::DifferentiatorModel model,
+                                                           estimation::AngularFilter filter) {
+  estimation::PoseDifferentiatorParams p;
+  p.model = model;
+  p.angular.filter = filter;
+  return p;
+}
+
+/// The constant-jerk model with the error-state filter, default tuning.
+inline estimation::PoseDifferentiatorParams constant_jerk_params() {
+  return variant_params(estimation::DifferentiatorModel::kConstantJerk,
+                        estimation::AngularFilter::kEskf);
+}
+
+inline std::vector<Variant> variants() {
+  using estimation::AngularFilter;
+  using estimation::DifferentiatorModel;
+  std::vector<Variant> out;
+  for (DifferentiatorModel m : {DifferentiatorModel::kPaper, DifferentiatorModel::kConstantAcceleration,
+                                DifferentiatorModel::kConstantJerk}) {
+    for (AngularFilter f : {AngularFilter::kEkf, AngularFilter::kEskf, AngularFilter::kUkf}) {
+      if (f == AngularFilter::kEkf && m != DifferentiatorModel::kPaper) continue;
+      out.push_back({std::string(to_string(m)) + "/" + std::string(to_string(f)), variant_params(m, f)});
+    }
+  }
+  return out;
+}
+
+}  // namespace loadcomp::test
