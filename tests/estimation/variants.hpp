@@ -42,4 +42,15 @@ inline std::vector<Variant> variants() {
   return out;
 }
 
+/// The constant-jerk model with white jerk added to the white snap, tuned so that the gain peak
+/// of â and ω̂̇ stays below +2 dB (docs/estimation.md: the compliant-mount tuning).
+inline estimation::PoseDifferentiatorParams bounded_peak_params() {
+  estimation::PoseDifferentiatorParams p = constant_jerk_params();
+  p.linear.constant_jerk.snap_psd.setConstant(100.0);
+  p.linear.constant_jerk.jerk_psd.setConstant(0.32);
+  p.angular.constant_jerk.snap_psd.setConstant(500.0);
+  p.angular.constant_jerk.jerk_psd.setConstant(2.0);
+  return p;
+}
+
 }  // namespace loadcomp::test

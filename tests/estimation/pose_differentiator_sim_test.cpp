@@ -1,0 +1,160 @@
+// The pose differentiator's variants in the closed-loop simulator: what their errors do to the
+// contact estimate of a heavy payload (residual ∝ m·(â − a)), on a rigid and on a compliant
+// mount, and the comparison table of docs/estimation.md.
+
+#include <algorithm>
+#include <cstdio>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "estimation/variants.hpp"
+#include "loadcomp/estimation/frequency_response.hpp"
+#include "loadcomp/sim/scenario.hpp"
+#include "support/tracking.hpp"
+
+namespace loadcomp::estimation {
+namespace {
+
+using test::Variant;
+using test::variants;
+
+/// RMS of the force part of the contact estimate's error (raw, before the low-pass) after
+/// 1.5 s, for a built-in scenario with the load scaled to `mass`, exact Φ, known offset.
+double residual(const std::string& scenario, const PoseDifferentiatorParams& differentiator,
+                double mass, bool compliant) {
+  sim::Scenario s = sim::builtin_scenario(scenario);
+  s.loop.load = load::InertialParameters::from_vector(s.loop.load.vector() * (mass / s.loop.load.mass()));
+  s.loop.parameter_error = 0.0;
+  s.loop.mount.enabled = compliant;
+  s.loop.sensor.range.setConstant(1e4);  // a sensor sized for the payload
+  s.loop.sensor.offset_drift.setZero();
+  s.loop.pipeline.differentiator = differentiator;
+  s.loop.pipeline.contact.sensor_range = s.loop.sensor.range;
+  s.loop.pipeline.contact.estimate_offset = false;
+  s.loop.pipeline.contact.compensation.offset = s.loop.sensor.offset;
+  sim::ClosedLoop loop = sim::make_closed_loop(s);
+  double e2 = 0.0;
+  int n = 0;
+  for (const sim::StepRecord& r : loop.run()) {
+    if (r.t < 1.5) continue;
+    e2 += (r.contact.contact.head<3>() - r.human.head<3>()).squaredNorm();
+    ++n;
+  }
+  return std::sqrt(e2 / n);
+}
+
+PoseDifferentiatorParams paper() {
+  return test::variant_params(DifferentiatorModel::kPaper, AngularFilter::kEkf);
+}
+
+TEST(PoseDifferentiatorInSimulation, HeavyPayloadResidualFollowsTheAccelerationError) {
+  // The paper's free-motion test (open loop, minimum-jerk moves) with 1 kg and 25 kg loads.
+  const double paper_1 = residual("free_motion", paper(), 1.042, false);
+  const double jerk_1 = residual("free_motion", test::constant_jerk_params(), 1.042, false);
+  const double paper_25 = residual("free_motion", paper(), 25.0, false);
+  const double jerk_25 = residual("free_motion", test::constant_jerk_params(), 25.0, false);
+  std::printf("free motion, force residual RMS: 1.042 kg paper %.3f N, constant_jerk %.3f N; "
+              "25 kg paper %.2f N, constant_jerk %.2f N\n", paper_1, jerk_1, paper_25, jerk_25);
+  EXPECT_LT(jerk_1, 0.75 * paper_1);
+  EXPECT_LT(jerk_25, 0.6 * paper_25);
+}
+
+TEST(PoseDifferentiatorInSimulation, JerkModelOvershootDoesNotAmplifyACompliantMount) {
+  // The mount rings at 20 Hz (translation) and 30 Hz (rotation). The ringing adds to the
+  // residual of every variant; the jerk model's +6.5 dB near 10 Hz does not make it larger,
+  // because the robot's own motion has no content there and â is at −5 dB at 20 Hz.
+  const auto added = [](double rigid, double compliant) {
+    return std::sqrt(std::max(0.0, compliant * compliant - rigid * rigid));
+  };
+  for (const char* scenario : {"free_motion", "hand_guiding"}) {
+    const double p_rigid = residual(scenario, paper(), 25.0, false);
+    const double p_mount = residual(scenario, paper(), 25.0, true);
+    const double d_rigid = residual(scenario, test::constant_jerk_params(), 25.0, false);
+    const double d_mount = residual(scenario, test::constant_jerk_params(), 25.0, true);
+    const double b_rigid = residual(scenario, test::bounded_peak_params(), 25.0, false);
+    const double b_mount = residual(scenario, test::bounded_peak_params(), 25.0, true);
+    const double p_added = added(p_rigid, p_mount), d_added = added(d_rigid, d_mount);
+    std::printf("%s, 25 kg, force residual RMS rigid / compliant (added by the mount): paper "
+                "%.2f / %.2f N (%.2f N), constant_jerk %.2f / %.2f N (%.2f N), +2 dB tuning %.2f / %.2f N "
+                "(%.2f N)\n", scenario, p_rigid, p_mount, p_added, d_rigid, d_mount, d_added,
+                b_rigid, b_mount, added(b_rigid, b_mount));
+    EXPECT_LT(d_mount, p_mount) << scenario;
+    EXPECT_LT(d_added, 1.1 * p_added) << scenario;
+  }
+}
+
+struct Row {
+  std::string name;
+  test::TrackingErrors sinusoid, min_jerk;
+  double sigma_a = 0, sigma_domega = 0;          // published σ at rest (x axis)
+  double noise_a = 0, noise_domega = 0;          // measured RMS error at rest, mean of the axes
+  GainPeak peak_a, peak_domega;
+  double residual_25 = 0;                        // N, free motion, 25 kg
+};
+
+/// The published σ of a and ω̇ and the RMS of their actual error at rest (8 s, after 1.5 s).
+void rest_checks(const PoseDifferentiatorParams& params, Row& row) {
+  PoseDifferentiator diff(params);
+  sim::PoseNoise noise(10e-6, 1e-5, 3);
+  Eigen::Array<double, 2, 3> e2 = Eigen::Array<double, 2, 3>::Zero();
+  int n = 0;
+  for (int k = 0; k * 0.002 <= 8.0; ++k) {
+    diff.update({k * 0.002, noise.position(Eigen::Vector3d(0.5, 0.0, 0.4)),
+                 noise.orientation(Eigen::Quaterniond::Identity())});
+    if (k * 0.002 < 1.5) continue;
+    e2.row(0) += diff.estimate().a_base_sensor.array().square().transpose();
+    e2.row(1) += diff.estimate().domega_sensor.array().square().transpose();
+    ++n;
+  }
+  row.sigma_a = diff.estimate().a_base_sensor_std.x();
+  row.sigma_domega = diff.estimate().domega_sensor_std.x();
+  row.noise_a = std::sqrt(e2.row(0).mean() / n);
+  row.noise_domega = std::sqrt(e2.row(1).mean() / n);
+}
+
+TEST(PoseDifferentiatorInSimulation, VariantTable) {
+  // Every variant side by side (docs/estimation.md). The constant-jerk error-state filter has the
+  // smallest heavy-payload residual.
+  std::vector<double> frequencies;
+  for (double f = 0.0; f <= 20.0; f += 0.5) frequencies.push_back(f);
+  for (double f : {25.0, 30.0, 40.0, 50.0}) frequencies.push_back(f);
+  const trajectory::SinusoidTrajectory sinusoid = trajectory::SinusoidTrajectory::standard();
+  const trajectory::MinimumJerkTrajectory min_jerk = trajectory::MinimumJerkTrajectory::standard();
+  std::vector<Row> rows;
+  for (const Variant& v : variants()) {
+    Row row;
+    row.name = v.name;
+    PoseDifferentiator a(v.params), b(v.params);
+    row.sinusoid = test::track(a, {.trajectory = &sinusoid, .settle = 1.5, .position_noise = 10e-6, .rotation_noise = 1e-5});
+    row.min_jerk = test::track(b, {.trajectory = &min_jerk, .settle = 1.5, .position_noise = 10e-6, .rotation_noise = 1e-5});
+    rest_checks(v.params, row);
+    const std::vector<FrequencyPoint> response = frequency_response(v.params, frequencies);
+    row.peak_a = linear_peak(response);
+    row.peak_domega = angular_peak(response);
+    row.residual_25 = residual("free_motion", v.params, 25.0, false);
+    rows.push_back(row);
+  }
+  std::printf("| variant | a RMS sin / mj (m/s²) | a lag sin / mj (ms) | ω̇ RMS sin / mj (rad/s²) | "
+              "ω̇ lag sin / mj (ms) | at rest σ a, ω̇ (actual RMS) | gain peak a, ω̇ (dB @ Hz) | "
+              "25 kg residual (N) |\n");
+  for (const Row& r : rows) {
+    std::printf("| %s | %.3f / %.3f | %.0f / %.0f | %.3f / %.3f | %.0f / %.0f | %.3f, %.3f (%.3f, %.3f) "
+                "| %+.1f @ %.1f, %+.1f @ %.1f | %.2f |\n", r.name.c_str(), r.sinusoid.a.rms,
+                r.min_jerk.a.rms, 1e3 * r.sinusoid.a_lag, 1e3 * r.min_jerk.a_lag, r.sinusoid.domega.rms,
+                r.min_jerk.domega.rms, 1e3 * r.sinusoid.domega_lag, 1e3 * r.min_jerk.domega_lag,
+                r.sigma_a, r.sigma_domega, r.noise_a, r.noise_domega, r.peak_a.gain_db,
+                r.peak_a.frequency, r.peak_domega.gain_db, r.peak_domega.frequency, r.residual_25);
+  }
+  const std::string jerk_name = "constant_jerk/eskf";
+  double best = 1e300;
+  std::string best_name;
+  for (const Row& r : rows)
+    if (r.residual_25 < best) best = r.residual_25, best_name = r.name;
+  const auto it = std::find_if(rows.begin(), rows.end(), [&](const Row& r) { return r.name == jerk_name; });
+  ASSERT_NE(it, rows.end());
+  EXPECT_LE(it->residual_25, 1.001 * best) << "lowest: " << best_name;
+}
+
+}  // namespace
+}  // namespace loadcomp::estimation
