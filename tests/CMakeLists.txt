@@ -3,8 +3,10 @@ include(GoogleTest)
 
 # loadcomp_add_test(<name> <source> [LIBS ...]): one executable per test file, mirroring src/.
 # A test that needs a part which is not built (LOADCOMP_BUILD_*=OFF) is left out.
+# loadcomp_add_test(<name> <source> [SERIAL] [LIBS ...]): SERIAL runs each of its tests alone
+# (ctest RUN_SERIAL): they keep a robot's cycle over UDP, which other tests' load would delay.
 function(loadcomp_add_test name source)
-  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "SERIAL" "" "LIBS" ${ARGN})
   foreach(lib IN LISTS ARG_LIBS)
     if(NOT TARGET ${lib})
       set_property(GLOBAL APPEND PROPERTY LOADCOMP_TESTS_LEFT_OUT ${name})
@@ -14,7 +16,7 @@ function(loadcomp_add_test name source)
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE loadcomp::loadcomp loadcomp_test_support GTest::gtest_main
                         ${ARG_LIBS} loadcomp_warnings)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 RUN_SERIAL ${ARG_SERIAL})
 endfunction()
 
 add_library(loadcomp_test_support STATIC support/allocation_counter.cpp)

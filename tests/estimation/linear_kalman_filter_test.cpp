@@ -81,7 +81,7 @@ void expect_per_axis_form_equals_full_form() {
   const Eigen::Vector3d p0 = trajectory.at(0.0).p_base;
   filter.initialize(p0);
   full.initialize(p0);
-  double max_x = 0.0, max_P = 0.0, largest_P = 0.0;
+  double max_x = 0.0, max_P = 0.0;
   for (int k = 0; k < 5000; ++k) {
     const double dt = rng.uniform(0.5e-3, 6e-3);
     t += dt;

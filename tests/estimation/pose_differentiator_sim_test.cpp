@@ -31,7 +31,7 @@ double residual(const std::string& scenario, const PoseDifferentiatorParams& dif
   s.loop.sensor.offset_drift.setZero();
   s.loop.pipeline.differentiator = differentiator;
   s.loop.pipeline.contact.sensor_range = s.loop.sensor.range;
-  s.loop.pipeline.contact.estimate_offset = false;
+  s.loop.pipeline.contact.offset_mode = contact::OffsetMode::kFixed;
   s.loop.pipeline.contact.compensation.offset = s.loop.sensor.offset;
   sim::ClosedLoop loop = sim::make_closed_loop(s);
   double e2 = 0.0;
@@ -60,10 +60,13 @@ TEST(PoseDifferentiatorInSimulation, HeavyPayloadResidualFollowsTheAccelerationE
   EXPECT_LT(jerk_25, 0.6 * paper_25);
 }
 
-TEST(PoseDifferentiatorInSimulation, JerkModelOvershootDoesNotAmplifyACompliantMount) {
-  // The mount rings at 20 Hz (translation) and 30 Hz (rotation). The ringing adds to the
-  // residual of every variant; the jerk model's +6.5 dB near 10 Hz does not make it larger,
-  // because the robot's own motion has no content there and â is at −5 dB at 20 Hz.
+TEST(PoseDifferentiatorInSimulation, CompliantMountAndTheJerkModelsOvershoot) {
+  // The mount rings at 20 Hz (translation) and 30 Hz (rotation). Open loop (free motion) the
+  // ringing adds about the same to every variant: the robot's programmed motion has no content
+  // near 10 Hz. Closed loop (hand guiding, the default contact chain) the reference the
+  // admittance commands carries the ringing back, and the jerk model's +6.5 dB near 10 Hz
+  // amplifies it: on the compliant mount it does worse than the paper's model; the tuning that
+  // bounds the peak at +2 dB (white jerk) does better than both.
   const auto added = [](double rigid, double compliant) {
     return std::sqrt(std::max(0.0, compliant * compliant - rigid * rigid));
   };
@@ -75,12 +78,22 @@ TEST(PoseDifferentiatorInSimulation, JerkModelOvershootDoesNotAmplifyACompliantM
     const double b_rigid = residual(scenario, test::bounded_peak_params(), 25.0, false);
     const double b_mount = residual(scenario, test::bounded_peak_params(), 25.0, true);
     const double p_added = added(p_rigid, p_mount), d_added = added(d_rigid, d_mount);
+    const double b_added = added(b_rigid, b_mount);
     std::printf("%s, 25 kg, force residual RMS rigid / compliant (added by the mount): paper "
                 "%.2f / %.2f N (%.2f N), constant_jerk %.2f / %.2f N (%.2f N), +2 dB tuning %.2f / %.2f N "
                 "(%.2f N)\n", scenario, p_rigid, p_mount, p_added, d_rigid, d_mount, d_added,
-                b_rigid, b_mount, added(b_rigid, b_mount));
-    EXPECT_LT(d_mount, p_mount) << scenario;
-    EXPECT_LT(d_added, 1.1 * p_added) << scenario;
+                b_rigid, b_mount, b_added);
+    EXPECT_LT(d_rigid, 0.7 * p_rigid) << scenario;
+    EXPECT_LT(b_mount, p_mount) << scenario;
+    EXPECT_LT(b_added, d_added) << scenario;
+    if (std::string(scenario) == "free_motion") {
+      EXPECT_LT(d_mount, p_mount);
+      EXPECT_LT(d_added, 1.1 * p_added);
+    } else {
+      // Measured: 5.31 N against 4.96 N; the mount adds 4.81 N against 3.28 N.
+      EXPECT_GT(d_mount, p_mount);
+      EXPECT_GT(d_added, 1.2 * p_added);
+    }
   }
 }
 

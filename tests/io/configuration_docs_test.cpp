@@ -121,12 +121,25 @@ TEST(ConfigurationDocs, DefaultsInTheKeyTablesEqualDefaultYaml) {
     }
     if (line.rfind("## ", 0) == 0) in_keys = false;  // Errors, Adding a section
     if (!in_keys || line.rfind("| ", 0) != 0) continue;
+    // Cells split at '|', except an escaped "\|" (a choice inside a cell).
     std::vector<std::string> cells;
-    std::stringstream row(line.substr(1));
-    for (std::string cell; std::getline(row, cell, '|');) {
-      const std::size_t a = cell.find_first_not_of(' '), b = cell.find_last_not_of(' ');
-      cells.push_back(a == std::string::npos ? "" : cell.substr(a, b - a + 1));
+    std::string text;
+    const auto end_cell = [&] {
+      const std::size_t a = text.find_first_not_of(' '), b = text.find_last_not_of(' ');
+      cells.push_back(a == std::string::npos ? "" : text.substr(a, b - a + 1));
+      text.clear();
+    };
+    for (std::size_t i = 1; i < line.size(); ++i) {
+      if (line[i] == '\\' && i + 1 < line.size() && line[i + 1] == '|') {
+        text += '|';
+        ++i;
+      } else if (line[i] == '|') {
+        end_cell();
+      } else {
+        text += line[i];
+      }
     }
+    if (text.find_first_not_of(' ') != std::string::npos) end_cell();
     if (cells.empty()) continue;
     if (cells[0] == "key") {
       for (std::size_t i = 0; i < cells.size(); ++i)
