@@ -282,6 +282,10 @@ class Section {
   double number(const YAML::Node& node, const YAML::Node& at, const std::string& name,
                 Bound bound) const {
     double value = 0.0;
+    // A quoted scalar ("1.5") is a YAML string, whatever it spells: yaml-cpp tags it "!".
+    if (node.IsScalar() && node.Tag() == "!")
+      fail_at(at, name, "expected a number, got the string \"" + node.Scalar() +
+                            "\" (numbers are written without quotes)");
     if (!node.IsScalar() || !YAML::convert<double>::decode(node, value))
       fail_at(at, name, "expected a number, got " + describe(node));
     if (std::isnan(value)) fail_at(at, name, "must be finite, got " + node.Scalar());

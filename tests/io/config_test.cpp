@@ -347,6 +347,11 @@ INSTANTIATE_TEST_SUITE_P(
         Rejection{"differentiator:\n  max_dt: fast\n",
                   "cfg.yaml:2: differentiator.max_dt: expected a number, got 'fast'"},
         Rejection{"gravity: [0, 0, g]", "cfg.yaml:1: gravity[2]: expected a number, got 'g'"},
+        // A quoted number is a YAML string.
+        Rejection{"load:\n  mass: \"1.5\"\n",
+                  "cfg.yaml:2: load.mass: expected a number, got the string \"1.5\""},
+        Rejection{"gravity: [0, 0, '-9.81']",
+                  "cfg.yaml:1: gravity[2]: expected a number, got the string \"-9.81\""},
         Rejection{"gravity: -9.81",
                   "cfg.yaml:1: gravity: expected a sequence of 3 numbers, got '-9.81'"},
         Rejection{"differentiator: 3", "cfg.yaml:1: differentiator: expected a map, got '3'"},
@@ -389,7 +394,8 @@ INSTANTIATE_TEST_SUITE_P(
                   "cfg.yaml:2: differentiator.quaternion_norm_tolerance: unknown key"},
         // Non-unit rotation.
         Rejection{"flange_to_sensor:\n  rotation: [1, 0, 0, 0.1]\n",
-                  "cfg.yaml:2: flange_to_sensor.rotation: must be a unit quaternion (w, x, y, z)"},
+                  "cfg.yaml:2: flange_to_sensor.rotation: must be a unit quaternion (w, x, y, z) "
+                  "within |norm - 1| <= 0.001, its norm is 1.00499"},
         Rejection{"flange_to_sensor:\n  rotation: [0, 0, 0, 0]\n",
                   "cfg.yaml:2: flange_to_sensor.rotation: must be a unit quaternion"},
         // YAML syntax errors.
