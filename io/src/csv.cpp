@@ -200,6 +200,23 @@ bool LineReader::next(std::string_view& line) {
 
 // ---------------------------------------------------------------------------------------------
 
+namespace {
+
+/// " (…: fields are separated by ',', not ';')" when a one-field header holds another common
+/// delimiter; empty otherwise.
+std::string delimiter_hint(const std::vector<std::string>& header) {
+  if (header.size() != 1) return {};
+  for (const char delimiter : {';', '\t', '|', ' '}) {
+    if (header[0].find(delimiter) == std::string::npos) continue;
+    const std::string name = delimiter == '\t' ? "a tab" : std::string("'") + delimiter + "'";
+    return " (the header is one field, '" + header[0].substr(0, 40) +
+           "': fields must be separated by ',', not " + name + ")";
+  }
+  return {};
+}
+
+}  // namespace
+
 CsvReader::CsvReader(const std::string& path, std::vector<std::string> columns)
     : lines_(path), columns_(std::move(columns)) {
   std::string_view line;
@@ -209,7 +226,8 @@ CsvReader::CsvReader(const std::string& path, std::vector<std::string> columns)
   for (std::size_t c = 0; c < columns_.size(); ++c) {
     const auto first = std::find(header_.begin(), header_.end(), columns_[c]);
     if (first == header_.end())
-      throw CsvError(path, 1, columns_[c], "required column missing from the header");
+      throw CsvError(path, 1, columns_[c],
+                     "required column missing from the header" + delimiter_hint(header_));
     if (std::find(first + 1, header_.end(), columns_[c]) != header_.end())
       throw CsvError(path, 1, columns_[c], "column appears more than once in the header");
     slot_of_field_[static_cast<std::size_t>(first - header_.begin())] = static_cast<int>(c);

@@ -121,6 +121,32 @@ TEST(CsvReader, MissingColumnIsNamed) {
   std::filesystem::remove(path);
 }
 
+TEST(CsvReader, AnotherDelimiterIsNamedInTheMessage) {
+  for (const auto& [contents, hint] :
+       {std::pair{"t;px;py\n0;1;2\n", "not ';'"}, std::pair{"t\tpx\tpy\n0\t1\t2\n", "not a tab"}}) {
+    const auto path = temp_file("semicolon.csv", contents);
+    try {
+      CsvReader reader(path, {"t", "px"});
+      ADD_FAILURE() << "no error for " << contents;
+    } catch (const CsvError& e) {
+      EXPECT_EQ(e.column(), "t");
+      EXPECT_NE(std::string(e.what()).find("fields must be separated by ','"), std::string::npos)
+          << e.what();
+      EXPECT_NE(std::string(e.what()).find(hint), std::string::npos) << e.what();
+    }
+    std::filesystem::remove(path);
+  }
+  // A comma-separated header that lacks the column gets no delimiter hint.
+  const auto path = temp_file("nohint.csv", "t,px py\n0,1\n");
+  try {
+    CsvReader reader(path, {"t", "px"});
+    ADD_FAILURE() << "no error";
+  } catch (const CsvError& e) {
+    EXPECT_EQ(std::string(e.what()).find("separated"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(path);
+}
+
 TEST(CsvReader, MalformedRowNamesItsLineAndColumn) {
   const auto path = temp_file("malformed.csv", "t,x,y\n0,1,2\n\n1,abc,2\n");
   CsvReader reader(path, {"t", "x"});
