@@ -3,12 +3,13 @@
 # library's); the program it builds is `loadcomp`.
 loadcomp_find(LOADCOMP_BUILD_APPS libcli11-dev CLI11)
 
-add_executable(loadcomp_app src/main.cpp)
+add_executable(loadcomp_app src/main.cpp src/contract.cpp src/json_summaries.cpp)
 set_target_properties(loadcomp_app PROPERTIES OUTPUT_NAME loadcomp)
 target_link_libraries(loadcomp_app PRIVATE loadcomp::io loadcomp::identification loadcomp::sim
                       loadcomp::demo CLI11::CLI11 loadcomp_warnings)
 # `loadcomp demo` finds the bundled log and the plot script here unless told otherwise.
-target_compile_definitions(loadcomp_app PRIVATE LOADCOMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(loadcomp_app PRIVATE LOADCOMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           LOADCOMP_VERSION="${PROJECT_VERSION}")
 
 # run and emulate: the cell runner and the emulated cell (drivers/), when built.
 if(TARGET loadcomp::drivers AND TARGET loadcomp::emulators)

@@ -4,7 +4,7 @@
 # line; a missing column, or some but not all wrench columns, exits 2 naming it; a log that moves
 # during the offset window exits 1 saying so, unless the configuration tares the sensor;
 # excite -> generate --trajectory excitation -> identify round trip, a log without rotation
-# exits 3; bad options fail.
+# exits 3; bad options fail. The exit-code table and the messages: cli_contract_test.sh.
 set -u
 loadcomp=$1
 dir=$2
@@ -13,14 +13,15 @@ fail() { echo "FAIL: $*" >&2; exit 1; }
 
 "$loadcomp" generate --trajectory sinusoid --seconds 2 --rate 500 --flip-sign-every 300 \
   --seed 3 --out "$dir/log.csv" || fail "generate exited $?"
-"$loadcomp" replay --in "$dir/log.csv" --out "$dir/out.csv" 2>"$dir/replay.err" ||
+"$loadcomp" replay --in "$dir/log.csv" --out "$dir/out.csv" >"$dir/replay.out" 2>"$dir/replay.err" ||
   fail "replay exited $?: $(cat "$dir/replay.err")"
 [ "$(wc -l <"$dir/out.csv")" -eq 1001 ] || fail "expected 1001 output lines"
-grep -q "rows written     1000" "$dir/replay.err" || fail "summary: $(cat "$dir/replay.err")"
+grep -q "rows written     1000" "$dir/replay.out" || fail "summary: $(cat "$dir/replay.out")"
+[ -s "$dir/replay.err" ] && fail "diagnostics of a clean replay: $(cat "$dir/replay.err")"
 grep -qi nan "$dir/out.csv" && fail "NaN in the output"
 head -n 1 "$dir/out.csv" | grep -q ",contact_fx,.*,human_tz,saturated,offset_ready$" ||
   fail "contact columns missing: $(head -n 1 "$dir/out.csv")"
-grep -q "offset known at t = " "$dir/replay.err" || fail "no offset: $(cat "$dir/replay.err")"
+grep -q "offset known at t = " "$dir/replay.out" || fail "no offset: $(cat "$dir/replay.out")"
 
 # A malformed row on file line 5.
 { head -n 4 "$dir/log.csv"; echo "0.008,0.5,abc,0.4,1,0,0,0$(printf ',0%.0s' $(seq 24))";
@@ -58,14 +59,14 @@ printf 'contact:\n  offset: {mode: tare}\n' >"$dir/tare.yaml"
 "$loadcomp" replay --config "$dir/tare.yaml" --in "$dir/moving.csv" --out "$dir/moving_out.csv" \
   2>/dev/null || fail "tared replay exited $?"
 
-# A configuration file: the repository's default one works, an invalid one fails with 1.
+# A configuration file: the repository's default one works, an invalid one fails with 5.
 config="$(dirname "$0")/../../config/default.yaml"
 "$loadcomp" replay --config "$config" --in "$dir/log.csv" --out "$dir/out_cfg.csv" 2>/dev/null ||
   fail "replay with $config exited $?"
 printf 'differentiator:\n  bogus: 1\n' >"$dir/bad.yaml"
 "$loadcomp" replay --config "$dir/bad.yaml" --in "$dir/log.csv" --out "$dir/x.csv" 2>/dev/null
 rc=$?
-[ $rc -eq 1 ] || fail "invalid configuration exited $rc, expected 1"
+[ $rc -eq 5 ] || fail "invalid configuration exited $rc, expected 5"
 
 # Identification round trip: excite -> generate (the same trajectory, simulated) -> identify
 # writes a load section that a configuration accepts; without rotation identify exits 3.
@@ -78,6 +79,17 @@ grep -q "condition number" "$dir/excite.out" || fail "excite summary: $(cat "$di
 "$loadcomp" identify --in "$dir/ident.csv" --out "$dir/load.yaml" >"$dir/identify.out" 2>&1 ||
   fail "identify exited $?: $(cat "$dir/identify.out")"
 grep -q "^  mass: 1.04" "$dir/load.yaml" || fail "identified mass: $(cat "$dir/load.yaml")"
+"$loadcomp" identify --json --in "$dir/ident.csv" --out "$dir/load_json.yaml" >"$dir/identify.json" \
+  2>"$dir/identify.err" || fail "identify --json exited $?: $(cat "$dir/identify.err")"
+python3 - "$dir/identify.json" <<'PY' || fail "identify --json: $(cat "$dir/identify.json")"
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert d["command"] == "identify" and d["ok"] is True and d["out"].endswith("load_json.yaml"), d
+assert abs(d["mass"] - 1.042) < 0.02 and d["mass_std"] > 0, d
+assert len(d["com"]) == 3 and len(d["inertia_com"]) == 6 and len(d["inertia_com_std"]) == 6, d
+assert d["variance_factor"] > 0 and d["condition_number"] > 1, d
+PY
+cmp -s "$dir/load.yaml" "$dir/load_json.yaml" || fail "--json changed the load section written"
 "$loadcomp" replay --config "$dir/load.yaml" --in "$dir/log.csv" --out "$dir/out_ident.csv" 2>/dev/null ||
   fail "replay with the identified load exited $?"
 awk -F, -v OFS=, 'NR > 1 { $5 = 0; $6 = 1; $7 = 0; $8 = 0 } 1' "$dir/ident.csv" >"$dir/no_rotation.csv"
@@ -85,9 +97,14 @@ awk -F, -v OFS=, 'NR > 1 { $5 = 0; $6 = 1; $7 = 0; $8 = 0 } 1' "$dir/ident.csv" 
 rc=$?
 [ $rc -eq 3 ] || fail "a log without rotation exited $rc, expected 3"
 grep -q "BADLY CONDITIONED" "$dir/no_rotation.out" || fail "unclear refusal: $(cat "$dir/no_rotation.out")"
+"$loadcomp" identify --json --in "$dir/no_rotation.csv" --out "$dir/no_rotation.yaml" \
+  >"$dir/no_rotation.json" 2>/dev/null
+rc=$?
+[ $rc -eq 3 ] || fail "identify --json of a log without rotation exited $rc, expected 3"
+python3 -c 'import json, sys; d = json.load(open(sys.argv[1])); assert d["ok"] is False and d["out"] is None, d' \
+  "$dir/no_rotation.json" || fail "identify --json refusal: $(cat "$dir/no_rotation.json")"
 [ -e "$dir/no_rotation.yaml" ] && fail "a load written for a badly conditioned log"
 
-"$loadcomp" replay --in "$dir/absent.csv" --out "$dir/x.csv" 2>/dev/null && fail "absent input accepted"
 "$loadcomp" generate --rate 0 --out "$dir/x.csv" 2>/dev/null && fail "rate 0 accepted"
 "$loadcomp" generate --trajectory circle --out "$dir/x.csv" 2>/dev/null && fail "bad trajectory accepted"
 echo "cli_test: OK"

@@ -58,9 +58,10 @@ rc=$?
 grep -q 'RSI stopped the robot after 10 late replies (Timeout 10)' "$dir/unanswered.out" ||
   fail "$(cat "$dir/unanswered.out")"
 
-# A configuration without drivers: named in the message, exit 1.
+# A configuration without drivers: named in the message, exit 5 (invalid configuration).
 printf 'rate: 250\n' >"$dir/nodrivers.yaml"
-"$loadcomp" run --config "$dir/nodrivers.yaml" >/dev/null 2>"$dir/nodrivers.err" &&
-  fail "run without drivers succeeded"
+"$loadcomp" run --config "$dir/nodrivers.yaml" >/dev/null 2>"$dir/nodrivers.err"
+rc=$?
+[ $rc -eq 5 ] || fail "run without drivers exited $rc, expected 5"
 grep -q 'drivers.robot: missing' "$dir/nodrivers.err" || fail "$(cat "$dir/nodrivers.err")"
 exit 0

@@ -9,6 +9,7 @@
 #include "loadcomp/emulators/cell_emulator.hpp"
 #include "loadcomp/io/config.hpp"
 #include "loadcomp/sim/scenario.hpp"
+#include "contract.hpp"
 
 namespace loadcomp::cli {
 namespace {
@@ -33,10 +34,9 @@ CellCommands::CellCommands(CLI::App& app) {
       "run", "Hand guiding on a real cell (drivers: in the configuration): the robot paces the "
              "loop; Ctrl-C decelerates, stops and exits");
   run_->add_option("--config", run_config_, "cell configuration with a drivers: section")
-      ->required()
-      ->check(CLI::ExistingFile);
+      ->required();
   run_->add_option("--duration", run_duration_, "stop normally after this many s (0: never)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative());
   run_->add_option("--record", record_path_,
                    "write every cycle as CSV (loadcomp replay reads it; columns in "
                    "drivers/include/loadcomp/drivers/recorder.hpp)");
@@ -48,8 +48,7 @@ CellCommands::CellCommands(CLI::App& app) {
       "emulate", "Play the cell's KUKA RSI controller and ATI Net F/T with the simulator, on the "
                  "addresses of the configuration (start `loadcomp run` first)");
   emulate_->add_option("--config", emulate_config_, "the cell configuration `loadcomp run` uses")
-      ->required()
-      ->check(CLI::ExistingFile);
+      ->required();
   emulate_->add_option("--scenario", scenario_,
                        "built-in scenario (" + [] {
                          std::string names;
@@ -59,12 +58,12 @@ CellCommands::CellCommands(CLI::App& app) {
                        }() + ") or a scenario file")
       ->capture_default_str();
   emulate_->add_option("--duration", emulate_duration_, "s (default: the scenario's)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative());
   emulate_->add_option("--sensor-rate", sensor_rate_, "RDT records per second (Net F/T: up to 7000)")
-      ->check(CLI::PositiveNumber)
+      ->check(positive())
       ->capture_default_str();
   emulate_->add_option("--timeout", timeout_, "the RSI Timeout: late replies before the robot stops")
-      ->check(CLI::PositiveNumber)
+      ->check(positive())
       ->capture_default_str();
   emulate_->add_flag("--no-realtime", emulate_no_realtime_,
                      "do not ask for SCHED_FIFO (drivers.priority) and locked memory");
@@ -77,7 +76,7 @@ int CellCommands::dispatch() {
 }
 
 int CellCommands::run() {
-  const io::Config config = io::load_config(run_config_);
+  const io::Config config = config_from(run_config_);
   drivers::RunOptions options;
   options.duration = run_duration_;
   options.record_path = record_path_;
@@ -85,12 +84,12 @@ int CellCommands::run() {
   options.realtime = !no_realtime_;
   catch_signals();
   const drivers::RunReport report = drivers::run_cell(config, options, &g_interrupted);
-  drivers::print_run_report(report, stderr);
+  drivers::print_run_report(report, stdout);
   return drivers::exit_code(report.result);
 }
 
 int CellCommands::emulate() {
-  const io::Config config = io::load_config(emulate_config_);
+  const io::Config config = config_from(emulate_config_);
   const bool file = std::filesystem::is_regular_file(scenario_);
   const sim::Scenario scenario =
       file ? sim::load_scenario(scenario_) : sim::builtin_scenario(scenario_);
@@ -111,11 +110,11 @@ int CellCommands::emulate() {
   std::fprintf(stderr, "emulate: %s\n", realtime.describe().c_str());
   catch_signals();
   const emulators::EmulatorReport report = emulator.run(&g_interrupted);
-  emulators::print_emulator_report(report, stderr);
+  emulators::print_emulator_report(report, stdout);
   return report.stop == emulators::EmulatorStop::kTimeout ||
                  report.stop == emulators::EmulatorStop::kJump
-             ? 1
-             : 0;
+             ? kExitFailed
+             : kExitOk;
 }
 
 }  // namespace loadcomp::cli

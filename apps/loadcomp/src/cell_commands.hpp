@@ -8,9 +8,11 @@
 ///                    [--sensor-rate HZ] [--timeout N] [--no-realtime]
 ///
 /// run exits 0 when it stopped normally (duration, Ctrl-C / SIGTERM) with the robot brought to
-/// rest, 1 otherwise (robot silent or never connected, sensor fault or silent, tracking error,
-/// configuration). emulate exits 0 at the end of its duration, on the reply's stop request or on
-/// Ctrl-C, 1 when the emulated controller stopped the robot (RSI timeout, commanded jump).
+/// rest, 1 otherwise (robot silent or never connected, sensor fault or silent, tracking error).
+/// emulate exits 0 at the end of its duration, on the reply's stop request or on Ctrl-C, 1 when
+/// the emulated controller stopped the robot (RSI timeout, commanded jump). Both: 5 for an
+/// invalid configuration, 6 for one that cannot be read (contract.hpp). Their final report goes
+/// to stdout, the progress to stderr.
 
 #include <string>
 

@@ -1,25 +1,27 @@
 /// @file The loadcomp command-line tool: parses the options, calls the libraries, prints.
 ///
-///   loadcomp replay   [--config FILE] --in LOG.csv --out OUT.csv
+///   loadcomp help     [SUBCOMMAND]            (also: --help after any subcommand, --version)
+///   loadcomp replay   [--config FILE] --in LOG.csv --out OUT.csv [--json]
 ///   loadcomp generate [--trajectory sinusoid|minjerk|excitation] [--seconds S] [--rate HZ]
 ///                     [--rest S] [--ft-exact] [--push-every S] ... --out LOG.csv
-///   loadcomp demo     [--config FILE] [--in LOG.csv] [--out-dir DIR] [--quick]
+///   loadcomp demo     [--config FILE] [--in LOG.csv] [--out-dir DIR] [--quick] [--json]
 ///   loadcomp excite   [--config FILE] [--seconds 24] [--rate HZ] [limits...] --out TRAJ.csv
-///   loadcomp identify [--config FILE] --in LOG.csv --out LOAD.yaml
-///   loadcomp rt-check [--config FILE] [--rate 500] [--seconds 10] [--priority 80]
+///   loadcomp identify [--config FILE] --in LOG.csv --out LOAD.yaml [--json]
+///   loadcomp rt-check [--config FILE] [--rate 500] [--seconds 10] [--priority 80] [--json]
 ///   loadcomp run      --config CELL.yaml [--duration S] [--record FILE.csv] [--dry-run]
 ///   loadcomp emulate  --config CELL.yaml [--scenario NAME] [--duration S]
 ///
-/// Exit codes: 0 success; 1 failure (file not readable or writable, invalid configuration or
-/// option, demo outside its bounds); 2 malformed input (missing column, bad row: the message
-/// names the file, line and column); 3 identify: the log does not determine the load (badly
-/// conditioned, not excited, too few samples). CLI11 usage errors keep CLI11's codes.
+/// Results (summaries, `--json` documents) go to stdout; diagnostics (errors, warnings,
+/// progress) to stderr. Every input file is checked readable and every output file writable
+/// before any work. Exit codes: contract.hpp (the table in apps/loadcomp/README.md).
 
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <exception>
 #include <iostream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -33,6 +35,8 @@
 #include "loadcomp/demo/report.hpp"
 #include "loadcomp/sim/generate.hpp"
 #include "loadcomp/sim/rt_check.hpp"
+#include "contract.hpp"
+#include "json_summaries.hpp"
 #ifdef LOADCOMP_WITH_DRIVERS
 #include "cell_commands.hpp"
 #endif
@@ -40,18 +44,14 @@
 #ifndef LOADCOMP_SOURCE_DIR
 #define LOADCOMP_SOURCE_DIR "."
 #endif
+#ifndef LOADCOMP_VERSION
+#define LOADCOMP_VERSION "unknown"
+#endif
 
 namespace {
 
 using namespace loadcomp;
-
-constexpr int kExitFailure = 1;
-constexpr int kExitMalformed = 2;
-constexpr int kExitBadData = 3;  ///< identify: the log does not determine the load
-
-io::Config config_from(const std::string& path) {
-  return path.empty() ? io::Config{} : io::load_config(path);
-}
+using namespace loadcomp::cli;
 
 /// "\r  37 %" on a terminal, nothing otherwise.
 std::function<void(std::uint64_t, std::uint64_t)> terminal_progress() {
@@ -68,20 +68,27 @@ std::function<void(std::uint64_t, std::uint64_t)> terminal_progress() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"loadcomp: payload dynamics compensation for hand guiding (tools)"};
+  CLI::App app{"loadcomp: payload dynamics compensation for hand guiding (tools)", "loadcomp"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("loadcomp ") + LOADCOMP_VERSION);
+
+  std::string help_topic;
+  auto* help_cmd = app.add_subcommand("help", "Show the help of loadcomp or of one subcommand");
+  help_cmd->add_option("subcommand", help_topic, "the subcommand to describe");
 
   std::string config_path, in_path, out_path;
   auto* replay_cmd = app.add_subcommand(
       "replay", "Estimate velocities and accelerations from a logged flange-pose trajectory");
   replay_cmd->add_option("--config", config_path, "YAML configuration (default: built-in)")
-      ->check(CLI::ExistingFile);
+      ;
   replay_cmd->add_option("--in", in_path,
                          "input CSV: t, px, py, pz, qw, qx, qy, qz, optionally fx..tz (by name)")
       ->required();
   replay_cmd->add_option("--out", out_path,
                          "output CSV: t, estimates, their standard deviations, contact outputs")
       ->required();
+  bool replay_json = false;
+  replay_cmd->add_flag("--json", replay_json, "the summary as one JSON object on stdout");
 
   sim::GenerateOptions gen;
   std::string trajectory = "minjerk", gen_config_path, gen_out;
@@ -90,8 +97,11 @@ int main(int argc, char** argv) {
   generate_cmd->add_option("--trajectory", trajectory, "sinusoid, minjerk or excitation")
       ->check(CLI::IsMember({"sinusoid", "minjerk", "excitation"}))
       ->capture_default_str();
-  generate_cmd->add_option("--seconds", gen.seconds, "length, s")->capture_default_str();
-  generate_cmd->add_option("--rate", gen.rate, "sample rate, Hz")->capture_default_str();
+  generate_cmd->add_option("--seconds", gen.seconds, "length, s")->check(positive())
+      ->capture_default_str();
+  generate_cmd->add_option("--rate", gen.rate, "sample rate, Hz (default: the configuration's)")
+      ->check(positive())
+      ->capture_default_str();
   generate_cmd->add_option("--noise-position", gen.noise_position, "position noise sigma, m")
       ->capture_default_str();
   generate_cmd->add_option("--noise-rotation", gen.noise_rotation, "rotation noise sigma, rad")
@@ -101,6 +111,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   generate_cmd->add_option("--seed", gen.seed, "noise seed")->capture_default_str();
   generate_cmd->add_option("--rest", gen.rest, "rest at the start pose before the motion, s")
+      ->check(non_negative())
       ->capture_default_str();
   bool ft_exact = false;
   generate_cmd->add_flag("--ft-exact", ft_exact,
@@ -113,7 +124,7 @@ int main(int argc, char** argv) {
   generate_cmd->add_option("--config", gen_config_path,
                            "YAML configuration whose flange_to_sensor, gravity, load and "
                            "sensor are simulated")
-      ->check(CLI::ExistingFile);
+      ;
   generate_cmd->add_option("--out", gen_out, "output CSV")->required();
 
   std::string demo_config_path;
@@ -127,8 +138,11 @@ int main(int argc, char** argv) {
   demo_cmd->add_option("--out-dir", demo_report.out_dir, "the report folder (report.md, CSVs, PNGs)")
       ->capture_default_str();
   demo_cmd->add_flag("--quick", demo_report.quick, "shorter scenarios (for tests)");
+  bool demo_json = false;
+  demo_cmd->add_flag("--json", demo_json,
+                     "the figures of merit as one JSON object on stdout (progress on stderr)");
   demo_cmd->add_option("--config", demo_config_path, "YAML configuration (default: built-in)")
-      ->check(CLI::ExistingFile);
+      ;
 
   identification::ExciteOptions excite;
   std::string excite_config_path, excite_out;
@@ -138,13 +152,15 @@ int main(int argc, char** argv) {
       "excite", "Write an exciting trajectory (flange poses) for payload identification");
   excite_cmd->add_option("--config", excite_config_path,
                          "YAML configuration: flange_to_sensor, gravity, rate (default: built-in)")
-      ->check(CLI::ExistingFile);
+      ;
   excite_cmd->add_option("--out", excite_out, "output CSV: t, flange pose, v, a, w, dw")
       ->required();
   excite_cmd->add_option("--seconds", excite.excitation.duration, "length, s")
+      ->check(positive())
       ->capture_default_str();
   excite_cmd->add_option("--rate", excite_rate,
-                         "rows per second, Hz (default: the configuration's rate)");
+                         "rows per second, Hz (default: the configuration's rate)")
+      ->check(positive());
   excite_cmd->add_option("--max-speed", excite.excitation.max_speed, "m/s, sensor origin")
       ->capture_default_str();
   excite_cmd->add_option("--max-acceleration", excite.excitation.max_acceleration, "m/s^2")
@@ -181,7 +197,7 @@ int main(int argc, char** argv) {
   identify_cmd->add_option("--config", ident_config_path,
                            "YAML configuration: differentiator, flange_to_sensor, gravity, sensor "
                            "(default: built-in)")
-      ->check(CLI::ExistingFile);
+      ;
   identify_cmd->add_option("--in", ident_in,
                            "log CSV: t, px, py, pz, qw, qx, qy, qz, fx, fy, fz, tx, ty, tz "
                            "(by name)")
@@ -198,72 +214,133 @@ int main(int argc, char** argv) {
                            ident.identification.min_angular_acceleration_rms,
                            "rad/s^2, refuse a log whose RMS |domega| is below this")
       ->capture_default_str();
+  bool identify_json = false;
+  identify_cmd->add_flag("--json", identify_json, "the summary as one JSON object on stdout");
 
   sim::RtCheckOptions rt;
   std::string rt_config_path;
   auto* rt_cmd = app.add_subcommand(
       "rt-check", "Run the pipeline in a periodic real-time loop on a simulated robot and sensor; "
                   "report cycle time, wake-up jitter and overruns");
-  rt_cmd->add_option("--rate", rt.rate, "loop rate, Hz")->check(CLI::PositiveNumber)
+  rt_cmd->add_option("--rate", rt.rate, "loop rate, Hz")->check(positive())
       ->capture_default_str();
   rt_cmd->add_option("--seconds", rt.seconds, "length of the loop, s")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->check(positive())->capture_default_str();
   rt_cmd->add_option("--priority", rt.priority, "SCHED_FIFO priority asked for")
-      ->check(CLI::Range(1, 99))->capture_default_str();
+      ->check(within(1, 99))->capture_default_str();
+  bool rt_json = false;
+  rt_cmd->add_flag("--json", rt_json, "the report as one JSON object on stdout");
   rt_cmd->add_option("--config", rt_config_path, "YAML configuration (default: built-in)")
-      ->check(CLI::ExistingFile);
+      ;
 
 #ifdef LOADCOMP_WITH_DRIVERS
   cli::CellCommands cell_commands(app);  // run, emulate
 #endif
-  CLI11_PARSE(app, argc, argv);
+  if (const std::string word = unknown_subcommand(app, argc, argv); !word.empty()) {
+    std::cerr << "loadcomp: unknown subcommand '" << word << "'; the subcommands are "
+              << subcommand_names(app) << " (loadcomp help)\n";
+    return kExitUsage;
+  }
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::Success& e) {  // --help, --version
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    const ParseFailure failure = describe_parse_error(app, e);
+    std::cerr << failure.message << "\n";
+    return failure.code;
+  }
 
   try {
+    if (*help_cmd) {
+      if (help_topic.empty()) {
+        std::cout << top_level_help(app);
+        return kExitOk;
+      }
+      for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; }))
+        if (sub->check_name(help_topic)) {
+          std::cout << sub->help(app.get_name());
+          return kExitOk;
+        }
+      throw UsageError("help: unknown subcommand '" + help_topic + "' (loadcomp help)");
+    }
 #ifdef LOADCOMP_WITH_DRIVERS
     if (const int code = cell_commands.dispatch(); code >= 0) return code;
 #endif
     if (*rt_cmd) {
-      rt.pipeline = config_from(rt_config_path).pipeline_params();
+      const io::Config config = config_from(rt_config_path);
+      rt.pipeline = config.pipeline_params();
       const sim::RtCheckReport result = sim::run_rt_check(rt);
-      sim::print_rt_check_report(result, std::cout);
-      return result.ready ? 0 : kExitFailure;
+      if (rt_json)
+        write_json(result, std::cout);
+      else
+        sim::print_rt_check_report(result, std::cout);
+      if (!result.ready)
+        std::cerr << "loadcomp rt-check: the pipeline did not start within --seconds " << rt.seconds
+                  << ": it needs the differentiator's start-up, then the robot at rest for the "
+                     "offset window (contact.offset.window = "
+                  << config.contact.offset_estimation.duration
+                  << " s); give a longer --seconds\n";
+      return result.ready ? kExitOk : kExitFailed;
     }
     if (*replay_cmd) {
       io::ReplayOptions options;
+      require_readable("--in", in_path);
       const io::Config config = config_from(config_path);
+      require_writable("--out", out_path);
       options.differentiator = config.differentiator;
       options.contact = config.contact;
       options.progress = terminal_progress();
       const io::ReplayReport result = io::replay(in_path, out_path, options);
-      io::print_summary(result, std::cerr);
-      return 0;
+      if (replay_json)
+        write_json(result, std::cout);
+      else
+        io::print_summary(result, std::cout);
+      return kExitOk;
     }
     if (*generate_cmd) {
       gen.trajectory = sim::parse_trajectory_kind(trajectory);
       gen.ft_noise = !ft_exact;
       if (!gen_config_path.empty()) {
-        const io::Config config = io::load_config(gen_config_path);
+        const io::Config config = config_from(gen_config_path);
         gen.flange_to_sensor = config.differentiator.flange_to_sensor;
         gen.load = config.contact.compensation.load;
         gen.g_base = config.gravity_base;
         gen.reading = config.contact.compensation.reading;
         gen.ft_range = config.contact.sensor_range;
+        if (generate_cmd->count("--rate") == 0) gen.rate = config.rate;
       }
+      require_writable("--out", gen_out);
       const std::uint64_t rows = sim::generate_log(gen, gen_out);
-      std::cerr << "generate: " << rows << " rows of " << trajectory << " -> " << gen_out << "\n";
-      return 0;
+      std::cout << "generate: " << rows << " rows of " << trajectory << " at " << gen.rate
+                << " Hz -> " << gen_out << "\n";
+      return kExitOk;
     }
     if (*demo_cmd) {
+      require_readable("--in", demo_report.replay.in_path);
       const io::Config config = config_from(demo_config_path);
       demo_report.replay.differentiator = config.differentiator;
       demo_report.replay.contact = config.contact;
-      const demo::ReportResult result = demo::run_report(demo_report, std::cout);
-      std::cout << "\n";
-      demo::print_report_summary(result, std::cout);
-      return result.passed() ? 0 : kExitFailure;
+      // With --json, stdout holds the JSON document alone: the progress goes to stderr.
+      const demo::ReportResult result =
+          demo::run_report(demo_report, demo_json ? std::cerr : std::cout);
+      if (demo_json) {
+        write_json(result, std::cout);
+      } else {
+        std::cout << "\n";
+        demo::print_report_summary(result, std::cout);
+      }
+      return result.passed() ? kExitOk : kExitFailed;
     }
     if (*excite_cmd) {
       const io::Config config = config_from(excite_config_path);
+      const double fade = excite.excitation.fade;
+      if (!(excite.excitation.duration > 2.0 * fade)) {
+        std::ostringstream what;
+        what << "excite: --seconds must exceed " << 2.0 * fade << " s (the trajectory fades in "
+             << "and out over " << fade << " s each), got " << excite.excitation.duration;
+        throw UsageError(what.str());
+      }
       excite.flange_to_sensor = config.differentiator.flange_to_sensor;
       excite.excitation.g_base = config.gravity_base;
       excite.rate = excite_rate > 0.0 ? excite_rate : config.rate;
@@ -273,39 +350,68 @@ int main(int argc, char** argv) {
       if (!excite_center.empty())
         excite.excitation.p_center =
             Eigen::Vector3d(excite_center[0], excite_center[1], excite_center[2]);
-      if (!excite_rotation.empty())
-        excite.excitation.q_center = Eigen::Quaterniond(excite_rotation[0], excite_rotation[1],
-                                                        excite_rotation[2], excite_rotation[3]);
+      if (!excite_rotation.empty()) {
+        const Eigen::Vector4d wxyz(excite_rotation[0], excite_rotation[1], excite_rotation[2],
+                                   excite_rotation[3]);
+        if (std::abs(wxyz.norm() - 1.0) > kQuaternionNormTolerance) {
+          std::ostringstream what;
+          what << "excite: --center-rotation must be a unit quaternion (w x y z) within "
+                  "|norm - 1| <= "
+               << kQuaternionNormTolerance << ", its norm is " << wxyz.norm();
+          throw UsageError(what.str());
+        }
+        excite.excitation.q_center =
+            Eigen::Quaterniond(wxyz(0), wxyz(1), wxyz(2), wxyz(3)).normalized();
+      }
+      require_writable("--out", excite_out);
       const identification::ExciteReport result = identification::write_excitation(excite, excite_out);
       identification::print_excitation_summary(result, excite, std::cout);
       std::cout << "excite: " << result.rows << " rows -> " << excite_out << "\n";
-      return 0;
+      return kExitOk;
     }
     if (*identify_cmd) {
+      require_readable("--in", ident_in);
       const io::Config config = config_from(ident_config_path);
+      // Checked before the fit, which can take a while.
+      require_writable("--out", ident_out);
       ident.differentiator = config.differentiator;
       ident.identification.reading = config.contact.compensation.reading;
       ident.g_base = config.gravity_base;
       ident.sensor_range = config.contact.sensor_range;
       const identification::IdentifyReport result = identification::identify_log(ident_in, ident);
-      identification::print_identification_summary(result, ident, std::cout);
+      if (identify_json)
+        write_json(result, result.ok() ? ident_out : std::string{}, std::cout);
+      else
+        identification::print_identification_summary(result, ident, std::cout);
       if (!result.ok()) {
         std::cerr << "loadcomp identify: " << ident_in << ": "
                   << identification::to_string(result.result.status) << " (condition number "
                   << result.result.condition_number << "); nothing written to " << ident_out
                   << "\n";
-        return kExitBadData;
+        return kExitUndetermined;
       }
       identification::write_load_yaml(result, ident, ident_out);
-      std::cout << "identify: the load section -> " << ident_out << "\n";
-      return 0;
+      if (!identify_json) std::cout << "identify: the load section -> " << ident_out << "\n";
+      return kExitOk;
     }
+  } catch (const UsageError& e) {
+    std::cerr << "loadcomp " << e.what() << "\n";
+    return kExitUsage;
+  } catch (const FileError& e) {
+    std::cerr << "loadcomp: " << e.what() << "\n";
+    return kExitFile;
+  } catch (const ConfigError& e) {
+    std::cerr << "loadcomp: invalid configuration: " << e.what() << "\n";
+    return kExitConfig;
   } catch (const io::CsvError& e) {
     std::cerr << "loadcomp: malformed input: " << e.what() << "\n";
     return kExitMalformed;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "loadcomp: invalid configuration: " << e.what() << "\n";
+    return kExitConfig;
   } catch (const std::exception& e) {
     std::cerr << "loadcomp: " << e.what() << "\n";
-    return kExitFailure;
+    return kExitFailed;
   }
-  return kExitFailure;
+  return kExitFailed;
 }
