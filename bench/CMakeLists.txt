@@ -19,3 +19,10 @@ endif()
 add_executable(loadcomp_bench differentiator_bench.cpp pipeline_bench.cpp replay_bench.cpp)
 target_link_libraries(loadcomp_bench PRIVATE loadcomp::loadcomp loadcomp::baseline loadcomp::sim
                       loadcomp::io PkgConfig::BFL benchmark::benchmark loadcomp_warnings)
+
+# stdout stays machine-readable under --benchmark_format=json.
+if(LOADCOMP_BUILD_TESTS)
+  add_test(NAME loadcomp_bench_json_stdout
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/json_stdout_test.sh $<TARGET_FILE:loadcomp_bench>)
+  set_tests_properties(loadcomp_bench_json_stdout PROPERTIES TIMEOUT 120)
+endif()

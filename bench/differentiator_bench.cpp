@@ -149,8 +149,9 @@ void verify_bfl_peer() {
     max_a = std::max(max_a, d.tail<3>().cwiseAbs().maxCoeff());
     max_a_rel = std::max(max_a_rel, d.tail<3>().norm() / std::max(1.0, ours.acceleration().norm()));
   }
-  std::printf("BFL peer vs LinearKalmanFilter over %zu steps: max |dp| %.2e m, |dv| %.2e m/s, "
-              "|da| %.2e m/s^2\n", s.size(), max_p, max_v, max_a);
+  // stderr: stdout carries the benchmark results (--benchmark_format=json must stay JSON).
+  std::fprintf(stderr, "BFL peer vs LinearKalmanFilter over %zu steps: max |dp| %.2e m, "
+               "|dv| %.2e m/s, |da| %.2e m/s^2\n", s.size(), max_p, max_v, max_a);
   if (!(max_p < 1e-9 && max_v < 1e-9 && max_a_rel < 1e-9)) {
     std::fprintf(stderr, "BFL peer disagrees with LinearKalmanFilter: aborting\n");
     std::abort();
