@@ -62,12 +62,15 @@ if(TARGET loadcomp_app)
   add_test(NAME loadcomp_cli_contract
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/apps/cli_contract_test.sh
                    $<TARGET_FILE:loadcomp_app> ${CMAKE_CURRENT_BINARY_DIR}/scratch/cli_contract)
+  add_test(NAME loadcomp_log_checks
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/apps/log_checks_test.sh
+                   $<TARGET_FILE:loadcomp_app> ${CMAKE_CURRENT_BINARY_DIR}/scratch/log_checks)
   # The demo with --json: exit 0, one JSON object on stdout saying it passed.
   add_test(NAME loadcomp_demo
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/apps/demo_json_test.sh $<TARGET_FILE:loadcomp_app>
                    ${CMAKE_CURRENT_BINARY_DIR}/demo_report)
-  set_tests_properties(loadcomp_cli_end_to_end loadcomp_cli_contract loadcomp_demo
-                       PROPERTIES TIMEOUT 120)
+  set_tests_properties(loadcomp_cli_end_to_end loadcomp_cli_contract loadcomp_log_checks
+                       loadcomp_demo PROPERTIES TIMEOUT 120)
   set_tests_properties(loadcomp_demo PROPERTIES FIXTURES_SETUP demo_report)
   add_executable(demo_report_test demo/report_test.cpp)
   target_link_libraries(demo_report_test PRIVATE loadcomp::io GTest::gtest_main loadcomp_warnings)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
@@ -14,6 +15,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "loadcomp/core/validate.hpp"
 #include "loadcomp/io/csv.hpp"
 
 namespace loadcomp::io {
@@ -74,6 +76,61 @@ void fill(OutputRow& row, const contact::ContactEstimate& e) {
     for (int i = 0; i < 6; ++i) row.values[k++] = (*w)(i);
   row.values[k++] = e.saturated ? 1.0 : 0.0;
   row.values[k++] = e.offset_ready ? 1.0 : 0.0;
+}
+
+/// Counts a row beyond one plausibility limit.
+void count_implausible(std::vector<ImplausibleRows>& implausible, const char* what,
+                       std::uint64_t line, double value, double limit) {
+  auto it = std::find_if(implausible.begin(), implausible.end(),
+                         [&](const ImplausibleRows& r) { return r.what == what; });
+  if (it == implausible.end()) {
+    implausible.push_back({what, 0, line, value, limit});
+    it = implausible.end() - 1;
+  }
+  ++it->count;
+  it->worst = std::max(it->worst, value);
+}
+
+/// 1 / median Δt (s) of the first kRateRows rows' t · time_scale; 0 with fewer than two
+/// increasing times. Throws CsvError for a log without data rows (or a malformed row).
+double measured_rate(const std::string& in_path, double time_scale) {
+  CsvReader reader(in_path, {std::string(kPoseColumns[0])});
+  std::vector<double> times;
+  double t = 0.0;
+  while (times.size() <= kRateRows && reader.next(std::span<double>(&t, 1))) times.push_back(t);
+  if (times.empty()) throw CsvError(in_path, 1, "", "a header but no data rows");
+  std::vector<double> steps;
+  for (std::size_t k = 1; k < times.size(); ++k) {
+    const double dt = (times[k] - times[k - 1]) * time_scale;
+    if (std::isfinite(dt) && dt > 0.0) steps.push_back(dt);
+  }
+  if (steps.empty()) return 0.0;
+  const auto middle = steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2);
+  std::nth_element(steps.begin(), middle, steps.end());
+  return 1.0 / *middle;
+}
+
+/// The refusal of a log whose rate is not the configured one, with the time unit that would
+/// make it match, if one does.
+std::string rate_mismatch(const std::string& in_path, double measured, double configured,
+                          const ReplayOptions& options) {
+  std::ostringstream what;
+  what << in_path << ": the log's rate is " << measured << " Hz (median time step "
+       << 1e3 / measured << " ms over its first " << kRateRows << " rows), the configured rate "
+       << configured << " Hz: they differ by more than " << 100.0 * options.rate_tolerance
+       << " %";
+  struct Unit {
+    const char* name;
+    double seconds;
+  };
+  for (const Unit unit : {Unit{"s", 1.0}, Unit{"ms", 1e-3}, Unit{"us", 1e-6}, Unit{"ns", 1e-9}}) {
+    const double rate = measured * options.time_scale / unit.seconds;
+    if (unit.seconds != options.time_scale &&
+        std::abs(rate / configured - 1.0) <= options.rate_tolerance)
+      what << "; read as " << unit.name << ", the t column gives " << rate << " Hz";
+  }
+  what << ". Set the configuration's rate to the log's, or adapt the filters to it";
+  return what.str();
 }
 
 /// Which input columns the log has: the pose, and the wrench if all six are there.
@@ -151,8 +208,8 @@ class RowFilter {
   bool filter(const InputRow& in, OutputRow& out) {
     const auto& v = in.values;
     estimation::FlangePoseSample sample;
-    sample.t = v[0];
-    sample.p_base_flange = Eigen::Vector3d(v[1], v[2], v[3]);
+    sample.t = v[0] * options_.time_scale;
+    sample.p_base_flange = options_.position_scale * Eigen::Vector3d(v[1], v[2], v[3]);
     sample.q_base_flange = Eigen::Quaterniond(v[4], v[5], v[6], v[7]);
     ++report_.rows_read;
 
@@ -166,9 +223,21 @@ class RowFilter {
       count_rejection(report_.rejected, to_string(status), in.line);
       return false;
     }
-    if (status == Status::kInitialized) ++report_.initializations;
-    if (have_previous_ && sample.q_base_flange.dot(q_previous_) < 0.0) ++report_.sign_flips;
-    q_previous_ = sample.q_base_flange;
+    if (status == Status::kInitialized) {
+      if (++report_.initializations > 1 &&
+          report_.restart_times.size() < ReplayReport::kRestartsKept)
+        report_.restart_times.push_back(sample.t);
+      t_start_ = sample.t;
+    }
+    const Eigen::Quaterniond q = sample.q_base_flange.normalized();
+    if (have_previous_) {
+      if (q.dot(q_previous_) < 0.0) ++report_.sign_flips;
+      const double step = 2.0 * std::acos(std::min(1.0, std::abs(q.dot(q_previous_))));
+      if (status != Status::kInitialized && step > options_.plausibility.max_orientation_step)
+        count_implausible(report_.implausible, "orientation step > max_orientation_step",
+                          in.line, step, options_.plausibility.max_orientation_step);
+    }
+    q_previous_ = q;
     have_previous_ = true;
 
     fill(out, differentiator_.estimate());
@@ -177,6 +246,7 @@ class RowFilter {
       count_rejection(report_.rejected, "non-finite estimate", in.line);
       return false;
     }
+    if (sample.t >= t_start_ + kStartupGrace) check_motion(out, in.line);
     if (estimator_ && !filter_contact(in, sample.t, out)) return false;
     ++report_.rows_written;
     return true;
@@ -191,6 +261,22 @@ class RowFilter {
   }
 
  private:
+  /// Counts |v|, |a|, |ω| beyond options_.plausibility.
+  void check_motion(const OutputRow& out, std::uint64_t line) {
+    const PlausibilityLimits& limits = options_.plausibility;
+    const auto norm = [&](std::size_t k) {
+      return Eigen::Map<const Eigen::Vector3d>(out.values.data() + k).norm();
+    };
+    if (const double v = norm(0); v > limits.max_speed)
+      count_implausible(report_.implausible, "|v| > max_speed", line, v, limits.max_speed);
+    if (const double a = norm(3); a > limits.max_acceleration)
+      count_implausible(report_.implausible, "|a| > max_acceleration", line, a,
+                        limits.max_acceleration);
+    if (const double w = norm(6); w > limits.max_angular_speed)
+      count_implausible(report_.implausible, "|w| > max_angular_speed", line, w,
+                        limits.max_angular_speed);
+  }
+
   bool filter_contact(const InputRow& in, double t, OutputRow& out) {
     const Vector6d reading = Eigen::Map<const Vector6d>(in.values.data() + kPoseColumns.size());
     const estimation::PoseDerivatives& motion = differentiator_.estimate();
@@ -200,7 +286,7 @@ class RowFilter {
     const Status status = estimator_->update(t, reading, motion);
     contact_time_sum_ += std::chrono::duration<double>(Clock::now() - c0).count();
     if (status == Status::kNonFinite) {
-      count_rejection(report_.rejected, "non-finite wrench", in.line);
+      count_rejection(report_.rejected, kNoReading, in.line);
       return false;
     }
     const contact::ContactEstimate& e = estimator_->estimate();
@@ -230,6 +316,7 @@ class RowFilter {
   double step_time_sum_ = 0.0, contact_time_sum_ = 0.0;
   bool have_first_ = false, have_previous_ = false;
   double t_first_ = 0.0;
+  double t_start_ = 0.0;  ///< t of the latest filter (re)start
   Eigen::Quaterniond q_previous_ = Eigen::Quaterniond::Identity();
 };
 
@@ -327,13 +414,42 @@ std::uint64_t ReplayReport::rows_rejected() const noexcept {
   return n;
 }
 
+double ReplayReport::pose_rejected_share() const noexcept {
+  std::uint64_t n = 0;
+  for (const auto& r : rejected)
+    if (r.reason != kNoReading) n += r.count;
+  return rows_read > 0 ? static_cast<double>(n) / static_cast<double>(rows_read) : 0.0;
+}
+
+std::uint64_t ReplayReport::rows_implausible() const noexcept {
+  std::uint64_t n = 0;
+  for (const auto& r : implausible) n += r.count;
+  return n;
+}
+
 ReplayReport replay(const std::string& in_path, const std::string& out_path,
-                    const ReplayOptions& options) {
+                    const ReplayOptions& requested) {
   const auto start = Clock::now();
+  require_positive(requested.time_scale, "time_scale");
+  require_positive(requested.position_scale, "position_scale");
+  require_positive(requested.rate_tolerance, "rate_tolerance");
   ReplayReport report;
   report.in_path = in_path;
   report.out_path = out_path;
-  CsvReader reader(in_path, input_columns(in_path));
+  const std::vector<std::string> columns = input_columns(in_path);
+  ReplayOptions options = requested;
+  report.configured_rate = 1.0 / requested.differentiator.nominal_dt;
+  report.measured_rate = measured_rate(in_path, options.time_scale);
+  if (report.measured_rate > 0.0 &&
+      std::abs(report.measured_rate / report.configured_rate - 1.0) > options.rate_tolerance) {
+    if (!options.adapt_rate)
+      throw RateMismatch(rate_mismatch(in_path, report.measured_rate, report.configured_rate,
+                                       options));
+    options.differentiator.nominal_dt = 1.0 / report.measured_rate;
+    options.contact.low_pass.sample_rate = report.measured_rate;
+    report.rate_adapted = true;
+  }
+  CsvReader reader(in_path, columns);
   report.contact = reader.columns().size() == kInputValues;
   RowFilter filter(options, report.contact, report);
   const std::size_t value_count = report.contact ? kOutputValues : kPoseValues;
@@ -369,6 +485,9 @@ ReplayReport replay(const std::string& in_path, const std::string& out_path,
 void print_summary(const ReplayReport& report, std::ostream& out) {
   const auto flags = out.flags();
   out << "replay " << report.in_path << " -> " << report.out_path << "\n"
+      << "  rate             " << report.measured_rate << " Hz measured (median time step), "
+      << report.configured_rate << " Hz configured"
+      << (report.rate_adapted ? ": the filters ran at the measured rate" : "") << "\n"
       << "  rows read        " << report.rows_read << "\n"
       << "  rows written     " << report.rows_written << "\n"
       << "  rows rejected    " << report.rows_rejected() << "\n";
@@ -381,7 +500,17 @@ void print_summary(const ReplayReport& report, std::ostream& out) {
     out << (r.count > r.first_lines.size() ? ", ...)" : ")") << "\n";
   }
   out << "  filter starts    " << report.initializations
-      << " (the first sample, then one per gap > max_dt)\n"
+      << " (the first sample, then one per gap > max_dt or time going back)\n";
+  if (!report.restart_times.empty()) {
+    out << "    restarts at t =";
+    for (std::size_t i = 0; i < report.restart_times.size(); ++i)
+      out << (i == 0 ? " " : ", ") << report.restart_times[i];
+    out << (report.initializations - 1 > report.restart_times.size() ? ", ... s\n" : " s\n");
+  }
+  for (const auto& r : report.implausible)
+    out << "  IMPLAUSIBLE      " << r.count << " rows with " << r.what << " = " << r.limit
+        << " (first at line " << r.first_line << ", worst " << r.worst << ")\n";
+  out
       << "  sign flips       " << report.sign_flips << " (q and -q: absorbed by the EKF)\n"
       << std::fixed << std::setprecision(2) << "  step time        "
       << report.step_time_mean * 1e6 << " us mean, " << report.step_time_max * 1e6

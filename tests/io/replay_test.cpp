@@ -299,5 +299,176 @@ TEST(ReplayContact, MovingOffsetWindowIsRefusedWithAClearMessage) {
   for (const auto& p : {log, pushed, out}) std::filesystem::remove(p);
 }
 
+// ---------------------------------------------------------------------------------------------
+// Logs from real robots: units, rate, plausibility, restarts.
+
+/// A pose log of n rows dt apart (pose_row: vx = 0.1 m/s, ω = 0.3 rad/s about z); t and the
+/// position multiplied by t_unit and p_unit (1000: ms, mm).
+std::string pose_log(int n, double dt, double t_unit = 1.0, double p_unit = 1.0) {
+  std::string log = "t,px,py,pz,qw,qx,qy,qz\n";
+  for (int i = 0; i < n; ++i) {
+    const double t = i * dt, angle = 0.3 * t;
+    std::ostringstream s;
+    s.precision(17);
+    s << t * t_unit << "," << (0.5 + 0.1 * t) * p_unit << ",0," << 0.4 * p_unit << ","
+      << std::cos(angle / 2) << ",0,0," << std::sin(angle / 2) << "\n";
+    log += s.str();
+  }
+  return log;
+}
+
+/// Column `name` of every data row of a replay output.
+std::vector<double> column(const std::string& path, const std::string& name) {
+  const auto lines = read_lines(path);
+  const auto header = split(lines.at(0));
+  const auto k = static_cast<std::size_t>(std::find(header.begin(), header.end(), name) -
+                                          header.begin());
+  std::vector<double> values;
+  for (std::size_t i = 1; i < lines.size(); ++i) values.push_back(std::stod(split(lines[i]).at(k)));
+  return values;
+}
+
+TEST(ReplayRealLogs, HeaderOnlyLogIsMalformedAndLeavesNoOutput) {
+  const auto in = temp_file("header_only.csv", "t,px,py,pz,qw,qx,qy,qz\n");
+  const auto out = temp_path("header_only_out.csv");
+  try {
+    replay(in, out);
+    FAIL() << "a header-only log was accepted";
+  } catch (const CsvError& e) {
+    EXPECT_NE(std::string(e.what()).find("no data rows"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(std::filesystem::exists(out));
+  std::filesystem::remove(in);
+}
+
+TEST(ReplayRealLogs, RateMismatchIsRefusedUnlessAdaptedAndAdaptingEqualsConfiguringIt) {
+  const auto in = temp_file("250hz.csv", pose_log(1000, 0.004));
+  const auto out = temp_path("250hz_out.csv"), configured = temp_path("250hz_configured.csv");
+  try {
+    replay(in, out);  // configured for 500 Hz
+    FAIL() << "a 250 Hz log replayed at 500 Hz";
+  } catch (const RateMismatch& e) {
+    EXPECT_NE(std::string(e.what()).find("the log's rate is 250 Hz"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("the configured rate 500 Hz"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(std::filesystem::exists(out));
+
+  ReplayOptions adapt;
+  adapt.adapt_rate = true;
+  const ReplayReport adapted = replay(in, out, adapt);
+  EXPECT_TRUE(adapted.rate_adapted);
+  EXPECT_NEAR(adapted.measured_rate, 250.0, 1e-6);
+  EXPECT_DOUBLE_EQ(adapted.configured_rate, 500.0);
+  ReplayOptions at_250;
+  at_250.differentiator.nominal_dt = 1.0 / 250.0;
+  at_250.contact.low_pass.sample_rate = 250.0;
+  const ReplayReport direct = replay(in, configured, at_250);
+  EXPECT_FALSE(direct.rate_adapted);
+  for (const char* name : {"t", "vx", "ax", "wz", "ax_std"}) {
+    const auto expected = column(configured, name), got = column(out, name);
+    ASSERT_EQ(expected.size(), got.size());
+    for (std::size_t i = 0; i < got.size(); ++i)
+      ASSERT_NEAR(got[i], expected[i], 1e-9 + 1e-7 * std::abs(expected[i])) << name << " row " << i;
+  }
+  EXPECT_NEAR(column(out, "vx").back(), 0.1, 1e-3);
+
+  // Within the tolerance: no refusal, nothing adapted.
+  ReplayOptions loose;
+  loose.rate_tolerance = 1.5;
+  EXPECT_FALSE(replay(in, out, loose).rate_adapted);
+  for (const auto& p : {in, out, configured}) std::filesystem::remove(p);
+}
+
+TEST(ReplayRealLogs, MillisecondsAndMillimetresAreConvertedAtTheEdge) {
+  const auto si = temp_file("si.csv", pose_log(1500, 0.002));
+  const auto ms_mm = temp_file("ms_mm.csv", pose_log(1500, 0.002, 1e3, 1e3));
+  const auto si_out = temp_path("si_out.csv"), ms_mm_out = temp_path("ms_mm_out.csv");
+  // Read as seconds, millisecond timestamps are a 0.5 Hz log, and the message says so.
+  try {
+    replay(ms_mm, ms_mm_out);
+    FAIL() << "millisecond timestamps read as seconds";
+  } catch (const RateMismatch& e) {
+    EXPECT_NE(std::string(e.what()).find("read as ms, the t column gives 500 Hz"),
+              std::string::npos) << e.what();
+  }
+  replay(si, si_out);
+  ReplayOptions units;
+  units.time_scale = 1e-3;
+  units.position_scale = 1e-3;
+  const ReplayReport report = replay(ms_mm, ms_mm_out, units);
+  EXPECT_NEAR(report.measured_rate, 500.0, 1e-6);
+  EXPECT_TRUE(report.implausible.empty());
+  for (const char* name : {"t", "vx", "ax", "wz", "vx_std"}) {
+    const auto expected = column(si_out, name), got = column(ms_mm_out, name);
+    ASSERT_EQ(expected.size(), got.size());
+    for (std::size_t i = 0; i < got.size(); ++i)
+      ASSERT_NEAR(got[i], expected[i], 1e-9 + 1e-6 * std::abs(expected[i])) << name << " row " << i;
+  }
+  for (const auto& p : {si, ms_mm, si_out, ms_mm_out}) std::filesystem::remove(p);
+}
+
+TEST(ReplayRealLogs, MillimetresReadAsMetresAreImplausible) {
+  const auto in = temp_file("mm.csv", pose_log(1500, 0.002, 1.0, 1e3));
+  const auto out = temp_path("mm_out.csv");
+  const ReplayReport report = replay(in, out);  // 0.1 m/s becomes 100 m/s
+  const auto speed = std::find_if(report.implausible.begin(), report.implausible.end(),
+                                  [](const ImplausibleRows& r) { return r.what == "|v| > max_speed"; });
+  ASSERT_NE(speed, report.implausible.end());
+  const ImplausibleRows& r = *speed;
+  EXPECT_DOUBLE_EQ(r.limit, 10.0);
+  EXPECT_NEAR(r.worst, 100.0, 5.0);
+  EXPECT_GT(r.count, 1000u);
+  EXPECT_GE(r.first_line, 52u);  // after the 0.1 s start-up
+  std::ostringstream summary;
+  print_summary(report, summary);
+  EXPECT_NE(summary.str().find("IMPLAUSIBLE"), std::string::npos) << summary.str();
+  for (const auto& p : {in, out}) std::filesystem::remove(p);
+}
+
+TEST(ReplayRealLogs, OrientationJumpIsCountedAtItsLine) {
+  std::string log = "t,px,py,pz,qw,qx,qy,qz\n";
+  for (int i = 0; i < 1000; ++i) {
+    const double t = i * 0.002;
+    // From row 600 (line 602) on, a 90° rotation about x more: one jump, then smooth again.
+    log += i < 600 ? pose_row(t) + "\n"
+                   : std::to_string(t) + ",0.5,0,0.4,0.70710678118654757,0.70710678118654757,0,0\n";
+  }
+  const auto in = temp_file("jump.csv", log), out = temp_path("jump_out.csv");
+  const ReplayReport report = replay(in, out);
+  const auto jump = std::find_if(report.implausible.begin(), report.implausible.end(),
+                                 [](const ImplausibleRows& r) {
+                                   return r.what == "orientation step > max_orientation_step";
+                                 });
+  ASSERT_NE(jump, report.implausible.end());
+  EXPECT_EQ(jump->count, 1u);
+  EXPECT_EQ(jump->first_line, 602u);
+  EXPECT_NEAR(jump->worst, M_PI / 2, 0.05);
+  // A log without the jump has none.
+  const auto smooth = temp_file("smooth.csv", pose_log(1000, 0.002));
+  EXPECT_TRUE(replay(smooth, out).implausible.empty());
+  for (const auto& p : {in, out, smooth}) std::filesystem::remove(p);
+}
+
+TEST(ReplayRealLogs, RestartTimesAndTheRejectedShareAreReported) {
+  // Two logs one after the other: the second's times go back (rejected until they pass the
+  // first's end), then a 1 s gap restarts the filters.
+  std::string log = pose_log(500, 0.002);
+  const std::string second = pose_log(500, 0.002);
+  log += second.substr(second.find('\n') + 1);
+  for (int i = 0; i < 100; ++i) log += pose_row(2.0 + i * 0.002) + "\n";
+  const auto in = temp_file("concatenated.csv", log), out = temp_path("concatenated_out.csv");
+  const ReplayReport report = replay(in, out);
+  EXPECT_EQ(report.rows_read, 1100u);
+  EXPECT_EQ(report.rows_rejected(), 500u);
+  EXPECT_NEAR(report.pose_rejected_share(), 500.0 / 1100.0, 1e-12);
+  EXPECT_EQ(report.initializations, 2u);
+  ASSERT_EQ(report.restart_times.size(), 1u);
+  EXPECT_DOUBLE_EQ(report.restart_times[0], 2.0);
+  std::ostringstream summary;
+  print_summary(report, summary);
+  EXPECT_NE(summary.str().find("restarts at t = 2 s"), std::string::npos) << summary.str();
+  for (const auto& p : {in, out}) std::filesystem::remove(p);
+}
+
 }  // namespace
 }  // namespace loadcomp::io

@@ -39,6 +39,9 @@ void write_json(const io::ReplayReport& r, std::ostream& out) {
       .value("command", "replay")
       .value("in", r.in_path)
       .value("out", r.out_path)
+      .value("measured_rate", r.measured_rate)
+      .value("configured_rate", r.configured_rate)
+      .value("rate_adapted", r.rate_adapted)
       .value("rows_read", r.rows_read)
       .value("rows_written", r.rows_written)
       .value("rows_rejected", r.rows_rejected())
@@ -50,6 +53,18 @@ void write_json(const io::ReplayReport& r, std::ostream& out) {
         .integers("first_lines", rejected.first_lines)
         .end_object();
   json.end_array()
+      .value("pose_rejected_share", r.pose_rejected_share())
+      .begin_array("implausible");
+  for (const io::ImplausibleRows& implausible : r.implausible)
+    json.begin_object()
+        .value("what", implausible.what)
+        .value("count", implausible.count)
+        .value("first_line", implausible.first_line)
+        .value("worst", implausible.worst)
+        .value("limit", implausible.limit)
+        .end_object();
+  json.end_array()
+      .numbers("restart_times_s", r.restart_times)
       .value("initializations", r.initializations)
       .value("sign_flips", r.sign_flips)
       .value("elapsed_s", r.elapsed)

@@ -53,6 +53,14 @@ namespace {
 using namespace loadcomp;
 using namespace loadcomp::cli;
 
+/// Seconds or metres per unit: s, ms, us, ns, m, mm (the options' IsMember checks the names).
+double unit_scale(const std::string& unit) {
+  if (unit == "ms" || unit == "mm") return 1e-3;
+  if (unit == "us") return 1e-6;
+  if (unit == "ns") return 1e-9;
+  return 1.0;
+}
+
 /// "\r  37 %" on a terminal, nothing otherwise.
 std::function<void(std::uint64_t, std::uint64_t)> terminal_progress() {
   if (!::isatty(STDERR_FILENO)) return {};
@@ -89,6 +97,31 @@ int main(int argc, char** argv) {
       ->required();
   bool replay_json = false;
   replay_cmd->add_flag("--json", replay_json, "the summary as one JSON object on stdout");
+  std::string time_unit = "s", position_unit = "m";
+  replay_cmd->add_option("--time-unit", time_unit, "unit of the t column: s, ms, us or ns")
+      ->check(CLI::IsMember({"s", "ms", "us", "ns"}))
+      ->capture_default_str();
+  replay_cmd->add_option("--position-unit", position_unit, "unit of px, py, pz: m or mm")
+      ->check(CLI::IsMember({"m", "mm"}))
+      ->capture_default_str();
+  io::ReplayOptions replay_options;
+  replay_cmd->add_option("--rate-tolerance", replay_options.rate_tolerance,
+                         "refuse a log whose measured rate differs from the configured rate by "
+                         "more than this share")
+      ->check(positive())
+      ->capture_default_str();
+  replay_cmd->add_flag("--adapt-rate", replay_options.adapt_rate,
+                       "on a rate mismatch, run the filters at the log's measured rate instead");
+  double max_rejected_share = 0.01;
+  replay_cmd->add_option("--max-rejected-share", max_rejected_share,
+                         "fail (exit 1) when the pose of more than this share of the rows is "
+                         "rejected (rows without an F/T reading do not count)")
+      ->check(within(0.0, 1.0))
+      ->capture_default_str();
+  bool replay_strict = false;
+  replay_cmd->add_flag("--strict", replay_strict,
+                       "fail (exit 1) on implausible motion (speeds, accelerations, orientation "
+                       "steps beyond any robot) instead of warning");
 
   sim::GenerateOptions gen;
   std::string trajectory = "minjerk", gen_config_path, gen_out;
@@ -284,19 +317,43 @@ int main(int argc, char** argv) {
       return result.ready ? kExitOk : kExitFailed;
     }
     if (*replay_cmd) {
-      io::ReplayOptions options;
+      io::ReplayOptions& options = replay_options;
       require_readable("--in", in_path);
       const io::Config config = config_from(config_path);
       require_writable("--out", out_path);
       options.differentiator = config.differentiator;
       options.contact = config.contact;
       options.progress = terminal_progress();
-      const io::ReplayReport result = io::replay(in_path, out_path, options);
+      options.time_scale = unit_scale(time_unit);
+      options.position_scale = unit_scale(position_unit);
+      io::ReplayReport result;
+      try {
+        result = io::replay(in_path, out_path, options);
+      } catch (const io::RateMismatch& e) {
+        std::cerr << "loadcomp replay: " << e.what()
+                  << " (the configuration's `rate`, --adapt-rate, or --time-unit)\n";
+        return kExitFailed;
+      }
       if (replay_json)
         write_json(result, std::cout);
       else
         io::print_summary(result, std::cout);
-      return kExitOk;
+      int code = kExitOk;
+      for (const io::ImplausibleRows& r : result.implausible) {
+        std::cerr << "loadcomp replay: " << (replay_strict ? "" : "warning: ") << in_path << ":"
+                  << r.first_line << ": " << r.count << " rows with " << r.what << " = "
+                  << r.limit << " (worst " << r.worst << "; units m, s, rad): beyond any robot; "
+                  << "wrong units (--time-unit, --position-unit) or a broken pose stream?\n";
+        if (replay_strict) code = kExitFailed;
+      }
+      if (result.pose_rejected_share() > max_rejected_share) {
+        std::cerr << "loadcomp replay: " << in_path << ": " << 100.0 * result.pose_rejected_share()
+                  << " % of the " << result.rows_read << " rows have a rejected pose, more than "
+                  << "--max-rejected-share " << max_rejected_share
+                  << " (the output is kept for inspection)\n";
+        code = kExitFailed;
+      }
+      return code;
     }
     if (*generate_cmd) {
       gen.trajectory = sim::parse_trajectory_kind(trajectory);

@@ -33,6 +33,11 @@
 /// must rest and which threshold the row exceeded (contact::OffsetEstimator::refusal(); no
 /// output file is left behind).
 ///
+/// Logs from real robots: the units of `t` and `px py pz` are converted to SI as each row is read
+/// (ReplayOptions::time_scale, position_scale); the log's rate (median time step of its first
+/// kRateRows rows) must match the configured one (RateMismatch) unless adapted to; motion beyond
+/// PlausibilityLimits and filter restarts are reported, not refused (the caller decides).
+///
 /// Reading, parsing and filtering run on the calling thread, formatting and writing on a second
 /// one; the rows go across in preallocated blocks: nothing is allocated per row.
 
@@ -40,6 +45,7 @@
 #include <cstdint>
 #include <functional>
 #include <iosfwd>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -53,8 +59,27 @@
 
 namespace loadcomp::io {
 
+/// Limits beyond any industrial robot's motion: a log exceeding them has wrong units or a broken
+/// pose stream. Each row counts at most once per limit, after the differentiator's start-up.
+struct PlausibilityLimits {
+  double max_speed = 10.0;              ///< m/s, |v| of the sensor origin
+  double max_acceleration = 200.0;      ///< m/s², |a| of the sensor origin
+  double max_angular_speed = 20.0;      ///< rad/s, |ω|
+  double max_orientation_step = 0.35;   ///< rad (20°), rotation between consecutive rows
+};
+
 struct ReplayOptions {
   estimation::PoseDifferentiatorParams differentiator;  ///< the filters' tuning
+  /// Units of the log, converted to SI as each row is read: seconds per unit of `t` (1e-3 for
+  /// ms, 1e-6 for µs, 1e-9 for ns) and metres per unit of `px py pz` (1e-3 for mm).
+  double time_scale = 1.0;
+  double position_scale = 1.0;
+  /// The log's rate, 1 / (median Δt of its first kRateRows rows), must be within this relative
+  /// tolerance of 1 / differentiator.nominal_dt; otherwise replay throws RateMismatch, unless
+  /// adapt_rate: then the filters and the low-pass run at the measured rate.
+  double rate_tolerance = 0.1;
+  bool adapt_rate = false;
+  PlausibilityLimits plausibility;
   /// Used when the input has the wrench columns (io::Config::contact); with
   /// contact.offset_mode kTare the sensor was tared at the pose of the first accepted row.
   contact::ContactEstimatorParams contact = default_contact_params();
@@ -71,8 +96,25 @@ struct RejectedRows {
   std::vector<std::uint64_t> first_lines;  ///< file line numbers (1-based) of the first few
 };
 
+/// Rows that exceeded one plausibility limit.
+struct ImplausibleRows {
+  std::string what;  ///< "|v| > 10 m/s", …
+  std::uint64_t count = 0;
+  std::uint64_t first_line = 0;
+  double worst = 0.0;  ///< the largest value seen, in the limit's unit
+  double limit = 0.0;  ///< the limit exceeded (m/s, m/s², rad/s or rad)
+};
+
 struct ReplayReport {
   std::string in_path, out_path;
+  double measured_rate = 0.0;     ///< Hz, 1 / median Δt of the first rows (0: fewer than 2)
+  double configured_rate = 0.0;   ///< Hz, 1 / differentiator.nominal_dt as configured
+  bool rate_adapted = false;      ///< the filters ran at measured_rate
+  /// t of every filter restart after the first sample (gaps > max_dt, time going back), up to
+  /// kRestartsKept; initializations counts them all.
+  static constexpr std::size_t kRestartsKept = 20;
+  std::vector<double> restart_times;
+  std::vector<ImplausibleRows> implausible;  ///< one entry per limit exceeded
   std::uint64_t rows_read = 0;     ///< data rows parsed
   std::uint64_t rows_written = 0;  ///< rows_read − rows_rejected()
   std::uint64_t initializations = 0;  ///< first sample, plus restarts after gaps > max_dt
@@ -90,11 +132,28 @@ struct ReplayReport {
   double contact_time_mean = 0.0;  ///< s, ContactEstimator::update, mean
 
   std::uint64_t rows_rejected() const noexcept;
+  /// The share of rows_read whose pose was refused (every reason but kNoReading: rows without
+  /// an F/T reading, as a recording has before its sensor streams, are not dropped poses).
+  double pose_rejected_share() const noexcept;
+  std::uint64_t rows_implausible() const noexcept;  ///< over all limits (a row may count twice)
 };
 
-/// Replays in_path into out_path (created or truncated). Throws CsvError for a missing column
-/// or a malformed row (no output file is left behind), std::runtime_error when a file cannot
-/// be read or written, std::invalid_argument for invalid differentiator parameters.
+/// The rejection reason of a row whose F/T reading is not finite (none that cycle).
+inline constexpr std::string_view kNoReading = "non-finite wrench";
+
+/// Rows the rate is measured over.
+inline constexpr std::size_t kRateRows = 1000;
+
+/// The log's rate differs from the configured one (ReplayOptions::rate_tolerance).
+class RateMismatch : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Replays in_path into out_path (created or truncated). Throws CsvError for a missing column,
+/// a malformed row or a log without data rows, RateMismatch (both: no output file is left
+/// behind), std::runtime_error when a file cannot be read or written, std::invalid_argument for
+/// invalid parameters.
 ReplayReport replay(const std::string& in_path, const std::string& out_path,
                     const ReplayOptions& options = {});
 
