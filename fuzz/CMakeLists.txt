@@ -39,3 +39,5 @@ loadcomp_add_fuzzer(rdt_records SOURCES ${drivers}/src/netft_protocol.cpp
                     INCLUDES ${drivers}/include)
 loadcomp_add_fuzzer(rdt_request SOURCES ${drivers}/src/netft_protocol.cpp
                     INCLUDES ${drivers}/include)
+loadcomp_add_fuzzer(csv_reader SOURCES ${PROJECT_SOURCE_DIR}/io/src/csv.cpp
+                    INCLUDES ${PROJECT_SOURCE_DIR}/io/include LIBS Eigen3::Eigen)
