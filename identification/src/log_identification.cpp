@@ -28,6 +28,18 @@ constexpr std::array<const char*, 6> kOffsetNames = {"Fo_x", "Fo_y", "Fo_z",
                                                      "To_x", "To_y", "To_z"};
 constexpr std::array<const char*, 6> kInertiaKeys = {"xx", "xy", "xz", "yy", "yz", "zz"};
 
+/// What a variance factor σ̂² says about the weights' σ (the sensor noise assumed); the σ of the
+/// parameters are scaled by √σ̂² whatever it is.
+const char* variance_factor_meaning(double variance_factor) {
+  if (variance_factor > 2.0)
+    return "the residuals exceed the sensor noise assumed (motion estimates, model or a noisier "
+           "sensor); the parameters' sigma include it";
+  if (variance_factor < 0.5)
+    return "the residuals are below the sensor noise assumed (a quieter sensor than the weights "
+           "say)";
+  return "the residuals are the sensor noise assumed";
+}
+
 /// xx, xy, xz, yy, yz, zz of a symmetric tensor.
 Vector6d upper(const Eigen::Matrix3d& I) {
   return (Vector6d() << I(0, 0), I(0, 1), I(0, 2), I(1, 1), I(1, 2), I(2, 2)).finished();
@@ -187,7 +199,8 @@ void print_identification_summary(const IdentifyReport& rep, const IdentifyOptio
   out << fmt("  (N, N m)\n  weights' sigma  ");
   for (int k = 0; k < 6; ++k)
     out << fmt(" %s %.4g", io::kWrenchColumns[static_cast<std::size_t>(k)].data(), p.reading_std(k));
-  out << fmt("  (variance factor %.3g)\n", r.variance_factor);
+  out << fmt("  (N, N m)\n  variance factor %.3g = residual variance / weights' sigma^2: %s\n",
+             r.variance_factor, variance_factor_meaning(r.variance_factor));
   if (r.data_consistent)
     out << "  consistency      the fit is physically consistent as it is\n";
   else

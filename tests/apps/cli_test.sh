@@ -90,6 +90,24 @@ assert len(d["com"]) == 3 and len(d["inertia_com"]) == 6 and len(d["inertia_com_
 assert d["variance_factor"] > 0 and d["condition_number"] > 1, d
 PY
 cmp -s "$dir/load.yaml" "$dir/load_json.yaml" || fail "--json changed the load section written"
+grep -Eq "^  variance factor [0-9.e+-]+ = residual variance / weights' sigma\^2: the residuals" \
+  "$dir/identify.out" || fail "variance factor unexplained: $(cat "$dir/identify.out")"
+# The sensor's noise sets the weights: ten times the default σ on every component leaves the fit
+# and its σ as they are and divides the variance factor by 100.
+"$loadcomp" identify --json --reading-std 0.347 0.347 0.347 8.9e-3 8.9e-3 8.9e-3 --in "$dir/ident.csv" \
+  --out "$dir/load_noisy.yaml" >"$dir/identify_noisy.json" || fail "identify --reading-std exited $?"
+python3 - "$dir/identify.json" "$dir/identify_noisy.json" <<'PY' || fail "--reading-std: $(cat "$dir/identify_noisy.json")"
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:])
+assert b["reading_std"] == [0.347] * 3 + [8.9e-3] * 3, b
+assert a["reading_std"] == [0.0347] * 3 + [8.9e-4] * 3, a
+assert abs(b["variance_factor"] * 100 / a["variance_factor"] - 1) < 1e-6, (a, b)
+assert abs(b["mass"] / a["mass"] - 1) < 1e-9 and abs(b["mass_std"] / a["mass_std"] - 1) < 1e-6, (a, b)
+PY
+"$loadcomp" identify --reading-std 0.1 0.1 0 1e-3 1e-3 1e-3 --in "$dir/ident.csv" --out "$dir/x.yaml" \
+  >/dev/null 2>&1
+rc=$?
+[ $rc -eq 4 ] || fail "--reading-std with a zero exited $rc, expected 4"
 "$loadcomp" replay --config "$dir/load.yaml" --in "$dir/log.csv" --out "$dir/out_ident.csv" 2>/dev/null ||
   fail "replay with the identified load exited $?"
 awk -F, -v OFS=, 'NR > 1 { $5 = 0; $6 = 1; $7 = 0; $8 = 0 } 1' "$dir/ident.csv" >"$dir/no_rotation.csv"

@@ -80,7 +80,8 @@ void write_json(const io::ReplayReport& r, std::ostream& out) {
   json.end_object().finish();
 }
 
-void write_json(const identification::IdentifyReport& r, const std::string& out_path,
+void write_json(const identification::IdentifyReport& r,
+                const identification::IdentifyOptions& options, const std::string& out_path,
                 std::ostream& out) {
   const identification::IdentificationResult& fit = r.result;
   JsonWriter json(out);
@@ -98,6 +99,7 @@ void write_json(const identification::IdentifyReport& r, const std::string& out_
       .value("t_last_s", r.t_last)
       .value("condition_number", fit.condition_number)
       .value("angular_acceleration_rms", fit.angular_acceleration_rms)
+      .numbers("reading_std", span_of(options.identification.reading_std))
       .value("variance_factor", fit.variance_factor);
   if (r.ok()) {
     json.value("mass", fit.load.mass())

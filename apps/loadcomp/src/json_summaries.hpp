@@ -15,7 +15,8 @@ namespace loadcomp::cli {
 
 void write_json(const io::ReplayReport& report, std::ostream& out);
 /// out_path: where the load section was written, empty when it was not.
-void write_json(const identification::IdentifyReport& report, const std::string& out_path,
+void write_json(const identification::IdentifyReport& report,
+                const identification::IdentifyOptions& options, const std::string& out_path,
                 std::ostream& out);
 void write_json(const sim::RtCheckReport& report, std::ostream& out);
 void write_json(const demo::ReportResult& result, std::ostream& out);

@@ -247,6 +247,12 @@ int main(int argc, char** argv) {
                            ident.identification.min_angular_acceleration_rms,
                            "rad/s^2, refuse a log whose RMS |domega| is below this")
       ->capture_default_str();
+  std::vector<double> reading_std;
+  identify_cmd->add_option("--reading-std", reading_std,
+                           "the sensor's noise sigma per component, fx fy fz (N) tx ty tz (N m): "
+                           "the fit's weights (default: an ATI Mini45's, 0.0347 N, 8.9e-4 N m)")
+      ->expected(6)
+      ->check(positive());
   bool identify_json = false;
   identify_cmd->add_flag("--json", identify_json, "the summary as one JSON object on stdout");
 
@@ -435,9 +441,11 @@ int main(int argc, char** argv) {
       ident.identification.reading = config.contact.compensation.reading;
       ident.g_base = config.gravity_base;
       ident.sensor_range = config.contact.sensor_range;
+      if (!reading_std.empty())
+        ident.identification.reading_std = Eigen::Map<const Vector6d>(reading_std.data());
       const identification::IdentifyReport result = identification::identify_log(ident_in, ident);
       if (identify_json)
-        write_json(result, result.ok() ? ident_out : std::string{}, std::cout);
+        write_json(result, ident, result.ok() ? ident_out : std::string{}, std::cout);
       else
         identification::print_identification_summary(result, ident, std::cout);
       if (!result.ok()) {
