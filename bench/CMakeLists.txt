@@ -27,3 +27,10 @@ if(TARGET loadcomp_egm_proto)
   target_sources(loadcomp_bench PRIVATE egm_codec_bench.cpp)
   target_link_libraries(loadcomp_bench PRIVATE loadcomp::drivers loadcomp_egm_proto)
 endif()
+
+# stdout stays machine-readable under --benchmark_format=json.
+if(LOADCOMP_BUILD_TESTS)
+  add_test(NAME loadcomp_bench_json_stdout
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/json_stdout_test.sh $<TARGET_FILE:loadcomp_bench>)
+  set_tests_properties(loadcomp_bench_json_stdout PROPERTIES TIMEOUT 120)
+endif()

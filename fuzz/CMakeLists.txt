@@ -39,6 +39,8 @@ loadcomp_add_fuzzer(rdt_records SOURCES ${drivers}/src/netft_protocol.cpp
                     INCLUDES ${drivers}/include)
 loadcomp_add_fuzzer(rdt_request SOURCES ${drivers}/src/netft_protocol.cpp
                     INCLUDES ${drivers}/include)
+loadcomp_add_fuzzer(csv_reader SOURCES ${PROJECT_SOURCE_DIR}/io/src/csv.cpp
+                    INCLUDES ${PROJECT_SOURCE_DIR}/io/include LIBS Eigen3::Eigen)
 
 # ABB EGM: the codec against libprotobuf on the same bytes (differential), with the messages of
 # drivers/proto/egm.proto.

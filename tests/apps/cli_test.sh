@@ -4,7 +4,7 @@
 # line; a missing column, or some but not all wrench columns, exits 2 naming it; a log that moves
 # during the offset window exits 1 saying so, unless the configuration tares the sensor;
 # excite -> generate --trajectory excitation -> identify round trip, a log without rotation
-# exits 3; bad options fail.
+# exits 3; bad options fail. The exit-code table and the messages: cli_contract_test.sh.
 set -u
 loadcomp=$1
 dir=$2
@@ -13,14 +13,15 @@ fail() { echo "FAIL: $*" >&2; exit 1; }
 
 "$loadcomp" generate --trajectory sinusoid --seconds 2 --rate 500 --flip-sign-every 300 \
   --seed 3 --out "$dir/log.csv" || fail "generate exited $?"
-"$loadcomp" replay --in "$dir/log.csv" --out "$dir/out.csv" 2>"$dir/replay.err" ||
+"$loadcomp" replay --in "$dir/log.csv" --out "$dir/out.csv" >"$dir/replay.out" 2>"$dir/replay.err" ||
   fail "replay exited $?: $(cat "$dir/replay.err")"
 [ "$(wc -l <"$dir/out.csv")" -eq 1001 ] || fail "expected 1001 output lines"
-grep -q "rows written     1000" "$dir/replay.err" || fail "summary: $(cat "$dir/replay.err")"
+grep -q "rows written     1000" "$dir/replay.out" || fail "summary: $(cat "$dir/replay.out")"
+[ -s "$dir/replay.err" ] && fail "diagnostics of a clean replay: $(cat "$dir/replay.err")"
 grep -qi nan "$dir/out.csv" && fail "NaN in the output"
 head -n 1 "$dir/out.csv" | grep -q ",contact_fx,.*,human_tz,saturated,offset_ready$" ||
   fail "contact columns missing: $(head -n 1 "$dir/out.csv")"
-grep -q "offset known at t = " "$dir/replay.err" || fail "no offset: $(cat "$dir/replay.err")"
+grep -q "offset known at t = " "$dir/replay.out" || fail "no offset: $(cat "$dir/replay.out")"
 
 # A malformed row on file line 5.
 { head -n 4 "$dir/log.csv"; echo "0.008,0.5,abc,0.4,1,0,0,0$(printf ',0%.0s' $(seq 24))";
@@ -58,14 +59,14 @@ printf 'contact:\n  offset: {mode: tare}\n' >"$dir/tare.yaml"
 "$loadcomp" replay --config "$dir/tare.yaml" --in "$dir/moving.csv" --out "$dir/moving_out.csv" \
   2>/dev/null || fail "tared replay exited $?"
 
-# A configuration file: the repository's default one works, an invalid one fails with 1.
+# A configuration file: the repository's default one works, an invalid one fails with 5.
 config="$(dirname "$0")/../../config/default.yaml"
 "$loadcomp" replay --config "$config" --in "$dir/log.csv" --out "$dir/out_cfg.csv" 2>/dev/null ||
   fail "replay with $config exited $?"
 printf 'differentiator:\n  bogus: 1\n' >"$dir/bad.yaml"
 "$loadcomp" replay --config "$dir/bad.yaml" --in "$dir/log.csv" --out "$dir/x.csv" 2>/dev/null
 rc=$?
-[ $rc -eq 1 ] || fail "invalid configuration exited $rc, expected 1"
+[ $rc -eq 5 ] || fail "invalid configuration exited $rc, expected 5"
 
 # Identification round trip: excite -> generate (the same trajectory, simulated) -> identify
 # writes a load section that a configuration accepts; without rotation identify exits 3.
@@ -78,6 +79,35 @@ grep -q "condition number" "$dir/excite.out" || fail "excite summary: $(cat "$di
 "$loadcomp" identify --in "$dir/ident.csv" --out "$dir/load.yaml" >"$dir/identify.out" 2>&1 ||
   fail "identify exited $?: $(cat "$dir/identify.out")"
 grep -q "^  mass: 1.04" "$dir/load.yaml" || fail "identified mass: $(cat "$dir/load.yaml")"
+"$loadcomp" identify --json --in "$dir/ident.csv" --out "$dir/load_json.yaml" >"$dir/identify.json" \
+  2>"$dir/identify.err" || fail "identify --json exited $?: $(cat "$dir/identify.err")"
+python3 - "$dir/identify.json" <<'PY' || fail "identify --json: $(cat "$dir/identify.json")"
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert d["command"] == "identify" and d["ok"] is True and d["out"].endswith("load_json.yaml"), d
+assert abs(d["mass"] - 1.042) < 0.02 and d["mass_std"] > 0, d
+assert len(d["com"]) == 3 and len(d["inertia_com"]) == 6 and len(d["inertia_com_std"]) == 6, d
+assert d["variance_factor"] > 0 and d["condition_number"] > 1, d
+PY
+cmp -s "$dir/load.yaml" "$dir/load_json.yaml" || fail "--json changed the load section written"
+grep -Eq "^  variance factor [0-9.e+-]+ = residual variance / weights' sigma\^2: the residuals" \
+  "$dir/identify.out" || fail "variance factor unexplained: $(cat "$dir/identify.out")"
+# The sensor's noise sets the weights: ten times the default σ on every component leaves the fit
+# and its σ as they are and divides the variance factor by 100.
+"$loadcomp" identify --json --reading-std 0.347 0.347 0.347 8.9e-3 8.9e-3 8.9e-3 --in "$dir/ident.csv" \
+  --out "$dir/load_noisy.yaml" >"$dir/identify_noisy.json" || fail "identify --reading-std exited $?"
+python3 - "$dir/identify.json" "$dir/identify_noisy.json" <<'PY' || fail "--reading-std: $(cat "$dir/identify_noisy.json")"
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:])
+assert b["reading_std"] == [0.347] * 3 + [8.9e-3] * 3, b
+assert a["reading_std"] == [0.0347] * 3 + [8.9e-4] * 3, a
+assert abs(b["variance_factor"] * 100 / a["variance_factor"] - 1) < 1e-6, (a, b)
+assert abs(b["mass"] / a["mass"] - 1) < 1e-9 and abs(b["mass_std"] / a["mass_std"] - 1) < 1e-6, (a, b)
+PY
+"$loadcomp" identify --reading-std 0.1 0.1 0 1e-3 1e-3 1e-3 --in "$dir/ident.csv" --out "$dir/x.yaml" \
+  >/dev/null 2>&1
+rc=$?
+[ $rc -eq 4 ] || fail "--reading-std with a zero exited $rc, expected 4"
 "$loadcomp" replay --config "$dir/load.yaml" --in "$dir/log.csv" --out "$dir/out_ident.csv" 2>/dev/null ||
   fail "replay with the identified load exited $?"
 awk -F, -v OFS=, 'NR > 1 { $5 = 0; $6 = 1; $7 = 0; $8 = 0 } 1' "$dir/ident.csv" >"$dir/no_rotation.csv"
@@ -85,9 +115,14 @@ awk -F, -v OFS=, 'NR > 1 { $5 = 0; $6 = 1; $7 = 0; $8 = 0 } 1' "$dir/ident.csv" 
 rc=$?
 [ $rc -eq 3 ] || fail "a log without rotation exited $rc, expected 3"
 grep -q "BADLY CONDITIONED" "$dir/no_rotation.out" || fail "unclear refusal: $(cat "$dir/no_rotation.out")"
+"$loadcomp" identify --json --in "$dir/no_rotation.csv" --out "$dir/no_rotation.yaml" \
+  >"$dir/no_rotation.json" 2>/dev/null
+rc=$?
+[ $rc -eq 3 ] || fail "identify --json of a log without rotation exited $rc, expected 3"
+python3 -c 'import json, sys; d = json.load(open(sys.argv[1])); assert d["ok"] is False and d["out"] is None, d' \
+  "$dir/no_rotation.json" || fail "identify --json refusal: $(cat "$dir/no_rotation.json")"
 [ -e "$dir/no_rotation.yaml" ] && fail "a load written for a badly conditioned log"
 
-"$loadcomp" replay --in "$dir/absent.csv" --out "$dir/x.csv" 2>/dev/null && fail "absent input accepted"
 "$loadcomp" generate --rate 0 --out "$dir/x.csv" 2>/dev/null && fail "rate 0 accepted"
 "$loadcomp" generate --trajectory circle --out "$dir/x.csv" 2>/dev/null && fail "bad trajectory accepted"
 echo "cli_test: OK"
