@@ -44,8 +44,9 @@ loadcomp_add_fuzzer(csv_reader SOURCES ${PROJECT_SOURCE_DIR}/io/src/csv.cpp
 
 # ABB EGM: the codec against libprotobuf on the same bytes (differential), with the messages of
 # drivers/proto/egm.proto.
-if(LOADCOMP_BUILD_EGM)
-  find_package(Protobuf REQUIRED)
+# (The fuzz build leaves the drivers off; protobuf is one of tools/install-deps' packages.)
+find_package(Protobuf)
+if(Protobuf_FOUND AND Protobuf_PROTOC_EXECUTABLE)
   protobuf_generate_cpp(egm_fuzz_sources egm_fuzz_headers ${drivers}/proto/egm.proto)
   loadcomp_add_fuzzer(egm_robot_message SOURCES ${drivers}/src/egm_protocol.cpp ${egm_fuzz_sources}
                       INCLUDES ${drivers}/include ${CMAKE_CURRENT_BINARY_DIR}
