@@ -41,6 +41,13 @@ loadcomp_add_fuzzer(rdt_request SOURCES ${drivers}/src/netft_protocol.cpp
                     INCLUDES ${drivers}/include)
 loadcomp_add_fuzzer(csv_reader SOURCES ${PROJECT_SOURCE_DIR}/io/src/csv.cpp
                     INCLUDES ${PROJECT_SOURCE_DIR}/io/include LIBS Eigen3::Eigen)
+# The YAML readers: the parser's own source instrumented, the rest of the project as built.
+loadcomp_add_fuzzer(configuration SOURCES ${PROJECT_SOURCE_DIR}/io/src/config.cpp
+                    LIBS loadcomp::io loadcomp::loadcomp yaml-cpp)
+if(TARGET loadcomp::sim)
+  loadcomp_add_fuzzer(scenario SOURCES ${PROJECT_SOURCE_DIR}/sim/src/scenario.cpp
+                      LIBS loadcomp::sim loadcomp::loadcomp yaml-cpp)
+endif()
 
 # ABB EGM: the codec against libprotobuf on the same bytes (differential), with the messages of
 # drivers/proto/egm.proto.

@@ -46,6 +46,9 @@ control::PipelineParams pipeline_params(const CellRunnerParams& params) {
 
 void CellRunnerParams::validate() const {
   pipeline.validate();
+  require(!pipeline.enabling_input, "pipeline.enabling_input",
+          "no robot driver reads an enabling input yet: wire the enabling device into the "
+          "robot's own safety circuit (its stop ends the run) and leave this false");
   require(std::isfinite(duration) && duration >= 0.0, "duration", "must be non-negative");
   require_positive(max_tracking_error, "max_tracking_error");
   require_positive(max_tracking_angle, "max_tracking_angle");

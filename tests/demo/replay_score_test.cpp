@@ -15,6 +15,7 @@
 #include "loadcomp/io/csv.hpp"
 #include "loadcomp/sim/generate.hpp"
 #include "loadcomp/trajectory/trajectory.hpp"
+#include "support/temp_path.hpp"
 
 namespace loadcomp::demo {
 namespace {
@@ -23,11 +24,7 @@ using sim::GenerateOptions;
 using sim::TrajectoryKind;
 using sim::generate_log;
 
-std::string temp_path(const std::string& name) {
-  return (std::filesystem::temp_directory_path() /
-          ("loadcomp_replay_score_test_" + std::to_string(::getpid()) + "_" + name))
-      .string();
-}
+std::string temp_path(const std::string& name) { return loadcomp::test::temp_path("replay_score_test", name); }
 
 /// A minimum-jerk log with the wrench columns (default: 1 s rest, untared sensor).
 std::string contact_log(const std::string& name, GenerateOptions gen = {}) {

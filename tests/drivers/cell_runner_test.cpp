@@ -237,5 +237,16 @@ TEST(CellRunner, RefusesAPipelineThatDoesNotRunAtTheRobotsCycle) {
   EXPECT_THROW(Bench bench(p), std::invalid_argument);
 }
 
+TEST(CellRunner, RefusesAnEnablingInputNoDriverReads) {
+  CellRunnerParams p = Bench::runner_params();
+  p.pipeline.enabling_input = true;  // the cell would never move
+  try {
+    p.validate();
+    FAIL() << "accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("pipeline.enabling_input"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace loadcomp::drivers

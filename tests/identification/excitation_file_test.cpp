@@ -17,17 +17,14 @@
 #include "loadcomp/io/log_format.hpp"
 #include "loadcomp/sim/generate.hpp"
 #include "mounting.hpp"
+#include "support/temp_path.hpp"
 
 namespace loadcomp::identification {
 namespace {
 
 using test::mounting;
 
-std::string temp_path(const std::string& name) {
-  return (std::filesystem::temp_directory_path() /
-          ("loadcomp_excitation_file_test_" + std::to_string(::getpid()) + "_" + name))
-      .string();
-}
+std::string temp_path(const std::string& name) { return loadcomp::test::temp_path("excitation_file_test", name); }
 
 TEST(Excite, WritesTheFlangeMotionOfTheTrajectoryThatGenerateSimulates) {
   ExciteOptions e;

@@ -22,6 +22,7 @@
 #include "mounting.hpp"
 #include "loadcomp/sim/ft_sensor.hpp"
 #include "loadcomp/sim/pose_noise.hpp"
+#include "support/temp_path.hpp"
 
 namespace loadcomp::identification {
 namespace {
@@ -35,11 +36,7 @@ using sim::GenerateOptions;
 using sim::TrajectoryKind;
 using sim::generate_log;
 
-std::string temp_path(const std::string& name) {
-  return (std::filesystem::temp_directory_path() /
-          ("loadcomp_identify_test_" + std::to_string(::getpid()) + "_" + name))
-      .string();
-}
+std::string temp_path(const std::string& name) { return loadcomp::test::temp_path("identify_test", name); }
 
 /// generate --trajectory excitation --seconds 25 --rest 1 with the mounting and the paper's
 /// noise (pose 10 µm / 1e-5 rad, F/T 0.03 N / 8e-4 N·m and the Mini45's quantisation), once.

@@ -13,6 +13,7 @@
 
 #include "loadcomp/io/csv.hpp"
 #include "loadcomp/sim/generate.hpp"
+#include "support/temp_path.hpp"
 
 namespace loadcomp::io {
 namespace {
@@ -21,11 +22,7 @@ using sim::GenerateOptions;
 using sim::TrajectoryKind;
 using sim::generate_log;
 
-std::string temp_path(const std::string& name) {
-  return (std::filesystem::temp_directory_path() /
-          ("loadcomp_replay_test_" + std::to_string(::getpid()) + "_" + name))
-      .string();
-}
+std::string temp_path(const std::string& name) { return loadcomp::test::temp_path("replay_test", name); }
 
 std::string temp_file(const std::string& name, const std::string& contents) {
   const auto path = temp_path(name);

@@ -12,17 +12,14 @@
 #include <string>
 
 #include "loadcomp/io/csv.hpp"
+#include "support/temp_path.hpp"
 
 namespace loadcomp::sim {
 namespace {
 
 using io::CsvReader;
 
-std::string temp_path(const std::string& name) {
-  return (std::filesystem::temp_directory_path() /
-          ("loadcomp_generate_test_" + std::to_string(::getpid()) + "_" + name))
-      .string();
-}
+std::string temp_path(const std::string& name) { return loadcomp::test::temp_path("generate_test", name); }
 
 TEST(Generate, RestThenSmoothStartAndTruthColumns) {
   GenerateOptions gen;
