@@ -26,7 +26,10 @@ class Section {
       : node_(node), path_(std::move(path)), source_(source) {
     if (!node.IsMap() && !node.IsNull()) fail(at, path_, "expected a map");
     if (node.IsMap())
-      for (const auto& kv : node) keys_.push_back({kv.first.as<std::string>(), kv.first, kv.second, false});
+      for (const auto& kv : node) {
+        if (!kv.first.IsScalar()) fail(kv.first.Mark(), path_, "keys must be names, got a map or a sequence");
+        keys_.push_back({kv.first.as<std::string>(), kv.first, kv.second, false});
+      }
   }
 
   bool read(std::string_view key, double& v, Bound b = Bound::kAny) {

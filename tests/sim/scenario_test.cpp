@@ -47,6 +47,11 @@ TEST(Scenario, ErrorsNameTheLineAndTheKey) {
   EXPECT_NE(error_of("mode: open_loop\n").find("trajectory"), std::string::npos);
   EXPECT_NE(error_of("faults:\n  - {kind: pose_missing, start: 2, end: 1}\n").find("faults[0]"), std::string::npos);
   EXPECT_NE(error_of("mode: sideways\n").find("s.yaml:1: mode: expected one of closed_loop, open_loop"), std::string::npos);
+  // A key that is a sequence (found by the fuzz target): an error, not YAML's own exception.
+  EXPECT_NE(error_of("robot:\n  flange_to_sensor: {translation o:, [0, 0.03]: 1}\n")
+                .find("s.yaml:2: robot.flange_to_sensor: keys must be names"),
+            std::string::npos)
+      << error_of("robot:\n  flange_to_sensor: {translation o:, [0, 0.03]: 1}\n");
   EXPECT_EQ(error_of(""), "");  // everything defaulted: closed loop, no operator
 }
 
