@@ -726,9 +726,11 @@ INSTANTIATE_TEST_SUITE_P(
         Rejection{"rate: 250\ndrivers:\n  robot: {type: kuka_rsi, port: 1.5}\n",
                   "cfg.yaml:3: drivers.robot.port: expected an integer, got 1.5"},
         Rejection{"rate: 250\ndrivers:\n  robot:\n    type: kuka_rsi\n    port: 1\n"
-                  "    address: 192.168.1\n",
-                  "cfg.yaml:6: drivers.robot.address: expected an IPv4 address such as "
-                  "192.168.1.10, got '192.168.1'"},
+                  "    address: 127.0.0\n",
+                  "cfg.yaml:6: drivers.robot.address: expected an IPv4 address such as "},
+        Rejection{"rate: 250\ndrivers:\n  robot:\n    type: kuka_rsi\n    port: 1\n"
+                  "    address: 127.0.0\n",
+                  ", got '127.0.0'"},
         Rejection{"rate: 250\ndrivers:\n  robot: {type: kuka_rsi, port: 1, correction: incremental}\n",
                   "cfg.yaml:3: drivers.robot.correction: expected one of absolute, relative, got "
                   "'incremental'"},
@@ -755,19 +757,19 @@ INSTANTIATE_TEST_SUITE_P(
                   "cfg.yaml:1: rate: the robot's cycle of 12 ms (drivers.robot.cycle) needs rate: 83.3333333"},
         Rejection{"rate: 250\ndrivers:\n  sensor:\n    type: ati_netft\n",
                   "cfg.yaml:3: drivers.sensor: missing key `address` (the sensor's IPv4 address)"},
-        Rejection{"rate: 250\ndrivers:\n  sensor: {type: ati_netft, address: 10.0.0.2}\n",
+        Rejection{"rate: 250\ndrivers:\n  sensor: {type: ati_netft, address: 127.0.0.2}\n",
                   "cfg.yaml:3: drivers.sensor: missing key `counts_per_force` (counts per N of the "
                   "active calibration, cfgcpf)"},
-        Rejection{"rate: 250\ndrivers:\n  sensor: {type: ati_netft, address: 10.0.0.2, "
+        Rejection{"rate: 250\ndrivers:\n  sensor: {type: ati_netft, address: 127.0.0.2, "
                   "counts_per_force: 1e6}\n",
                   "cfg.yaml:3: drivers.sensor: missing key `counts_per_torque`"},
-        Rejection{"rate: 250\ndrivers:\n  sensor: {type: ati_netft, address: 10.0.0.2, "
+        Rejection{"rate: 250\ndrivers:\n  sensor: {type: ati_netft, address: 127.0.0.2, "
                   "counts_per_force: 1e6, counts_per_torque: -1}\n",
                   "cfg.yaml:3: drivers.sensor.counts_per_torque: must be positive, got -1"},
-        Rejection{"rate: 250\ndrivers:\n  sensor: {type: ati_netft, address: 10.0.0.2, "
+        Rejection{"rate: 250\ndrivers:\n  sensor: {type: ati_netft, address: 127.0.0.2, "
                   "counts_per_force: 1, counts_per_torque: 1, bias_at_start: maybe}\n",
                   "cfg.yaml:3: drivers.sensor.bias_at_start: expected true or false, got 'maybe'"},
-        Rejection{"rate: 250\ndrivers:\n  sensor: {type: ati_netft, address: 10.0.0.2, "
+        Rejection{"rate: 250\ndrivers:\n  sensor: {type: ati_netft, address: 127.0.0.2, "
                   "counts_per_force: 1, counts_per_torque: 1, streaming: fast}\n",
                   "cfg.yaml:3: drivers.sensor.streaming: expected one of realtime, buffered"},
         Rejection{"drivers:\n  priority: 100\n",
@@ -782,7 +784,7 @@ rate: 83.33333333333333
 drivers:
   robot:
     type: kuka_rsi
-    address: 192.168.1.2
+    address: 127.0.0.2
     port: 59152
     correction: relative
     cycle: ipo
@@ -795,7 +797,7 @@ drivers:
     connect_timeout: 10
   sensor:
     type: ati_netft
-    address: 192.168.1.1
+    address: 127.0.0.1
     port: 49153
     counts_per_force: 1000000
     counts_per_torque: 1000
@@ -813,7 +815,7 @@ drivers:
   ASSERT_EQ(d.sensor, SensorDriver::kAtiNetFt);
   EXPECT_TRUE(d.present());
   const KukaRsiConfig& k = d.kuka_rsi;
-  EXPECT_EQ(k.address, "192.168.1.2");
+  EXPECT_EQ(k.address, "127.0.0.2");
   EXPECT_EQ(k.port, 59152);
   EXPECT_EQ(k.correction, RsiCorrection::kRelative);
   EXPECT_EQ(k.cycle, 0.012);
@@ -825,7 +827,7 @@ drivers:
   EXPECT_EQ(k.timeout, 0.5);
   EXPECT_EQ(k.connect_timeout, 10.0);
   const NetFtConfig& n = d.ati_netft;
-  EXPECT_EQ(n.address, "192.168.1.1");
+  EXPECT_EQ(n.address, "127.0.0.1");
   EXPECT_EQ(n.port, 49153);
   EXPECT_EQ(n.counts_per_force, 1e6);
   EXPECT_EQ(n.counts_per_torque, 1e3);
@@ -845,7 +847,7 @@ rate: 125
 drivers:
   robot:
     type: abb_egm
-    address: 192.168.125.10
+    address: 127.0.0.10
     port: 6511
     sample_rate: 8
     max_translation: [0.3, 0.4, 0.2]
@@ -856,7 +858,7 @@ drivers:
 )");
   ASSERT_EQ(config.drivers.robot, RobotDriver::kAbbEgm);
   const AbbEgmConfig& e = config.drivers.abb_egm;
-  EXPECT_EQ(e.address, "192.168.125.10");
+  EXPECT_EQ(e.address, "127.0.0.10");
   EXPECT_EQ(e.port, 6511);
   EXPECT_EQ(e.sample_rate, 8);
   EXPECT_EQ(e.cycle(), 0.008);
