@@ -292,6 +292,25 @@ BENCHMARK_CAPTURE(BM_PoseDifferentiatorUpdate, constant_jerk/eskf, Differentiato
 BENCHMARK_CAPTURE(BM_PoseDifferentiatorUpdate, constant_jerk/ukf, DifferentiatorModel::kConstantJerk,
                   AngularFilter::kUkf);
 
+/// With the servo model: command (the reference, here the pose itself) and update per cycle.
+void BM_PoseDifferentiatorServoCycle(benchmark::State& state) {
+  PoseDifferentiatorParams params;
+  params.nominal_dt = kDt;
+  params.model = DifferentiatorModel::kConstantAcceleration;
+  params.angular.filter = AngularFilter::kEskf;
+  params.servo.enabled = true;
+  PoseDifferentiator d(params);
+  d.update(stream()[0]);
+  Cursor cursor;
+  for (auto _ : state) {
+    const auto& sample = cursor.next();
+    benchmark::DoNotOptimize(d.update(sample));
+    benchmark::DoNotOptimize(d.command(sample));
+    benchmark::DoNotOptimize(d.estimate());
+  }
+}
+BENCHMARK(BM_PoseDifferentiatorServoCycle);
+
 void BM_KdlDifferentiatorUpdate(benchmark::State& state) {
   loadcomp::baseline::KdlDifferentiator d({});
   d.update(stream()[0]);

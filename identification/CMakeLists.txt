@@ -4,5 +4,5 @@
 # section); installed and exported as loadcomp::identification.
 loadcomp_add_library(identification
   SOURCES src/batch_identification.cpp src/excitation.cpp src/excitation_file.cpp
-          src/log_identification.cpp
+          src/log_identification.cpp src/servo_identification.cpp
   PUBLIC loadcomp::load loadcomp::estimation loadcomp::trajectory loadcomp::io)

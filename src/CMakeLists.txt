@@ -8,7 +8,7 @@ loadcomp_add_core_library(estimation
   SOURCES estimation/so3.cpp estimation/steady_state.cpp estimation/linear_kalman_filter.cpp
           estimation/quaternion_ekf.cpp estimation/error_state_quaternion_filter.cpp
           estimation/pose_differentiator.cpp estimation/smoother.cpp
-          estimation/frequency_response.cpp
+          estimation/frequency_response.cpp estimation/servo_model.cpp
   DEPENDS loadcomp_math)
 loadcomp_add_core_library(load
   SOURCES load/inertial_parameters.cpp load/regressor.cpp load/compensation.cpp

@@ -34,6 +34,7 @@ loadcomp_add_test(quaternion_ekf_test estimation/quaternion_ekf_test.cpp LIBS lo
 loadcomp_add_test(pose_differentiator_test estimation/pose_differentiator_test.cpp LIBS loadcomp::sim)
 loadcomp_add_test(frequency_response_test estimation/frequency_response_test.cpp)
 loadcomp_add_test(smoother_test estimation/smoother_test.cpp LIBS loadcomp::sim)
+loadcomp_add_test(servo_model_test estimation/servo_model_test.cpp LIBS loadcomp::sim)
 loadcomp_add_test(pose_differentiator_sim_test estimation/pose_differentiator_sim_test.cpp LIBS loadcomp::sim)
 loadcomp_add_test(kdl_differentiator_test baseline/kdl_differentiator_test.cpp LIBS loadcomp::baseline loadcomp::sim)
 loadcomp_add_test(config_test io/config_test.cpp LIBS loadcomp::io)
@@ -71,6 +72,8 @@ loadcomp_add_test(rt_check_test sim/rt_check_test.cpp LIBS loadcomp::sim)
 loadcomp_add_test(excitation_file_test identification/excitation_file_test.cpp
                   LIBS loadcomp::identification loadcomp::sim)
 loadcomp_add_test(log_identification_test identification/log_identification_test.cpp
+                  LIBS loadcomp::identification loadcomp::sim)
+loadcomp_add_test(servo_identification_test identification/servo_identification_test.cpp
                   LIBS loadcomp::identification loadcomp::sim)
 loadcomp_add_test(replay_score_test demo/replay_score_test.cpp LIBS loadcomp::demo)
 loadcomp_add_test(scoring_test demo/scoring_test.cpp LIBS loadcomp::demo)

@@ -380,6 +380,12 @@ void read_differentiator(Section& section, estimation::PoseDifferentiatorParams&
     angular.read("initial_ddomega_std", p.initial_ddomega_std, Bound::kPositive);
     read_model_noise(angular, p);
   });
+  section.section("servo", [&p = params.servo](Section& servo) {
+    servo.read("enabled", p.enabled);
+    servo.read("natural_frequency", p.natural_frequency, Bound::kPositive);
+    servo.read("damping_ratio", p.damping_ratio, Bound::kPositive);
+    servo.read("delay", p.delay, Bound::kNonNegative);
+  });
   // The ekf exists for the paper's model only: another model takes the error-state filter.
   if (!filter_given && params.model != estimation::DifferentiatorModel::kPaper)
     params.angular.filter = estimation::AngularFilter::kEskf;

@@ -35,11 +35,13 @@ constexpr std::size_t kPoseValues = 2 * kEstimateColumns.size();
 /// nc … human (6 each), then saturated and offset_ready.
 constexpr std::size_t kContactValues = 6 * kContactOutputs.size() + 2;
 constexpr std::size_t kOutputValues = kPoseValues + kContactValues;
-constexpr std::size_t kInputValues = kPoseColumns.size() + kWrenchColumns.size();
+constexpr std::size_t kInputValues =
+    kPoseColumns.size() + kWrenchColumns.size() + kReferenceColumns.size();
 
 struct InputRow {
   std::uint64_t line = 0;
-  std::array<double, kInputValues> values{};  ///< t, p, q as in kPoseColumns, then the wrench
+  /// t, p, q as in kPoseColumns, then the wrench and the reference if read (InputColumns)
+  std::array<double, kInputValues> values{};
 };
 struct OutputRow {
   double t = 0.0;
@@ -133,22 +135,42 @@ std::string rate_mismatch(const std::string& in_path, double measured, double co
   return what.str();
 }
 
-/// Which input columns the log has: the pose, and the wrench if all six are there.
-std::vector<std::string> input_columns(const std::string& in_path) {
-  std::vector<std::string> columns(kPoseColumns.begin(), kPoseColumns.end());
-  const CsvReader probe(in_path, columns);
+/// The columns read: the pose, the wrench if all six are there, the reference if the servo
+/// model is enabled; offsets into InputRow::values (0: not read).
+struct InputColumns {
+  std::vector<std::string> names;
+  std::size_t wrench = 0, reference = 0;
+};
+
+InputColumns input_columns(const std::string& in_path, bool servo) {
+  InputColumns c;
+  c.names.assign(kPoseColumns.begin(), kPoseColumns.end());
+  const CsvReader probe(in_path, c.names);
   const std::vector<std::string>& header = probe.header();
   auto has = [&](std::string_view name) {
     return std::find(header.begin(), header.end(), name) != header.end();
   };
-  const auto present = std::count_if(kWrenchColumns.begin(), kWrenchColumns.end(), has);
-  if (present == 0) return columns;
-  for (const auto name : kWrenchColumns)
-    if (!has(name))
-      throw CsvError(in_path, 1, std::string(name),
-                     "missing: the F/T reading needs all of fx, fy, fz, tx, ty, tz (or none)");
-  columns.insert(columns.end(), kWrenchColumns.begin(), kWrenchColumns.end());
-  return columns;
+  const auto group = [&](const auto& names, const char* what) {
+    const auto present = std::count_if(names.begin(), names.end(), has);
+    if (present == 0) return std::size_t{0};
+    for (const auto name : names)
+      if (!has(name)) throw CsvError(in_path, 1, std::string(name), what);
+    const std::size_t offset = c.names.size();
+    c.names.insert(c.names.end(), names.begin(), names.end());
+    return offset;
+  };
+  c.wrench = group(kWrenchColumns,
+                   "missing: the F/T reading needs all of fx, fy, fz, tx, ty, tz (or none)");
+  if (servo) {
+    c.reference = group(kReferenceColumns,
+                        "missing: the reference needs all of ref_px, ref_py, ref_pz, ref_qw, "
+                        "ref_qx, ref_qy, ref_qz");
+    if (c.reference == 0)
+      throw CsvError(in_path, 1, "ref_px",
+                     "missing: differentiator.servo.enabled needs the flange reference sent "
+                     "to the robot, columns ref_px, ref_py, ref_pz, ref_qw, ref_qx, ref_qy, ref_qz");
+  }
+  return c;
 }
 
 /// Why the offset window was refused at this row: the threshold the estimator says was
@@ -207,14 +229,39 @@ std::string not_at_rest(const std::string& in_path, std::uint64_t line, double t
 /// counters. Nothing is allocated per row (but for the first row of a rejection reason).
 class RowFilter {
  public:
-  RowFilter(const ReplayOptions& options, bool with_contact, ReplayReport& report)
-      : options_(options), differentiator_(options.differentiator), report_(report) {
-    if (with_contact) estimator_ = std::make_unique<contact::ContactEstimator>(options.contact);
+  RowFilter(const ReplayOptions& options, const InputColumns& columns, ReplayReport& report)
+      : options_(options), columns_(columns), differentiator_(options.differentiator),
+        report_(report) {
+    if (columns.wrench != 0)
+      estimator_ = std::make_unique<contact::ContactEstimator>(options.contact);
   }
 
   /// Fills out from in; false when the row is rejected (counted in the report). Throws
-  /// std::runtime_error when the offset window is refused after the start-up.
+  /// std::runtime_error when the offset window is refused after the start-up. Then the row's
+  /// reference goes to the servo model (as the Pipeline hands over the one it sends).
   bool filter(const InputRow& in, OutputRow& out) {
+    const bool written = filter_row(in, out);
+    if (columns_.reference != 0) {
+      const double* r = in.values.data() + columns_.reference;
+      const estimation::FlangePoseSample ref{
+          in.values[0] * options_.time_scale,
+          options_.position_scale * Eigen::Vector3d(r[0], r[1], r[2]),
+          Eigen::Quaterniond(r[3], r[4], r[5], r[6])};
+      if (differentiator_.command(ref) != Status::kOk) ++report_.references_ignored;
+    }
+    return written;
+  }
+
+  /// The report's means, once every row is filtered.
+  void finish() {
+    if (report_.rows_read > 0)
+      report_.step_time_mean = step_time_sum_ / static_cast<double>(report_.rows_read);
+    if (report_.rows_written > 0)
+      report_.contact_time_mean = contact_time_sum_ / static_cast<double>(report_.rows_written);
+  }
+
+ private:
+  bool filter_row(const InputRow& in, OutputRow& out) {
     const auto& v = in.values;
     estimation::FlangePoseSample sample;
     sample.t = v[0] * options_.time_scale;
@@ -261,15 +308,6 @@ class RowFilter {
     return true;
   }
 
-  /// The report's means, once every row is filtered.
-  void finish() {
-    if (report_.rows_read > 0)
-      report_.step_time_mean = step_time_sum_ / static_cast<double>(report_.rows_read);
-    if (report_.rows_written > 0)
-      report_.contact_time_mean = contact_time_sum_ / static_cast<double>(report_.rows_written);
-  }
-
- private:
   /// Counts |v|, |a|, |ω| beyond options_.plausibility.
   void check_motion(const OutputRow& out, std::uint64_t line) {
     const PlausibilityLimits& limits = options_.plausibility;
@@ -287,7 +325,7 @@ class RowFilter {
   }
 
   bool filter_contact(const InputRow& in, double t, OutputRow& out) {
-    const Vector6d reading = Eigen::Map<const Vector6d>(in.values.data() + kPoseColumns.size());
+    const Vector6d reading = Eigen::Map<const Vector6d>(in.values.data() + columns_.wrench);
     const estimation::PoseDerivatives& motion = differentiator_.estimate();
     const bool estimate_offset = options_.contact.offset_mode == contact::OffsetMode::kEstimate;
     if (!have_first_) t_first_ = t, have_first_ = true;
@@ -319,6 +357,7 @@ class RowFilter {
   }
 
   const ReplayOptions& options_;
+  const InputColumns& columns_;
   estimation::PoseDifferentiator differentiator_;
   std::unique_ptr<contact::ContactEstimator> estimator_;
   ReplayReport& report_;
@@ -445,7 +484,7 @@ ReplayReport replay(const std::string& in_path, const std::string& out_path,
   ReplayReport report;
   report.in_path = in_path;
   report.out_path = out_path;
-  const std::vector<std::string> columns = input_columns(in_path);
+  const InputColumns columns = input_columns(in_path, requested.differentiator.servo.enabled);
   ReplayOptions options = requested;
   report.configured_rate = 1.0 / requested.differentiator.nominal_dt;
   report.measured_rate = measured_rate(in_path, options.time_scale);
@@ -458,9 +497,10 @@ ReplayReport replay(const std::string& in_path, const std::string& out_path,
     options.contact.low_pass.sample_rate = report.measured_rate;
     report.rate_adapted = true;
   }
-  CsvReader reader(in_path, columns);
-  report.contact = reader.columns().size() == kInputValues;
-  RowFilter filter(options, report.contact, report);
+  CsvReader reader(in_path, columns.names);
+  report.contact = columns.wrench != 0;
+  report.references = columns.reference != 0;
+  RowFilter filter(options, columns, report);
   const std::size_t value_count = report.contact ? kOutputValues : kPoseValues;
   std::error_code same_error;
   if (std::filesystem::equivalent(in_path, out_path, same_error))
@@ -519,6 +559,9 @@ void print_summary(const ReplayReport& report, std::ostream& out) {
   for (const auto& r : report.implausible)
     out << "  IMPLAUSIBLE      " << r.count << " rows with " << r.what << " = " << r.limit
         << " (first at line " << r.first_line << ", worst " << r.worst << ")\n";
+  if (report.references)
+    out << "  references       ref_* columns into the servo model; " << report.references_ignored
+        << " rows with a reference not used (non-finite, not unit, or going back)\n";
   out
       << "  sign flips       " << report.sign_flips << " (q and -q: absorbed by the EKF)\n"
       << std::fixed << std::setprecision(2) << "  step time        "

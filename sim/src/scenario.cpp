@@ -23,7 +23,7 @@ enum class Bound { kAny, kNonNegative, kPositive };
 class Section {
  public:
   Section(const YAML::Node& node, std::string path, const std::string& source, const YAML::Mark& at)
-      : node_(node), path_(std::move(path)), source_(source) {
+      : node_(node), path_(std::move(path)), source_(source), mark_(at) {
     if (!node.IsMap() && !node.IsNull()) fail(at, path_, "expected a map");
     if (node.IsMap())
       for (const auto& kv : node) {
@@ -129,6 +129,16 @@ class Section {
       fail(e.key.Mark(), dotted(e.name), "unknown key (expected one of: " + known + ")");
     }
   }
+  /// Runs build(), which derives values from what this section read; the std::invalid_argument it
+  /// throws becomes an error at this section's line.
+  template <typename Fn>
+  void derive(Fn&& build) const {
+    try {
+      build();
+    } catch (const std::invalid_argument& e) {
+      fail(mark_, "", e.what());
+    }
+  }
   [[noreturn]] void fail(const YAML::Mark& at, const std::string& name, const std::string& what) const {
     const std::string where = at.is_null() ? source_ : source_ + ":" + std::to_string(at.line + 1);
     throw std::invalid_argument(where + ": " + (name.empty() ? "" : name + ": ") + what);
@@ -166,6 +176,7 @@ class Section {
   YAML::Node node_;
   std::string path_;
   const std::string& source_;
+  YAML::Mark mark_;
   std::vector<Entry> keys_;
   std::vector<std::string> known_;
 };
@@ -199,8 +210,14 @@ std::shared_ptr<const trajectory::Trajectory> read_trajectory(Section& s) {
   s.read("type", kind, kTrajectories);
   double duration = 10.0;
   s.read("duration", duration, Bound::kPositive);
-  if (kind == TrajectoryKind::kStandardSinusoid)
-    return std::make_shared<trajectory::SinusoidTrajectory>(trajectory::SinusoidTrajectory::standard(duration));
+  std::shared_ptr<const trajectory::Trajectory> made;
+  if (kind == TrajectoryKind::kStandardSinusoid) {
+    s.derive([&] {
+      made = std::make_shared<trajectory::SinusoidTrajectory>(
+          trajectory::SinusoidTrajectory::standard(duration));
+    });
+    return made;
+  }
   if (kind == TrajectoryKind::kStandardMinimumJerk)
     return std::make_shared<trajectory::MinimumJerkTrajectory>(trajectory::MinimumJerkTrajectory::standard());
   trajectory::MinimumJerkTrajectory::Params p;
@@ -220,7 +237,8 @@ std::shared_ptr<const trajectory::Trajectory> read_trajectory(Section& s) {
     m.read("duration", move.duration, Bound::kPositive);
     p.moves.push_back(move);
   });
-  return std::make_shared<trajectory::MinimumJerkTrajectory>(std::move(p));
+  s.derive([&] { made = std::make_shared<trajectory::MinimumJerkTrajectory>(std::move(p)); });
+  return made;
 }
 
 Scenario parse(const YAML::Node& root, const std::string& source) {
@@ -248,8 +266,10 @@ Scenario parse(const YAML::Node& root, const std::string& source) {
     s.read("com", com);
     s.read("radius", radius, Bound::kPositive);
     s.read("height", height, Bound::kPositive);
-    p.load = load::InertialParameters::from_com_inertia(
-        mass, com, load::InertialParameters::solid_cylinder_inertia(mass, radius, height));
+    s.derive([&] {
+      p.load = load::InertialParameters::from_com_inertia(
+          mass, com, load::InertialParameters::solid_cylinder_inertia(mass, radius, height));
+    });
   });
   top.read("parameter_error", p.parameter_error, Bound::kNonNegative);
   top.section("robot", [&](Section& s) {

@@ -251,6 +251,7 @@ void Pipeline::supervise(std::uint32_t faults, double t) noexcept {
   } else if (!settled_ && t - t_rest_ >= params_.resume_delay &&
              accepted(admittance_.reset({measured.p_base_sensor, measured.q_base_sensor}))) {
     admittance_.stop();
+    differentiator_.restart_servo();  // the model followed the references, not the robot
     settled_ = true;
   }
   const contact::ContactEstimate& contact = contact_.estimate();
@@ -320,6 +321,8 @@ const PipelineOutput& Pipeline::step(double t, const estimation::FlangePoseSampl
     out.admittance_status = admittance_.update(input, motion.q_base_sensor, dt);
   }
   publish();
+  // The reference goes to the robot now: the servo model's input from this time on.
+  if (out.ready) differentiator_.command({t_step_, out.base_flange_ref.p, out.base_flange_ref.q});
   return out;
 }
 

@@ -56,6 +56,7 @@ void PoseDifferentiatorParams::validate() const {
   require_positive(max_dt, "max_dt");
   require(max_dt >= nominal_dt, "max_dt", "must be at least nominal_dt");
   require_pose(flange_to_sensor, "flange_to_sensor");
+  servo.validate();
 }
 
 namespace {
@@ -174,37 +175,76 @@ Eigen::Vector3d variance_of(const ErrorStateQuaternionFilter<N>& f, int d) noexc
 PoseDifferentiator::PoseDifferentiator(const Params& params)
     : params_(validated(params)),
       linear_(make_linear_filter(params)),
-      angular_(make_angular_filter(params)) {
+      angular_(make_angular_filter(params)),
+      servo_(params.servo) {
   params_.flange_to_sensor.q.normalize();
 }
 
-Status PoseDifferentiator::update(const FlangePoseSample& sample) noexcept {
+namespace {
+
+Status check(const FlangePoseSample& sample) noexcept {
   if (!std::isfinite(sample.t) || !sample.p_base_flange.allFinite() ||
       !sample.q_base_flange.coeffs().allFinite())
     return Status::kNonFinite;
   if (std::abs(sample.q_base_flange.norm() - 1.0) > kQuaternionNormTolerance)
     return Status::kBadQuaternion;
+  return Status::kOk;
+}
+
+Pose sensor_pose(const FlangePoseSample& sample, const Pose& flange_to_sensor) noexcept {
+  const Eigen::Quaterniond q_base_flange = sample.q_base_flange.normalized();
+  return {sample.p_base_flange + q_base_flange * flange_to_sensor.p,
+          q_base_flange * flange_to_sensor.q};
+}
+
+}  // namespace
+
+Status PoseDifferentiator::update(const FlangePoseSample& sample) noexcept {
+  if (const Status s = check(sample); s != Status::kOk) return s;
   if (initialized_ && !(sample.t > t_last_)) return Status::kTimeNotIncreasing;
 
-  const Eigen::Quaterniond q_base_flange = sample.q_base_flange.normalized();
-  const Eigen::Vector3d p_base_sensor =
-      sample.p_base_flange + q_base_flange * params_.flange_to_sensor.p;
-  const Eigen::Quaterniond q_base_sensor = q_base_flange * params_.flange_to_sensor.q;
-
+  const Pose base_sensor = sensor_pose(sample, params_.flange_to_sensor);
+  const bool servo = params_.servo.enabled;
   Status status = Status::kOk;
   const double dt = sample.t - t_last_;
   if (!initialized_ || dt > params_.max_dt) {
-    std::visit([&](auto& f) { f.initialize(p_base_sensor); }, linear_);
-    std::visit([&](auto& f) { f.initialize(q_base_sensor); }, angular_);
+    servo_.reset(sample.t, base_sensor);
+    const Eigen::Vector3d r = servo ? Eigen::Vector3d::Zero() : base_sensor.p;
+    const Eigen::Quaterniond q_r = servo ? Eigen::Quaterniond::Identity() : base_sensor.q;
+    std::visit([&](auto& f) { f.initialize(r); }, linear_);
+    std::visit([&](auto& f) { f.initialize(q_r); }, angular_);
     initialized_ = true;
     status = Status::kInitialized;
   } else {
-    std::visit([&](auto& f) { f.update(p_base_sensor, dt); }, linear_);
-    std::visit([&](auto& f) { f.update(q_base_sensor, dt); }, angular_);
+    Eigen::Vector3d r = base_sensor.p;
+    Eigen::Quaterniond q_r = base_sensor.q;
+    if (servo) {
+      servo_.advance(sample.t);
+      r -= servo_.motion().p_base_sensor;
+      q_r = servo_.motion().q_base_sensor.conjugate() * base_sensor.q;
+    }
+    std::visit([&](auto& f) { f.update(r, dt); }, linear_);
+    std::visit([&](auto& f) { f.update(q_r, dt); }, angular_);
   }
   t_last_ = sample.t;
   publish(sample.t);
   return status;
+}
+
+Status PoseDifferentiator::command(const FlangePoseSample& flange_ref) noexcept {
+  if (const Status s = check(flange_ref); s != Status::kOk) return s;
+  if (!params_.servo.enabled || !initialized_) return Status::kOk;
+  if (!servo_.command(flange_ref.t, sensor_pose(flange_ref, params_.flange_to_sensor)))
+    return Status::kTimeNotIncreasing;
+  return Status::kOk;
+}
+
+void PoseDifferentiator::restart_servo() noexcept {
+  if (!params_.servo.enabled || !initialized_) return;
+  servo_.reset(t_last_, {estimate_.p_base_sensor, estimate_.q_base_sensor});
+  std::visit([&](auto& f) { f.initialize(Eigen::Vector3d::Zero()); }, linear_);
+  std::visit([&](auto& f) { f.initialize(Eigen::Quaterniond::Identity()); }, angular_);
+  publish(t_last_);
 }
 
 void PoseDifferentiator::publish(double t) noexcept {
@@ -228,6 +268,18 @@ void PoseDifferentiator::publish(double t) noexcept {
         e.domega_sensor_std = variance_of(f, 2).cwiseSqrt();
       },
       angular_);
+  if (!params_.servo.enabled) return;
+  // The residual filters' estimates on top of the model's motion.
+  const ServoMotion& m = servo_.motion();
+  e.p_base_sensor += m.p_base_sensor;
+  e.v_base_sensor += m.v_base_sensor;
+  e.a_base_sensor += m.a_base_sensor;
+  const Eigen::Matrix3d R_model_sensor = e.q_base_sensor.toRotationMatrix();
+  const Eigen::Vector3d omega_model_in_sensor = R_model_sensor.transpose() * m.omega_sensor;
+  e.domega_sensor += R_model_sensor.transpose() * m.domega_sensor -
+                     e.omega_sensor.cross(omega_model_in_sensor);
+  e.omega_sensor += omega_model_in_sensor;
+  e.q_base_sensor = m.q_base_sensor * e.q_base_sensor;
 }
 
 }  // namespace loadcomp::estimation

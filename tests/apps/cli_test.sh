@@ -4,7 +4,7 @@
 # line; a missing column, or some but not all wrench columns, exits 2 naming it; a log that moves
 # during the offset window exits 1 saying so, unless the configuration tares the sensor;
 # excite -> generate --trajectory excitation -> identify round trip, a log without rotation
-# exits 3; bad options fail. The exit-code table and the messages: cli_contract_test.sh.
+# exits 3; identify-servo recovers a simulated robot's loop and replay uses it; bad options fail. The exit-code table and the messages: cli_contract_test.sh.
 set -u
 loadcomp=$1
 dir=$2
@@ -122,6 +122,50 @@ rc=$?
 python3 -c 'import json, sys; d = json.load(open(sys.argv[1])); assert d["ok"] is False and d["out"] is None, d' \
   "$dir/no_rotation.json" || fail "identify --json refusal: $(cat "$dir/no_rotation.json")"
 [ -e "$dir/no_rotation.yaml" ] && fail "a load written for a badly conditioned log"
+
+# identify-servo: a 12 Hz critically damped robot that starts toward each reference 2 cycles
+# (4 ms) after it was sent, logged in ms and mm; the fit recovers it and replay reads the
+# written section with the log's ref_* columns.
+python3 - "$dir/servo.csv" <<'PY' || fail "writing the servo log"
+import math, sys
+dt, h, wn, late = 0.002, 0.0001, 2 * math.pi * 12.0, 2
+ref = lambda t: [0.5 + 0.08 * math.sin(2.1 * t) + 0.02 * math.sin(7.3 * t), 0.05 * math.sin(3.4 * t), 0.4]
+p = ref(0.0); v = [0.0, 0.0, 0.0]
+with open(sys.argv[1], "w") as f:
+    f.write("t,px,py,pz,qw,qx,qy,qz,ref_px,ref_py,ref_pz,ref_qw,ref_qx,ref_qy,ref_qz\n")
+    for k in range(3000):
+        t = k * dt
+        r = ref(t)
+        f.write("%.6f,%s,1,0,0,0,%s,1,0,0,0\n" % (1e3 * t, ",".join("%.9f" % (1e3 * x) for x in p),
+                                                  ",".join("%.9f" % (1e3 * x) for x in r)))
+        a, b = ref(t - (late + 1) * dt), ref(t - late * dt)
+        for j in range(int(round(dt / h))):
+            s = (j + 0.5) * h / dt
+            u = [a[i] + s * (b[i] - a[i]) for i in range(3)]
+            for i in range(3):
+                v[i] += h * (wn * wn * (u[i] - p[i]) - 2 * wn * v[i])
+                p[i] += h * v[i]
+PY
+"$loadcomp" identify-servo --json --time-unit ms --position-unit mm --in "$dir/servo.csv" \
+  --out "$dir/servo.yaml" >"$dir/servo.json" 2>"$dir/servo.err" ||
+  fail "identify-servo exited $?: $(cat "$dir/servo.err")"
+python3 - "$dir/servo.json" <<'PY' || fail "identify-servo --json: $(cat "$dir/servo.json")"
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert d["command"] == "identify-servo" and d["ok"] is True and d["out"].endswith("servo.yaml"), d
+assert abs(d["natural_frequency_hz"] - 12.0) < 0.6, d
+assert abs(d["damping_ratio"] - 1.0) < 0.05, d
+assert abs(d["delay_s"] - 0.004) < 0.0005, d
+assert d["position_rms_m"] < 0.1 * d["default_position_rms_m"], d
+PY
+"$loadcomp" replay --config "$dir/servo.yaml" --time-unit ms --position-unit mm \
+  --in "$dir/servo.csv" --out "$dir/servo_out.csv" >"$dir/servo_replay.out" 2>&1 ||
+  fail "replay with the servo section exited $?: $(cat "$dir/servo_replay.out")"
+grep -q "ref_\* columns into the servo model; 0 rows" "$dir/servo_replay.out" ||
+  fail "replay did not use the references: $(cat "$dir/servo_replay.out")"
+"$loadcomp" replay --config "$dir/servo.yaml" --in "$dir/log.csv" --out "$dir/x.csv" 2>"$dir/x.err"
+[ $? -eq 2 ] || fail "replay with the servo section of a log without ref_* did not exit 2"
+grep -q "differentiator.servo.enabled" "$dir/x.err" || fail "no reason: $(cat "$dir/x.err")"
 
 "$loadcomp" generate --rate 0 --out "$dir/x.csv" 2>/dev/null && fail "rate 0 accepted"
 "$loadcomp" generate --trajectory circle --out "$dir/x.csv" 2>/dev/null && fail "bad trajectory accepted"

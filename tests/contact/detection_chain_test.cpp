@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include "contact/detection_scenarios.hpp"
+#include "estimation/variants.hpp"
 
 namespace loadcomp::contact {
 namespace {
@@ -93,6 +94,32 @@ TEST(DetectionChain, TableAndFloors) {
     EXPECT_FALSE(heavy.offset_refused) << payloads[j].name;
     EXPECT_EQ(heavy.hand_guiding_false, 0) << payloads[j].name;
     EXPECT_LE(heavy.impact_leak, scores[j].front().impact_leak) << payloads[j].name;
+  }
+}
+
+TEST(DetectionChain, TheLoopsOwnCommandDetectsTheHeavyPushes) {
+  // Hand guiding with the servo model fed the pipeline's references (its residual tuning,
+  // test::servo_params), the default chain and threshold, against the pose-only default.
+  for (const scenarios::Payload& payload : {scenarios::light(), scenarios::heavy()}) {
+    scenarios::Scores pose_only, servo;
+    for (const bool with_servo : {false, true}) {
+      sim::ClosedLoopParams p = scenarios::loop_params(payload, ContactEstimatorParams{}, 0);
+      if (with_servo) p.pipeline.differentiator = test::servo_params(15.0);
+      p.duration = payload.duration;
+      p.human.pushes = payload.pushes;
+      p.human.impacts = payload.impacts;
+      sim::ClosedLoop loop(p);
+      scenarios::Scores& s = with_servo ? servo : pose_only;
+      scenarios::score_hand_guiding(loop.run(), payload, s);
+      s.offset_refused = scenarios::refused(loop.log());
+      std::printf("%s, %s: detection %.3f, delay mean / max %.0f / %.0f ms (%d missed), "
+                  "false positives %d, impact human output %.2f N\n", payload.name.c_str(),
+                  with_servo ? "servo model" : "pose only", s.detection_share, 1e3 * s.delay_mean,
+                  1e3 * s.delay_max, s.undetected_pushes, s.hand_guiding_false, s.impact_leak);
+    }
+    EXPECT_FALSE(servo.offset_refused);
+    EXPECT_EQ(servo.hand_guiding_false, 0) << payload.name;
+    EXPECT_GE(servo.detection_share, pose_only.detection_share) << payload.name;
   }
 }
 

@@ -2,7 +2,8 @@
 // reading, invalid pose (non-finite, not unit, time back), invalid reading (NaN, time back),
 // saturation (a new and a repeated reading), a step time that repeats or is NaN, a robot away
 // from the reference (position, orientation) — plus a refused
-// offset window, readings before the first pose, the latch and its release, inside one
+// offset window, readings before the first pose, the latch and its release, with and without
+// the servo model (the loop's own command), inside one
 // allocation-counting scope; in the LOADCOMP_RT_CHECKS build the scope also closes Eigen's malloc
 // guard. Each branch is checked to have run.
 
@@ -78,7 +79,11 @@ struct FaultCase {
   std::function<void(Step&, const Step&)> apply;
 };
 
-TEST(PipelineRealTime, EveryFaultBranchRunsWithoutAllocating) {
+/// Parameter: differentiator.servo.enabled (the scripted robot never follows the reference, so
+/// the servo model runs away from it and is restarted where the held robot is).
+class PipelineRealTime : public testing::TestWithParam<bool> {};
+
+TEST_P(PipelineRealTime, EveryFaultBranchRunsWithoutAllocating) {
   static_assert(noexcept(std::declval<Pipeline&>().step(0.0, nullptr, nullptr)));
   static_assert(noexcept(std::declval<Pipeline&>().reset()));
   const Vector6d push = (Vector6d() << 12.0, 0, 0, 0, 0, 0).finished();
@@ -134,8 +139,9 @@ TEST(PipelineRealTime, EveryFaultBranchRunsWithoutAllocating) {
   }
   const Step after_reset = s.back();
 
-  Pipeline pipeline([] {
+  Pipeline pipeline([this] {
     PipelineParams p;
+    p.differentiator.servo.enabled = GetParam();
     p.contact.compensation.load = sim::aluminium_cylinder();
     // The scripted robot stands still under the push: the reference runs up to 0.13 m ahead.
     p.max_tracking_error_position = 0.5;
@@ -181,6 +187,11 @@ TEST(PipelineRealTime, EveryFaultBranchRunsWithoutAllocating) {
   }
   EXPECT_TRUE(ready_after_reset);
 }
+
+INSTANTIATE_TEST_SUITE_P(Servo, PipelineRealTime, testing::Bool(),
+                         [](const testing::TestParamInfo<bool>& info) {
+                           return info.param ? "WithTheServoModel" : "PoseOnly";
+                         });
 
 }  // namespace
 }  // namespace loadcomp::control

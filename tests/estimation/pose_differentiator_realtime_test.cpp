@@ -1,6 +1,7 @@
-// PoseDifferentiator::update and reset on every branch (start, steady samples, sign flips, each
-// rejection, a restart after a gap) inside one allocation-counting scope; in the
-// LOADCOMP_RT_CHECKS build the scope also closes Eigen's malloc guard.
+// PoseDifferentiator::update, command, restart_servo and reset on every branch (start, steady
+// samples, sign flips, each rejection, a restart after a gap; with and without the servo model)
+// inside one allocation-counting scope; in the LOADCOMP_RT_CHECKS build the scope also closes
+// Eigen's malloc guard.
 
 #include "loadcomp/estimation/pose_differentiator.hpp"
 
@@ -65,6 +66,57 @@ TEST(PoseDifferentiatorRealTime, EveryBranchRunsWithoutAllocating) {
   EXPECT_EQ(tally[Status::kNonFinite], 1);
   EXPECT_EQ(tally[Status::kBadQuaternion], 1);
   EXPECT_EQ(tally[Status::kTimeNotIncreasing], 2);
+}
+
+TEST(PoseDifferentiatorRealTime, TheServoModelRunsWithoutAllocatingAndRejectsBadReferences) {
+  static_assert(noexcept(
+      std::declval<PoseDifferentiator&>().command(std::declval<const FlangePoseSample&>())));
+  static_assert(noexcept(std::declval<PoseDifferentiator&>().restart_servo()));
+  PoseDifferentiatorParams params;
+  params.model = DifferentiatorModel::kConstantJerk;
+  params.angular.filter = AngularFilter::kEskf;
+  params.servo.enabled = true;
+  params.servo.delay = 0.004;
+  params.flange_to_sensor.p = Eigen::Vector3d(0.0, 0.01, 0.05);
+  PoseDifferentiator diff(params);
+  const auto traj = trajectory::SinusoidTrajectory::standard(4.0);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  std::vector<FlangePoseSample> samples;
+  for (int k = 0; k < 1500; ++k) {
+    const trajectory::TrajectoryPoint x = traj.at(k * 0.002);
+    samples.push_back({x.t, x.p_base, x.q_base});
+  }
+  FlangePoseSample non_finite = samples[300], not_unit = samples[300], back = samples[290];
+  non_finite.q_base_flange.x() = nan;
+  not_unit.q_base_flange.coeffs() *= 1.01;
+
+  test::StatusTally tally;
+  {
+    test::AllocationCounter allocations;
+    for (std::size_t k = 0; k < samples.size(); ++k) {
+      tally(diff.update(samples[k]));
+      if (k == 300) {
+        const Pose before = diff.servo().input(samples[k].t + 0.01);
+        tally(diff.command(non_finite));
+        tally(diff.command(not_unit));
+        tally(diff.command(back));
+        EXPECT_EQ(diff.servo().input(samples[k].t + 0.01).p, before.p);  // untouched
+        EXPECT_EQ(diff.servo().input(samples[k].t + 0.01).q.coeffs(), before.q.coeffs());
+      }
+      tally(diff.command(samples[k]));
+      if (k == 700) diff.restart_servo();
+    }
+    diff.reset();
+    tally(diff.update(samples[0]));
+    tally(diff.command(samples[0]));
+    EXPECT_EQ(allocations.count(), 0u);
+  }
+  EXPECT_EQ(tally[Status::kInitialized], 2);  // first sample, after reset()
+  EXPECT_EQ(tally[Status::kOk], 2 * 1500 - 1 + 1);
+  EXPECT_EQ(tally[Status::kNonFinite], 1);
+  EXPECT_EQ(tally[Status::kBadQuaternion], 1);
+  EXPECT_EQ(tally[Status::kTimeNotIncreasing], 1);
+  EXPECT_TRUE(diff.estimate().a_base_sensor.allFinite());
 }
 
 }  // namespace

@@ -97,6 +97,31 @@ TEST(PoseDifferentiatorInSimulation, CompliantMountAndTheJerkModelsOvershoot) {
   }
 }
 
+TEST(PoseDifferentiatorInSimulation, TheLoopsOwnCommandLowersTheHandGuidingResidual) {
+  // Hand guiding in closed loop: the Pipeline hands its references to the servo model. The
+  // simulated robot is a 15 Hz critically damped loop; the model is exact or 30 % off. At 1 kg
+  // the servo leaves the sensor's floor (the same run with a 1 g load: its noise and
+  // resolution); at 25 kg less than a quarter of the jerk model's residual.
+  const double sensor_floor = residual("hand_guiding", test::servo_params(15.0), 1e-3, false);
+  for (const double mass : {1.042, 25.0}) {
+    const double paper_r = residual("hand_guiding", paper(), mass, false);
+    const double jerk_r = residual("hand_guiding", test::constant_jerk_params(), mass, false);
+    const double exact = residual("hand_guiding", test::servo_params(15.0), mass, false);
+    const double slow = residual("hand_guiding", test::servo_params(10.5), mass, false);
+    const double fast = residual("hand_guiding", test::servo_params(19.5), mass, false);
+    std::printf("hand guiding, %.3f kg, force residual RMS: paper %.3f N, constant_jerk %.3f N, "
+                "servo exact %.3f N, f_n -30 %% %.3f N, +30 %% %.3f N (1 g load: %.3f N)\n",
+                mass, paper_r, jerk_r, exact, slow, fast, sensor_floor);
+    const double worst = std::max(slow, fast);
+    if (mass < 2.0) {
+      EXPECT_LT(worst, 1.05 * sensor_floor);
+    } else {
+      EXPECT_LT(worst, 0.25 * jerk_r);
+    }
+    EXPECT_LE(exact, worst) << mass;
+  }
+}
+
 struct Row {
   std::string name;
   test::TrackingErrors sinusoid, min_jerk;

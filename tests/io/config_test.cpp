@@ -200,6 +200,14 @@ TEST(Config, ReadsEveryModelAndFilter) {
             AngularFilter::kUkf);
   EXPECT_EQ(parse_config("differentiator: {model: paper, angular: {filter: eskf}}")
                 .differentiator.angular.filter, AngularFilter::kEskf);
+  const estimation::ServoModelParams servo =
+      parse_config("differentiator: {servo: {enabled: true, natural_frequency: 8.5, "
+                   "damping_ratio: 0.7, delay: 0.012}}").differentiator.servo;
+  EXPECT_TRUE(servo.enabled);
+  EXPECT_EQ(servo.natural_frequency, 8.5);
+  EXPECT_EQ(servo.damping_ratio, 0.7);
+  EXPECT_EQ(servo.delay, 0.012);
+  EXPECT_FALSE(parse_config("").differentiator.servo.enabled);
 }
 
 TEST(Config, DefaultsAreThePapersSetup) {
@@ -433,6 +441,10 @@ INSTANTIATE_TEST_SUITE_P(
         Rejection{"differentiator:\n  angular:\n    constant_jerk:\n      crackle_psd: [1, 1, 1]\n",
                   "cfg.yaml:4: differentiator.angular.constant_jerk.crackle_psd: unknown key "
                   "(expected one of: snap_psd, jerk_psd)"},
+        Rejection{"differentiator:\n  servo:\n    natural_frequency: 0\n",
+                  "cfg.yaml:3: differentiator.servo.natural_frequency: must be positive"},
+        Rejection{"differentiator:\n  servo: {delay: 0.5}\n",
+                  "differentiator.servo.delay: must be within [0, 0.1] s"},
         Rejection{"differentiator:\n  model: constant_snap\n",
                   "cfg.yaml:2: differentiator.model: expected one of paper, constant_acceleration, "
                   "constant_jerk, got 'constant_snap'"},

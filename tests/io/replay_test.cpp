@@ -182,6 +182,39 @@ std::vector<std::string> split(const std::string& line) {
   return fields;
 }
 
+TEST(Replay, TheReferenceColumnsFeedTheServoModelWhenItIsEnabled) {
+  // ref_* = the pose 10 ms later (a reference ahead of the robot); row 51's reference is unusable.
+  std::string text = "t,px,py,pz,qw,qx,qy,qz,ref_px,ref_py,ref_pz,ref_qw,ref_qx,ref_qy,ref_qz\n";
+  for (int k = 0; k < 200; ++k) {
+    const std::string ahead = pose_row(k * 0.002 + 0.01);
+    text += pose_row(k * 0.002) + "," +
+            (k == 50 ? std::string("0,0,0,0,0,0,0") : ahead.substr(ahead.find(',') + 1)) + "\n";
+  }
+  const auto log = temp_file("servo.csv", text), out = temp_path("servo_out.csv");
+  ReplayOptions options;
+  options.differentiator.servo.enabled = true;
+  const ReplayReport with = replay(log, out, options);
+  EXPECT_TRUE(with.references);
+  EXPECT_EQ(with.references_ignored, 1u);
+  EXPECT_EQ(with.rows_written, 200u);
+  options.differentiator.servo.enabled = false;
+  const ReplayReport without = replay(log, out, options);
+  EXPECT_FALSE(without.references);
+  EXPECT_EQ(without.references_ignored, 0u);
+
+  // Enabled, a log without the columns is refused naming them.
+  const auto bare = temp_file("servo_bare.csv", "t,px,py,pz,qw,qx,qy,qz\n" + pose_row(0.0) + "\n");
+  options.differentiator.servo.enabled = true;
+  try {
+    replay(bare, out, options);
+    ADD_FAILURE() << "accepted";
+  } catch (const CsvError& e) {
+    EXPECT_NE(std::string(e.what()).find("differentiator.servo.enabled"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("ref_px"), std::string::npos) << e.what();
+  }
+  for (const auto& path : {log, out, bare}) std::filesystem::remove(path);
+}
+
 TEST(ReplayContact, WritesEveryContactColumnAndNearZeroContactInFreeMotion) {
   const auto log = contact_log("contact.csv"), out = temp_path("contact_out.csv");
   const ReplayReport report = replay(log, out);  // default options: the paper's cylinder

@@ -52,6 +52,10 @@ TEST(Scenario, ErrorsNameTheLineAndTheKey) {
                 .find("s.yaml:2: robot.flange_to_sensor: keys must be names"),
             std::string::npos)
       << error_of("robot:\n  flange_to_sensor: {translation o:, [0, 0.03]: 1}\n");
+  // A load whose inertia about the centre of mass is not positive definite (found by the fuzz
+  // target): the error names the file and the section's line.
+  EXPECT_EQ(error_of("name: x\nload: {mass: 1, com: [1e60, 0, 0]}\n").rfind("s.yaml:2: load.inertia: must be positive definite", 0), 0u)
+      << error_of("name: x\nload: {mass: 1, com: [1e60, 0, 0]}\n");
   EXPECT_EQ(error_of(""), "");  // everything defaulted: closed loop, no operator
 }
 

@@ -67,6 +67,8 @@ void write_json(const io::ReplayReport& r, std::ostream& out) {
       .numbers("restart_times_s", r.restart_times)
       .value("initializations", r.initializations)
       .value("sign_flips", r.sign_flips)
+      .value("references", r.references)
+      .value("references_ignored", r.references_ignored)
       .value("elapsed_s", r.elapsed)
       .value("step_time_mean_s", r.step_time_mean)
       .value("step_time_max_s", r.step_time_max)
@@ -78,6 +80,31 @@ void write_json(const io::ReplayReport& r, std::ostream& out) {
         .value("rows_saturated", r.rows_saturated);
   }
   json.end_object().finish();
+}
+
+void write_json(const identification::ServoFitReport& r, const std::string& out_path,
+                std::ostream& out) {
+  JsonWriter json(out);
+  json.begin_object().value("command", "identify-servo").value("in", r.in_path);
+  if (out_path.empty()) json.null("out"); else json.value("out", out_path);
+  json.value("ok", r.ok)
+      .value("rows_read", r.rows_read)
+      .value("rows_used", r.rows_used)
+      .value("reference_travel_m", r.reference_travel)
+      .value("reference_rotation_rad", r.reference_rotation);
+  if (r.ok) {
+    json.value("natural_frequency_hz", r.fitted.natural_frequency)
+        .value("damping_ratio", r.fitted.damping_ratio)
+        .value("delay_s", r.fitted.delay)
+        .value("position_rms_m", r.position_rms)
+        .value("rotation_rms_rad", r.rotation_rms);
+  } else {
+    json.value("why", r.why);
+  }
+  json.value("default_position_rms_m", r.default_position_rms)
+      .value("default_rotation_rms_rad", r.default_rotation_rms)
+      .end_object()
+      .finish();
 }
 
 void write_json(const identification::IdentifyReport& r,

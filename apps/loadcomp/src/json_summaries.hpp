@@ -1,5 +1,5 @@
 #pragma once
-/// @file The `--json` summaries of replay, identify, rt-check and demo: one JSON object on
+/// @file The `--json` summaries of replay, identify, identify-servo, rt-check and demo: one JSON object on
 /// stdout, SI units (the keys say which: `_s` seconds, `_us` microseconds), arrays in the text
 /// summaries' order. apps/loadcomp/README.md lists the keys.
 
@@ -8,6 +8,7 @@
 
 #include "loadcomp/demo/report.hpp"
 #include "loadcomp/identification/log_identification.hpp"
+#include "loadcomp/identification/servo_identification.hpp"
 #include "loadcomp/io/replay.hpp"
 #include "loadcomp/sim/rt_check.hpp"
 
@@ -17,6 +18,9 @@ void write_json(const io::ReplayReport& report, std::ostream& out);
 /// out_path: where the load section was written, empty when it was not.
 void write_json(const identification::IdentifyReport& report,
                 const identification::IdentifyOptions& options, const std::string& out_path,
+                std::ostream& out);
+/// out_path: where the differentiator section was written, empty when it was not.
+void write_json(const identification::ServoFitReport& report, const std::string& out_path,
                 std::ostream& out);
 void write_json(const sim::RtCheckReport& report, std::ostream& out);
 void write_json(const demo::ReportResult& result, std::ostream& out);

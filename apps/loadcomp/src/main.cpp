@@ -7,6 +7,7 @@
 ///   loadcomp demo     [--config FILE] [--in LOG.csv] [--out-dir DIR] [--quick] [--json]
 ///   loadcomp excite   [--config FILE] [--seconds 24] [--rate HZ] [limits...] --out TRAJ.csv
 ///   loadcomp identify [--config FILE] --in LOG.csv --out LOAD.yaml [--json]
+///   loadcomp identify-servo [--config FILE] --in LOG.csv --out SERVO.yaml [--json]
 ///   loadcomp rt-check [--config FILE] [--rate 500] [--seconds 10] [--priority 80] [--json]
 ///   loadcomp run      --config CELL.yaml [--duration S] [--record FILE.csv] [--dry-run]
 ///   loadcomp emulate  --config CELL.yaml [--scenario NAME] [--duration S]
@@ -29,6 +30,7 @@
 
 #include "loadcomp/identification/excitation_file.hpp"
 #include "loadcomp/identification/log_identification.hpp"
+#include "loadcomp/identification/servo_identification.hpp"
 #include "loadcomp/io/config.hpp"
 #include "loadcomp/io/csv.hpp"
 #include "loadcomp/io/replay.hpp"
@@ -256,6 +258,27 @@ int main(int argc, char** argv) {
   bool identify_json = false;
   identify_cmd->add_flag("--json", identify_json, "the summary as one JSON object on stdout");
 
+  identification::ServoFitOptions servo_fit;
+  std::string servo_config_path, servo_in, servo_out, servo_time_unit = "s", servo_position_unit = "m";
+  auto* servo_cmd = app.add_subcommand(
+      "identify-servo", "Fit the robot's position loop (differentiator.servo) to a log of the "
+                        "references sent and the poses reported");
+  servo_cmd->add_option("--config", servo_config_path,
+                        "YAML configuration: flange_to_sensor (default: built-in)");
+  servo_cmd->add_option("--in", servo_in,
+                        "log CSV: t, px, py, pz, qw, qx, qy, qz, ref_px, ref_py, ref_pz, ref_qw, "
+                        "ref_qx, ref_qy, ref_qz (by name; a `loadcomp run --record` file has them)")
+      ->required();
+  servo_cmd->add_option("--out", servo_out, "the `differentiator` section to use with --config")
+      ->required();
+  servo_cmd->add_option("--time-unit", servo_time_unit, "unit of the t column: s, ms, us or ns")
+      ->check(CLI::IsMember({"s", "ms", "us", "ns"}))->capture_default_str();
+  servo_cmd->add_option("--position-unit", servo_position_unit,
+                        "unit of px, py, pz and ref_px, ref_py, ref_pz: m or mm")
+      ->check(CLI::IsMember({"m", "mm"}))->capture_default_str();
+  bool servo_json = false;
+  servo_cmd->add_flag("--json", servo_json, "the summary as one JSON object on stdout");
+
   sim::RtCheckOptions rt;
   std::string rt_config_path;
   auto* rt_cmd = app.add_subcommand(
@@ -430,6 +453,28 @@ int main(int argc, char** argv) {
       const identification::ExciteReport result = identification::write_excitation(excite, excite_out);
       identification::print_excitation_summary(result, excite, std::cout);
       std::cout << "excite: " << result.rows << " rows -> " << excite_out << "\n";
+      return kExitOk;
+    }
+    if (*servo_cmd) {
+      require_readable("--in", servo_in);
+      const io::Config config = config_from(servo_config_path);
+      require_writable("--out", servo_out);
+      servo_fit.flange_to_sensor = config.differentiator.flange_to_sensor;
+      servo_fit.time_scale = unit_scale(servo_time_unit);
+      servo_fit.position_scale = unit_scale(servo_position_unit);
+      const identification::ServoFitReport result =
+          identification::fit_servo_log(servo_in, servo_fit);
+      if (servo_json)
+        write_json(result, result.ok ? servo_out : std::string{}, std::cout);
+      else
+        identification::print_servo_summary(result, std::cout);
+      if (!result.ok) {
+        std::cerr << "loadcomp identify-servo: " << servo_in << ": " << result.why
+                  << "; nothing written to " << servo_out << "\n";
+        return kExitUndetermined;
+      }
+      identification::write_servo_yaml(result, servo_out);
+      if (!servo_json) std::cout << "identify-servo: the differentiator section -> " << servo_out << "\n";
       return kExitOk;
     }
     if (*identify_cmd) {

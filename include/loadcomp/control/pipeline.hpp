@@ -166,6 +166,11 @@ struct PipelineOutput {
 /// robot never moves back to a stale reference. A robot that recovers while the reference still
 /// decelerates follows it (at most the tracking limit plus the stopping distance v²/2a ahead).
 ///
+/// The loop's own command (differentiator.servo.enabled): each step hands the flange reference it
+/// outputs to the differentiator (PoseDifferentiator::command), stamped with the step's time: the
+/// known input of its servo model from then on. When the held reference is moved to the measured
+/// pose, the servo model restarts there too (it followed the references, not the held robot).
+///
 /// Offset re-estimation (request_offset_estimation()): motion is held (decelerate, then hold);
 /// once the reference is at rest the contact estimator estimates F_o again from a rest window
 /// (its OffsetEstimator refuses windows while the robot still settles or the load is touched,

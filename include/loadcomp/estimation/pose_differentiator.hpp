@@ -16,6 +16,7 @@
 #include "loadcomp/estimation/error_state_quaternion_filter.hpp"
 #include "loadcomp/estimation/linear_kalman_filter.hpp"
 #include "loadcomp/estimation/quaternion_ekf.hpp"
+#include "loadcomp/estimation/servo_model.hpp"
 
 namespace loadcomp::estimation {
 
@@ -114,6 +115,8 @@ struct PoseDifferentiatorParams {
   double nominal_dt = 0.002;
   double max_dt = 0.5;  ///< s, a longer gap between samples restarts the filters
   Pose flange_to_sensor;  ///< sensor frame in the flange frame (p_flange_sensor, q_flange_sensor)
+  /// The robot's position loop: with `enabled`, the references sent are a known input.
+  ServoModelParams servo;
 
   /// Throws std::invalid_argument naming the offending field.
   void validate() const;
@@ -162,12 +165,18 @@ using AngularFilterVariant =
 /// The published σ (`*_std`, the input of Eq. 31) is √diag(P) of the filters, as in the paper;
 /// for the ekf, the ω and ω̇ blocks of its covariance.
 ///
-/// Further measurements (the commanded flange pose through a model of the robot's position
-/// loop, an IMU with bias states) fit this structure: each filter separates predict(Δt) from
-/// correct(measurement), so a new input is an overload update(pose, input) that predicts once
-/// and corrects with both; a new model is a new alternative of the filter variants (fixed-size
-/// storage, no allocation).
-/// `update` is real-time safe: no allocation, no exceptions, no I/O.
+/// The references sent to the robot (servo.enabled). command() hands each flange reference to
+/// a ServoModel of the robot's position loop, which predicts the motion they cause: p_m, v_m,
+/// a_m, q_m, ω_m, ω̇_m. The filters then estimate only what the model does not predict, the
+/// residual motion r = p − p_m (base axes) and q_r = q_m⁻¹ ⊗ q (the sensor frame in the
+/// model's), and the estimate is the composition
+///   p̂ = p_m + r̂,  v̂ = v_m + v̂_r,  â = a_m + â_r,  q̂ = q_m ⊗ q̂_r,
+///   ω̂ = R_rᵀ·ω_m + ω̂_r,  ω̂̇ = R_rᵀ·ω̇_m − ω̂_r × (R_rᵀ·ω_m) + ω̂̇_r,   R_r = R(q̂_r).
+/// The filters' lag then applies to the model's error, not to the motion: a model 30 % off
+/// leaves about a third of the lag error. The published σ are the residual filters'. A (re)start
+/// puts the model at rest at the measured pose with that pose as its reference.
+///
+/// `update` and `command` are real-time safe: no allocation, no exceptions, no I/O.
 class PoseDifferentiator {
  public:
   using Params = PoseDifferentiatorParams;
@@ -176,6 +185,14 @@ class PoseDifferentiator {
   explicit PoseDifferentiator(const Params& params);
 
   Status update(const FlangePoseSample& sample) noexcept;
+  /// The flange reference sent to the robot at flange_ref.t, for the updates after it
+  /// (servo.enabled; otherwise, and before the first pose, ignored). A reference with
+  /// non-finite values, a quaternion off by more than the tolerance or a time before the last
+  /// reference's is rejected with a status, state untouched.
+  Status command(const FlangePoseSample& flange_ref) noexcept;
+  /// Restarts the servo model at rest at the estimated pose, with that pose as its reference
+  /// (the robot was held away from its references; the residual filters restart too).
+  void restart_servo() noexcept;
   /// Forgets every sample: the next one initialises.
   void reset() noexcept { initialized_ = false; }
 
@@ -184,6 +201,8 @@ class PoseDifferentiator {
   const LinearFilterVariant& linear_filter() const noexcept { return linear_; }
   const AngularFilterVariant& angular_filter() const noexcept { return angular_; }
   const Params& params() const noexcept { return params_; }
+  /// The servo model (at rest at the first pose when servo is disabled).
+  const ServoModel& servo() const noexcept { return servo_; }
 
  private:
   void publish(double t) noexcept;
@@ -191,6 +210,7 @@ class PoseDifferentiator {
   Params params_;
   LinearFilterVariant linear_;
   AngularFilterVariant angular_;
+  ServoModel servo_;
   bool initialized_ = false;
   double t_last_ = 0.0;
   PoseDerivatives estimate_;

@@ -3,7 +3,9 @@
 ///
 /// A log of the robot (replay's and identification's input): `t` (s) and the flange pose in the
 /// robot base frame, `px py pz` (m) and `qw qx qy qz` (either sign), optionally the F/T reading
-/// `fx fy fz` (N) `tx ty tz` (N·m) in the sensor frame. Other columns are ignored.
+/// `fx fy fz` (N) `tx ty tz` (N·m) in the sensor frame, and the flange reference sent to the
+/// robot at that row's time, `ref_px ref_py ref_pz` (m) `ref_qw ref_qx ref_qy ref_qz` (read with
+/// differentiator.servo.enabled). Other columns are ignored.
 /// The replay's output: `t`, the twelve estimates, then each with `_std`, then with the reading
 /// the contact outputs `<output>_<axis>`, `saturated` and `offset_ready` (replay.hpp).
 
@@ -18,6 +20,9 @@ inline constexpr std::array<std::string_view, 8> kPoseColumns = {"t",  "px", "py
 /// The F/T reading columns (N ×3, N·m ×3, sensor frame).
 inline constexpr std::array<std::string_view, 6> kWrenchColumns = {"fx", "fy", "fz",
                                                                    "tx", "ty", "tz"};
+/// The flange reference sent at the row's time (m, unit quaternion w x y z; robot base frame).
+inline constexpr std::array<std::string_view, 7> kReferenceColumns = {
+    "ref_px", "ref_py", "ref_pz", "ref_qw", "ref_qx", "ref_qy", "ref_qz"};
 /// The twelve rate columns: v and a of the origin (base axes), ω and ω̇ (body axes).
 inline constexpr std::array<std::string_view, 12> kEstimateColumns = {
     "vx", "vy", "vz", "ax", "ay", "az", "wx", "wy", "wz", "dwx", "dwy", "dwz"};

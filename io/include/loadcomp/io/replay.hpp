@@ -124,6 +124,10 @@ struct ReplayReport {
   double step_time_mean = 0.0;    ///< s, PoseDifferentiator::update, mean
   double step_time_max = 0.0;     ///< s, PoseDifferentiator::update, worst
   bool contact = false;           ///< the input had the wrench columns
+  /// The servo model took the reference columns (differentiator.servo.enabled).
+  bool references = false;
+  /// Rows whose reference was not used: non-finite, not a unit quaternion, or older than the last.
+  std::uint64_t references_ignored = 0;
   std::uint64_t rows_before_offset = 0;  ///< written with zero contact outputs
   std::uint64_t rows_saturated = 0;      ///< written with saturated = 1 (human forced to 0)
   bool offset_known = false;      ///< the offset became known (false: the log ended first)

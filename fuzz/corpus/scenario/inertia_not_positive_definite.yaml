@@ -1,0 +1,2 @@
+# Hand guiding in closed leed + 1, Î¦dius0.0, 0.4], rotation: [0, 1,Ó 0, 0]}   # sensor frame, [w, x, y, z]: z down
+load: {mass:# 1.042, com: [07777777777777777777777777777777777777777777777777777777777777777777, 0, 0.038], radius: 0.0575, heigsensor036}  
