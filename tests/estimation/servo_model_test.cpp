@@ -100,8 +100,10 @@ TEST(ServoModel, ReproducesTheSimulatedRobot) {
 struct Errors {
   test::ErrorStats a, domega;
 };
-Errors follow(const trajectory::Trajectory& traj, const PoseDifferentiatorParams& params, int late) {
+Errors follow(const trajectory::Trajectory& traj, const PoseDifferentiatorParams& params, int late,
+              double bandwidth = 15.0) {
   sim::RobotParams rp;
+  rp.bandwidth = bandwidth;
   rp.position_noise = 10e-6;
   rp.rotation_noise = 1e-5;
   sim::Robot robot(rp);
@@ -169,6 +171,34 @@ TEST(PoseDifferentiatorWithServo, TheResidualTuningHalvesTheErrorOfThePoseOnlyJe
                 jerk_late.domega.rms);
     EXPECT_LT(with.a.rms, 0.5 * jerk_late.a.rms) << c.name;
     EXPECT_LT(with.domega.rms, 0.6 * jerk_late.domega.rms) << c.name;
+  }
+}
+
+TEST(PoseDifferentiatorWithServo, AnUnfittedModelAgainstRobotsItDoesNotDescribe) {
+  // The default model (15 Hz, ζ 1, τ 0) on slower, faster and later robots: with the jerk
+  // model's filters it stays about as good as no model at worst; with the residual tuning a
+  // model half as fast and 10 cycles late is worse than none (docs/estimation.md).
+  const trajectory::MinimumJerkTrajectory traj = trajectory::MinimumJerkTrajectory::standard();
+  PoseDifferentiatorParams jerk_servo = test::constant_jerk_params();
+  jerk_servo.servo = {true, 15.0, 1.0, 0.0};
+  struct Case {
+    double bandwidth;
+    int late;
+  };
+  for (const Case c : {Case{7.5, 0}, Case{7.5, 5}, Case{7.5, 10}, Case{15.0, 5}, Case{15.0, 10},
+                       Case{30.0, 5}}) {
+    const Errors none = follow(traj, test::constant_jerk_params(), c.late, c.bandwidth);
+    const Errors tuned = follow(traj, test::servo_params(15.0), c.late, c.bandwidth);
+    const Errors jerk = follow(traj, jerk_servo, c.late, c.bandwidth);
+    std::printf("robot %.1f Hz, %d cycles late: pose only %.3f / %.3f, servo + residual tuning "
+                "%.3f / %.3f, servo + jerk filters %.3f / %.3f (a m/s², ω̇ rad/s²)\n", c.bandwidth,
+                c.late, none.a.rms, none.domega.rms, tuned.a.rms, tuned.domega.rms, jerk.a.rms,
+                jerk.domega.rms);
+    EXPECT_LT(jerk.a.rms, 1.2 * none.a.rms);
+    EXPECT_LT(jerk.domega.rms, 1.25 * none.domega.rms);
+    if (c.bandwidth == 7.5 && c.late == 10) {
+      EXPECT_GT(tuned.a.rms, none.a.rms);
+    }
   }
 }
 
