@@ -3,6 +3,6 @@
 # truth, the figures of merit and the report folder (report.md). A leaf target; not installed.
 loadcomp_add_library(demo
   SOURCES src/scoring.cpp src/replay_score.cpp src/experiments.cpp src/merits.cpp
-          src/markdown.cpp src/report.cpp
+          src/markdown.cpp src/report.cpp src/payload_scenarios.cpp
   PUBLIC loadcomp::loadcomp loadcomp::io loadcomp::sim
   PRIVATE loadcomp::baseline loadcomp::identification)

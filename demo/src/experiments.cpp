@@ -425,4 +425,58 @@ HandGuiding run_hand_guiding(const ExperimentContext& ctx) {
   return out;
 }
 
+HeavyPayloads run_heavy_payloads(const ExperimentContext& ctx) {
+  struct Variant {
+    const char* name;
+    const char* key;
+    estimation::PoseDifferentiatorParams params;
+  };
+  estimation::PoseDifferentiatorParams jerk;
+  jerk.model = estimation::DifferentiatorModel::kConstantJerk;
+  jerk.angular.filter = estimation::AngularFilter::kEskf;
+  sim::RobotParams robot;  // the simulated robot's position loop: critically damped, no delay
+  const std::vector<Variant> variants = {
+      {"paper/ekf (default)", "paper", estimation::PoseDifferentiatorParams{}},
+      {"constant_jerk/eskf", "jerk", jerk},
+      {"servo model", "servo",
+       estimation::PoseDifferentiatorParams::with_servo({true, robot.bandwidth, 1.0, 0.0})}};
+  HeavyPayloads out;
+  out.csv = path_in(ctx, "heavy_payloads.csv");
+  io::CsvWriter csv(out.csv, {"payload_kg", "variant", "detection_share", "delay_mean_s",
+                              "delay_max_s", "undetected_pushes", "false_positives",
+                              "impact_human_n", "residual_rms_n", "exact_residual_rms_n"});
+  for (const scenarios::Payload& payload : {scenarios::light(), scenarios::heavy()}) {
+    for (std::size_t v = 0; v < variants.size(); ++v) {
+      sim::ClosedLoop loop = scenarios::hand_guiding(payload, contact::ContactEstimatorParams{}, 0,
+                                                     variants[v].params);
+      HeavyPayloadRow row;
+      row.payload = payload.name;
+      row.differentiator = variants[v].name;
+      row.key = std::string(payload.load.mass() > 5.0 ? "heavy." : "light.") + variants[v].key;
+      const std::vector<sim::StepRecord>& log = run_with_progress(loop, ctx);
+      scenarios::score_hand_guiding(log, payload, row.scores);
+      row.scores.offset_refused = scenarios::refused(log);
+      sim::ClosedLoopParams exact = scenarios::hand_guiding_params(
+          payload, contact::ContactEstimatorParams{}, 0, variants[v].params);
+      exact.parameter_error = 0.0;
+      sim::ClosedLoop exact_loop(exact);
+      scenarios::Scores exact_scores;
+      scenarios::score_hand_guiding(run_with_progress(exact_loop, ctx), payload, exact_scores);
+      row.exact_residual = exact_scores.hand_guiding_residual;
+      const scenarios::Scores& s = row.scores;
+      csv.number(payload.load.mass());
+      csv.number(static_cast<double>(v));
+      for (const double x : {s.detection_share, s.delay_mean, s.delay_max,
+                             static_cast<double>(s.undetected_pushes),
+                             static_cast<double>(s.hand_guiding_false), s.impact_leak,
+                             s.hand_guiding_residual, row.exact_residual})
+        csv.number(x);
+      csv.end_row();
+      out.rows.push_back(row);
+    }
+  }
+  csv.close();
+  return out;
+}
+
 }  // namespace loadcomp::demo

@@ -230,8 +230,36 @@ void write_report_md(const ReportResult& result, const ReportOptions& options,
   figure(md, result, "admittance_trajectory.png",
          "The admittance controller's reference (sensor origin, base axes, relative to the start) and the true human force");
 
+  // Heavy payloads
+  md << "## 6. Heavy payloads (beyond the paper)\n\n"
+        "The sections above keep the paper's settings. Here the default chain guides the 1 kg cylinder "
+        "(pushes 6–12 N) and a 25 kg payload with its centre of mass 15 cm out on a large sensor "
+        "(±2500 N, σ 0.2 N; pushes 10–30 N), both knocked twice with 40 N for 15 ms, 2 % parameter "
+        "error (demo/include/loadcomp/demo/payload_scenarios.hpp). Three differentiators: the paper's "
+        "(the default), the constant-jerk model, and the loop's own command — the servo model of the "
+        "robot's position loop fed the pipeline's references (`differentiator.servo`, exact for the "
+        "simulated robot; `loadcomp identify-servo` fits it on a real one). Detection: share of push "
+        "samples whose human output points along the push; delay: push start to the first such sample; "
+        "false positives: human output outside the pushes and " << num(scenarios::kGuard)
+     << " s after a push or a knock; residual: the raw contact force's error after 1.5 s (worst "
+        "axis), with the 2 % parameter error and with exact parameters (the differentiator's part).\n\n"
+        "| payload | differentiator | detection | delay mean / max | missed pushes | false positives | "
+        "knock: human output | residual RMS, 2 % / exact |\n"
+        "| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: |\n";
+  for (const HeavyPayloadRow& row : result.experiments.heavy_payloads.rows) {
+    const scenarios::Scores& s = row.scores;
+    md << "| " << row.payload << " | " << row.differentiator << " | " << fixed(s.detection_share, 3) << " | "
+       << fixed(1e3 * s.delay_mean, 0) << " / " << fixed(1e3 * s.delay_max, 0) << " ms | "
+       << s.undetected_pushes << " | " << s.hand_guiding_false << " | " << fixed(s.impact_leak, 2) << " N | "
+       << fixed(s.hand_guiding_residual, 3) << " / " << fixed(row.exact_residual, 3) << " N |\n";
+  }
+  md << "\nWith the loop's own command the filters estimate only what the servo model does not "
+        "predict: at 25 kg every push is followed, the 10 N one included, where the paper's "
+        "differentiator misses two; docs/estimation.md has the model 30 % off and late.\n\n";
+  merit_table(md, result.merits, "heavy_payloads.");
+
   // Replay
-  md << "## 6. Replaying a log: data/example_log.csv\n\n";
+  md << "## 7. Replaying a log: data/example_log.csv\n\n";
   if (result.replay_ran) {
     md << "`loadcomp replay` on the bundled log (written by `loadcomp generate`, with truth columns), the "
           "\"replay a log\" example: `replay.csv` holds the estimates, `summary.txt` the full table. RMS error "

@@ -24,6 +24,7 @@ class Merits {
 };
 constexpr auto kAtMost = FigureOfMerit::Bound::kAtMost;
 constexpr auto kAtLeast = FigureOfMerit::Bound::kAtLeast;
+constexpr auto kNone = FigureOfMerit::Bound::kNone;
 
 }  // namespace
 
@@ -113,6 +114,24 @@ std::vector<FigureOfMerit> figures_of_merit(const Experiments& experiments) {
             kAtMost, 0.0);
   merit.add("hand_guiding.peak_speed", "peak reference speed", hg.peak_speed, "m/s", kAtMost, 0.25 + 1e-9,
             "≤ 0.25 m/s (ISO/TS 15066)");
+
+  // Heavy payloads: bounds on the loop's own command (the servo rows); the others are reported.
+  for (const HeavyPayloadRow& row : experiments.heavy_payloads.rows) {
+    const scenarios::Scores& s = row.scores;
+    const bool servo = row.key.ends_with(".servo"), heavy = row.key.starts_with("heavy.");
+    const std::string what = row.payload + ", " + row.differentiator + ": ";
+    const auto bound = [&](FigureOfMerit::Bound b) { return servo ? b : kNone; };
+    merit.add("heavy_payloads." + row.key + ".detection", what + "push detection share",
+              s.detection_share, "1", bound(kAtLeast), heavy ? 0.70 : 0.82);
+    merit.add("heavy_payloads." + row.key + ".delay", what + "mean delay to the first detection",
+              s.delay_mean < 0 ? NAN : 1e3 * s.delay_mean, "ms", bound(kAtMost), 140.0);
+    merit.add("heavy_payloads." + row.key + ".false_positives",
+              what + "human output outside the pushes and their guards",
+              static_cast<double>(s.hand_guiding_false), "rows", kAtMost, 0.0);
+    merit.add("heavy_payloads." + row.key + ".residual",
+              what + "raw contact force error RMS (worst axis), exact parameters", row.exact_residual,
+              "N", bound(kAtMost), heavy ? 0.8 : 0.065);
+  }
   return merits;
 }
 

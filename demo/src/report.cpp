@@ -111,6 +111,8 @@ ReportResult run_report(const ReportOptions& options, std::ostream& progress) {
   e.thresholds = run_thresholds(ctx);
   banner("hand_guiding (Fig. 8): closed loop, pushes and impacts");
   e.hand_guiding = run_hand_guiding(ctx);
+  banner("heavy payloads: 1 kg and 25 kg hand guiding, pose only and with the loop's own command");
+  e.heavy_payloads = run_heavy_payloads(ctx);
 
   result.merits = figures_of_merit(e);
   for (const FigureOfMerit& m : result.merits)

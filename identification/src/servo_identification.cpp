@@ -12,6 +12,7 @@
 #include <unsupported/Eigen/NumericalDiff>
 
 #include "loadcomp/core/validate.hpp"
+#include "loadcomp/estimation/pose_differentiator.hpp"
 #include "loadcomp/estimation/so3.hpp"
 #include "loadcomp/io/csv.hpp"
 #include "loadcomp/io/log_format.hpp"
@@ -214,11 +215,18 @@ std::string servo_yaml(const ServoFitReport& r) {
              "model: %.4g mm, %.4g mrad).\n",
              static_cast<unsigned long long>(r.rows_used), 1e3 * r.position_rms,
              1e3 * r.rotation_rms, 1e3 * r.default_position_rms, 1e3 * r.default_rotation_rms);
+  // The residual filters tuned for what the model leaves.
+  const estimation::PoseDifferentiatorParams p =
+      estimation::PoseDifferentiatorParams::with_servo(r.fitted);
+  const Eigen::Vector3d& lin = p.linear.constant_acceleration.jerk_psd;
+  const Eigen::Vector3d& ang = p.angular.constant_acceleration.jerk_psd;
   out += "# The residual filters tuned for what the model leaves (docs/configuration.md).\n";
   out += "differentiator:\n";
   out += "  model: constant_acceleration\n";
-  out += "  linear: {constant_acceleration: {jerk_psd: [0.02, 0.02, 0.02]}}\n";
-  out += "  angular: {filter: eskf, constant_acceleration: {jerk_psd: [0.3, 0.3, 0.3]}}\n";
+  out += fmt("  linear: {constant_acceleration: {jerk_psd: [%.17g, %.17g, %.17g]}}\n", lin.x(),
+             lin.y(), lin.z());
+  out += fmt("  angular: {filter: eskf, constant_acceleration: {jerk_psd: [%.17g, %.17g, %.17g]}}\n",
+             ang.x(), ang.y(), ang.z());
   out += "  servo:\n";
   out += "    enabled: true\n";
   out += fmt("    natural_frequency: %.17g  # Hz\n", r.fitted.natural_frequency);

@@ -47,6 +47,17 @@ void AngularModelParams::validate() const {
   require_non_negative(constant_jerk.jerk_psd, "angular.constant_jerk.jerk_psd");
 }
 
+PoseDifferentiatorParams PoseDifferentiatorParams::with_servo(const ServoModelParams& servo) {
+  PoseDifferentiatorParams p;
+  p.model = DifferentiatorModel::kConstantAcceleration;
+  p.angular.filter = AngularFilter::kEskf;
+  p.linear.constant_acceleration.jerk_psd.setConstant(0.02);
+  p.angular.constant_acceleration.jerk_psd.setConstant(0.3);
+  p.servo = servo;
+  p.servo.enabled = true;
+  return p;
+}
+
 void PoseDifferentiatorParams::validate() const {
   linear.validate();
   angular.validate();

@@ -1,7 +1,7 @@
 // The contact chain on the simulator, for the paper's 1 kg cylinder (sim::ClosedLoop's defaults)
 // and a 25 kg payload on a large sensor: the free-motion residual, push detection, its delay,
 // false positives and what an impact leaks, for the paper's chain and the alternatives
-// (tests/contact/detection_scenarios.hpp). Prints the table of docs/contact.md.
+// (demo/include/loadcomp/demo/payload_scenarios.hpp). Prints the table of docs/contact.md.
 
 #include <algorithm>
 #include <cstdio>
@@ -12,11 +12,13 @@
 
 #include <gtest/gtest.h>
 
-#include "contact/detection_scenarios.hpp"
+#include "loadcomp/demo/payload_scenarios.hpp"
 #include "estimation/variants.hpp"
 
 namespace loadcomp::contact {
 namespace {
+
+namespace scenarios = demo::scenarios;
 
 struct Chain {
   std::string name;
@@ -103,12 +105,9 @@ TEST(DetectionChain, TheLoopsOwnCommandDetectsTheHeavyPushes) {
   for (const scenarios::Payload& payload : {scenarios::light(), scenarios::heavy()}) {
     scenarios::Scores pose_only, servo;
     for (const bool with_servo : {false, true}) {
-      sim::ClosedLoopParams p = scenarios::loop_params(payload, ContactEstimatorParams{}, 0);
-      if (with_servo) p.pipeline.differentiator = test::servo_params(15.0);
-      p.duration = payload.duration;
-      p.human.pushes = payload.pushes;
-      p.human.impacts = payload.impacts;
-      sim::ClosedLoop loop(p);
+      sim::ClosedLoop loop = scenarios::hand_guiding(
+          payload, ContactEstimatorParams{}, 0,
+          with_servo ? test::servo_params(15.0) : estimation::PoseDifferentiatorParams{});
       scenarios::Scores& s = with_servo ? servo : pose_only;
       scenarios::score_hand_guiding(loop.run(), payload, s);
       s.offset_refused = scenarios::refused(loop.log());

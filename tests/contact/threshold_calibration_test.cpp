@@ -8,11 +8,13 @@
 
 #include <gtest/gtest.h>
 
-#include "contact/detection_scenarios.hpp"
+#include "loadcomp/demo/payload_scenarios.hpp"
 #include "support/allocation_counter.hpp"
 
 namespace loadcomp::contact {
 namespace {
+
+namespace scenarios = demo::scenarios;
 
 ContactEstimate sample(double t, const Vector6d& filtered, const Vector6d& uncertainty) {
   ContactEstimate e;

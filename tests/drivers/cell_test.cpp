@@ -26,6 +26,7 @@
 #include "loadcomp/emulators/cell_emulator.hpp"
 #include "loadcomp/io/config.hpp"
 #include "loadcomp/trajectory/trajectory.hpp"
+#include "support/temp_path.hpp"
 
 namespace loadcomp {
 namespace {
@@ -432,8 +433,8 @@ TEST(Cell, AShutdownDeceleratesKeepsAnsweringAndHandsTheRobotBack) {
 TEST_P(CellWithEitherRobot, TheRecordingReplaysToTheSameHumanWrenchAndReference) {
   CellSetup s = setup(5.0, 4.0, GetParam());
   s.emulator.world.human.pushes = {push(1.5, 1.5, Eigen::Vector3d(6.0, -6.0, 0.0))};
-  s.record_path = testing::TempDir() + "/loadcomp_cell_recording_" +
-                  std::to_string(static_cast<int>(GetParam())) + ".csv";
+  s.record_path = test::temp_path("cell_test", "recording_" +
+                                  std::to_string(static_cast<int>(GetParam())) + ".csv");
   const Outcome o = run(s);
   ASSERT_EQ(o.result, RunResult::kCompleted) << o.reason << "; emulator: " << o.emulator.reason;
 
@@ -442,8 +443,8 @@ TEST_P(CellWithEitherRobot, TheRecordingReplaysToTheSameHumanWrenchAndReference)
   io::ReplayOptions options;
   options.differentiator = config.differentiator;
   options.contact = config.contact;
-  const std::string replayed = testing::TempDir() + "/loadcomp_cell_replayed_" +
-                               std::to_string(static_cast<int>(GetParam())) + ".csv";
+  const std::string replayed = test::temp_path("cell_test", "replayed_" +
+                                               std::to_string(static_cast<int>(GetParam())) + ".csv");
   const io::ReplayReport report = io::replay(s.record_path, replayed, options);
   EXPECT_GT(report.rows_written, 800u);
   std::vector<std::string> human = {"human_fx", "human_fy", "human_fz", "human_tx", "human_ty", "human_tz"};

@@ -53,16 +53,11 @@ inline estimation::PoseDifferentiatorParams bounded_peak_params() {
   return p;
 }
 
-/// The loop's own command (servo model) with the residual filters tuned for what the model leaves:
-/// constant acceleration, white jerk 0.02 m²/s⁵ and 0.3 rad²/s⁵ (docs/estimation.md).
+/// The loop's own command (servo model) with the residual tuning
+/// (PoseDifferentiatorParams::with_servo).
 inline estimation::PoseDifferentiatorParams servo_params(double natural_frequency = 15.0,
                                                          double delay = 0.0) {
-  estimation::PoseDifferentiatorParams p = variant_params(
-      estimation::DifferentiatorModel::kConstantAcceleration, estimation::AngularFilter::kEskf);
-  p.linear.constant_acceleration.jerk_psd.setConstant(0.02);
-  p.angular.constant_acceleration.jerk_psd.setConstant(0.3);
-  p.servo = {true, natural_frequency, 1.0, delay};
-  return p;
+  return estimation::PoseDifferentiatorParams::with_servo({true, natural_frequency, 1.0, delay});
 }
 
 }  // namespace loadcomp::test

@@ -114,7 +114,14 @@ TEST(ServoIdentification, TheLogFitWritesASectionThatReadsBack) {
   EXPECT_EQ(config.differentiator.servo.natural_frequency, from_log.fitted.natural_frequency);
   EXPECT_EQ(config.differentiator.servo.damping_ratio, from_log.fitted.damping_ratio);
   EXPECT_EQ(config.differentiator.servo.delay, from_log.fitted.delay);
-  EXPECT_EQ(config.differentiator.model, estimation::DifferentiatorModel::kConstantAcceleration);
+  const estimation::PoseDifferentiatorParams tuned =
+      estimation::PoseDifferentiatorParams::with_servo(from_log.fitted);
+  EXPECT_EQ(config.differentiator.model, tuned.model);
+  EXPECT_EQ(config.differentiator.angular.filter, tuned.angular.filter);
+  EXPECT_EQ(config.differentiator.linear.constant_acceleration.jerk_psd,
+            tuned.linear.constant_acceleration.jerk_psd);
+  EXPECT_EQ(config.differentiator.angular.constant_acceleration.jerk_psd,
+            tuned.angular.constant_acceleration.jerk_psd);
   std::filesystem::remove(log);
 }
 

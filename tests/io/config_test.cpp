@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/temp_path.hpp"
+
 namespace loadcomp::io {
 namespace {
 
@@ -936,7 +938,7 @@ TEST(Config, MissingFileIsRejectedWithItsPath) {
 }
 
 TEST(Config, FileErrorsNameTheFile) {
-  const std::string path = testing::TempDir() + "/loadcomp_config_test.yaml";
+  const std::string path = test::temp_path("config_test", "config.yaml");
   std::ofstream(path) << "rate: 500\ndifferentiator:\n  max_dt: 0.5\n  linear:\n    bad: 1\n";
   try {
     load_config(path);

@@ -118,6 +118,10 @@ struct PoseDifferentiatorParams {
   /// The robot's position loop: with `enabled`, the references sent are a known input.
   ServoModelParams servo;
 
+  /// This servo model, enabled, with the residual filters tuned for what a fitted model leaves:
+  /// constant_acceleration/eskf, white jerk 0.02 m²/s⁵ and 0.3 rad²/s⁵ (docs/estimation.md).
+  static PoseDifferentiatorParams with_servo(const ServoModelParams& servo);
+
   /// Throws std::invalid_argument naming the offending field.
   void validate() const;
 };

@@ -12,6 +12,7 @@
 
 #include "loadcomp/core/types.hpp"
 #include "loadcomp/load/inertial_parameters.hpp"
+#include "loadcomp/demo/payload_scenarios.hpp"
 #include "loadcomp/demo/scoring.hpp"
 
 namespace loadcomp::demo {
@@ -156,5 +157,29 @@ struct HandGuiding {
   std::string csv;                 ///< hand_guiding.csv
 };
 HandGuiding run_hand_guiding(const ExperimentContext& ctx);
+
+// -------------------------------------------------------------------------------------------
+// Beyond the paper: heavy payloads (payload_scenarios.hpp)
+
+/// Hand guiding of the 1 kg cylinder and of the 25 kg payload on a large sensor, the default
+/// contact chain, with three differentiators: the paper's (the default), the constant-jerk
+/// model, and the loop's own command (the servo model, exact for the simulated robot, with the
+/// residual tuning of PoseDifferentiatorParams::with_servo).
+struct HeavyPayloadRow {
+  std::string payload;         ///< "1 kg", "25 kg"
+  std::string differentiator;  ///< "paper/ekf", "constant_jerk/eskf", "servo model"
+  std::string key;             ///< for the figures of merit: "light.paper", "heavy.servo", …
+  scenarios::Scores scores;
+  /// N, the residual (Scores::hand_guiding_residual) of the same run with exact parameters:
+  /// the differentiator's part (with 2 % error, ≈ 0.02·m·g more at rest)
+  double exact_residual = 0.0;
+};
+struct HeavyPayloads {
+  std::vector<HeavyPayloadRow> rows;
+  /// heavy_payloads.csv: payload_kg, variant (0 paper/ekf, 1 constant_jerk/eskf, 2 servo
+  /// model), then the scores of each row and exact_residual_n
+  std::string csv;
+};
+HeavyPayloads run_heavy_payloads(const ExperimentContext& ctx);
 
 }  // namespace loadcomp::demo

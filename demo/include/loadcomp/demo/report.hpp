@@ -45,6 +45,7 @@ struct Experiments {
   FreeMotion free_motion;
   Thresholds thresholds;
   HandGuiding hand_guiding;
+  HeavyPayloads heavy_payloads;
 };
 
 struct ReportResult {

@@ -1,36 +1,15 @@
-#pragma once
-// Simulated payloads and scores for the contact-detection tests: the paper's 1 kg cylinder and
-// a 25 kg payload on a large sensor, in the paper's free-motion test (open loop) and in hand
-// guiding (closed loop, pushes and impacts), scored on what the admittance controller receives.
+#include "loadcomp/demo/payload_scenarios.hpp"
 
 #include <algorithm>
 #include <cmath>
-#include <cstdint>
 #include <cstdio>
-#include <string>
-#include <vector>
+#include <memory>
 
-#include <Eigen/Core>
-
-#include "loadcomp/contact/contact_estimator.hpp"
-#include "loadcomp/sim/closed_loop.hpp"
 #include "loadcomp/trajectory/trajectory.hpp"
 
-namespace loadcomp::contact::scenarios {
+namespace loadcomp::demo::scenarios {
 
-/// A payload, the sensor that carries it and what the operator does to it.
-struct Payload {
-  std::string name;
-  load::InertialParameters load;
-  sim::FtSensorParams sensor;
-  std::vector<sim::Push> pushes;
-  std::vector<sim::Impact> impacts;
-  double duration = 0.0;  ///< s, of the hand-guiding run
-};
-
-/// The paper's cylinder on the ATI Mini45 (sim::ClosedLoop's defaults), pushed 6–12 N in four
-/// directions (as sim/scenarios/hand_guiding.yaml) and knocked twice with 40 N for 15 ms.
-inline Payload light() {
+Payload light() {
   Payload p;
   p.name = "1 kg";
   p.load = sim::aluminium_cylinder();
@@ -45,10 +24,7 @@ inline Payload light() {
   return p;
 }
 
-/// 25 kg, its centre of mass 15 cm out along the sensor's z (a solid cylinder 30 cm across and
-/// 20 cm long on a 5 cm adapter), on a large sensor (±2500 N, ±400 N·m; σ 0.2 N, 0.01 N·m),
-/// pushed 10–30 N and knocked with 40 N for 15 ms.
-inline Payload heavy() {
+Payload heavy() {
   Payload p;
   p.name = "25 kg";
   const double m = 25.0, radius = 0.15, height = 0.2;
@@ -68,11 +44,7 @@ inline Payload heavy() {
   return p;
 }
 
-/// The common part of both runs: the payload, its sensor, the chain under test (its load,
-/// gravity, reading sign, range and sample rate are set by ClosedLoop), the paper's 2 %
-/// parameter error and pose noise (RobotParams' defaults: 10 µm, 1e-5 rad). seed ≠ 0 redraws
-/// the robot's and the sensor's noise and the parameter error.
-inline sim::ClosedLoopParams loop_params(const Payload& payload, const ContactEstimatorParams& chain,
+sim::ClosedLoopParams loop_params(const Payload& payload, const contact::ContactEstimatorParams& chain,
                                          std::uint64_t seed) {
   sim::ClosedLoopParams p;
   p.load = payload.load;
@@ -86,10 +58,8 @@ inline sim::ClosedLoopParams loop_params(const Payload& payload, const ContactEs
   return p;
 }
 
-/// The paper's free-motion test: open loop along MinimumJerkTrajectory::standard() (1 m/s,
-/// 3 m/s², rotations up to 90°) after 1 s at rest, no contact.
-inline sim::ClosedLoop free_motion(const Payload& payload, const ContactEstimatorParams& chain,
-                                   std::uint64_t seed = 0) {
+sim::ClosedLoop free_motion(const Payload& payload, const contact::ContactEstimatorParams& chain,
+                            std::uint64_t seed) {
   sim::ClosedLoopParams p = loop_params(payload, chain, seed);
   p.mode = sim::LoopMode::kOpen;
   p.duration = 100.0;
@@ -98,35 +68,25 @@ inline sim::ClosedLoop free_motion(const Payload& payload, const ContactEstimato
                                 trajectory::MinimumJerkTrajectory::standard()));
 }
 
-/// Hand guiding in closed loop: the payload's pushes and impacts.
-inline sim::ClosedLoop hand_guiding(const Payload& payload, const ContactEstimatorParams& chain,
-                                    std::uint64_t seed = 0) {
+sim::ClosedLoopParams hand_guiding_params(const Payload& payload,
+                                          const contact::ContactEstimatorParams& chain,
+                                          std::uint64_t seed,
+                                          const estimation::PoseDifferentiatorParams& differentiator) {
   sim::ClosedLoopParams p = loop_params(payload, chain, seed);
+  p.pipeline.differentiator = differentiator;
   p.duration = payload.duration;
   p.human.pushes = payload.pushes;
   p.human.impacts = payload.impacts;
-  return sim::ClosedLoop(p);
+  return p;
 }
 
-/// s after a push ends or an impact starts during which an output is not a false positive.
-inline constexpr double kGuard = 0.6;
+sim::ClosedLoop hand_guiding(const Payload& payload, const contact::ContactEstimatorParams& chain,
+                             std::uint64_t seed,
+                             const estimation::PoseDifferentiatorParams& differentiator) {
+  return sim::ClosedLoop(hand_guiding_params(payload, chain, seed, differentiator));
+}
 
-struct Scores {
-  // Free motion, from t = 1.5 s (worst axis).
-  double residual_rms_force = 0.0, residual_peak_force = 0.0;     ///< N, raw contact estimate
-  double residual_rms_torque = 0.0, residual_peak_torque = 0.0;   ///< N·m
-  int free_motion_false = 0;   ///< samples with a nonzero human output in free motion
-  // Hand guiding.
-  double detection_share = 0.0;  ///< push samples whose human force points along the push
-  double delay_max = -1.0, delay_mean = -1.0;  ///< s, push start → first human force along it
-  int hand_guiding_false = 0;    ///< nonzero human samples outside pushes and their guards
-  double impact_leak = 0.0;      ///< N, largest ‖human force‖ within kGuard of an impact
-  double impact_filtered = 0.0;  ///< N, largest ‖filtered force‖ there (before the dead-zone)
-  int undetected_pushes = 0;
-  bool offset_refused = false;   ///< a rest window was refused in either run
-};
-
-inline void score_free_motion(const std::vector<sim::StepRecord>& log, Scores& s) {
+void score_free_motion(const std::vector<sim::StepRecord>& log, Scores& s) {
   Vector6d sum_sq = Vector6d::Zero(), peak = Vector6d::Zero();
   int n = 0;
   for (const sim::StepRecord& r : log) {
@@ -145,8 +105,8 @@ inline void score_free_motion(const std::vector<sim::StepRecord>& log, Scores& s
   s.residual_peak_torque = peak.tail<3>().maxCoeff();
 }
 
-inline void score_hand_guiding(const std::vector<sim::StepRecord>& log, const Payload& payload,
-                               Scores& s) {
+void score_hand_guiding(const std::vector<sim::StepRecord>& log, const Payload& payload,
+                        Scores& s) {
   int push_samples = 0, detected = 0;
   double delay_sum = 0.0;
   int delays = 0;
@@ -171,8 +131,14 @@ inline void score_hand_guiding(const std::vector<sim::StepRecord>& log, const Pa
   }
   s.detection_share = push_samples > 0 ? static_cast<double>(detected) / push_samples : 0.0;
   s.delay_mean = delays > 0 ? delay_sum / delays : -1.0;
+  Eigen::Vector3d residual2 = Eigen::Vector3d::Zero();
+  int residuals = 0;
   for (const sim::StepRecord& r : log) {
     if (!r.contact.offset_ready) continue;
+    if (r.t >= 1.5) {
+      residual2 += (r.contact.contact.head<3>() - r.human.head<3>()).cwiseAbs2();
+      ++residuals;
+    }
     const bool nonzero = r.contact.human.cwiseAbs().maxCoeff() > 0.0;
     bool guarded = false;
     for (const sim::Push& p : payload.pushes)
@@ -185,16 +151,16 @@ inline void score_hand_guiding(const std::vector<sim::StepRecord>& log, const Pa
     }
     s.hand_guiding_false += nonzero && !guarded;
   }
+  s.hand_guiding_residual = residuals > 0 ? std::sqrt(residual2.maxCoeff() / residuals) : 0.0;
 }
 
-inline bool refused(const std::vector<sim::StepRecord>& log) {
+bool refused(const std::vector<sim::StepRecord>& log) {
   for (const sim::StepRecord& r : log)
     if (r.contact.offset_ready) return false;
   return true;
 }
 
-/// Both runs for one payload and chain.
-inline Scores evaluate(const Payload& payload, const ContactEstimatorParams& chain) {
+Scores evaluate(const Payload& payload, const contact::ContactEstimatorParams& chain) {
   Scores s;
   sim::ClosedLoop fm = free_motion(payload, chain);
   const std::vector<sim::StepRecord>& fm_log = fm.run();
@@ -206,13 +172,13 @@ inline Scores evaluate(const Payload& payload, const ContactEstimatorParams& cha
   return s;
 }
 
-inline void print_header() {
+void print_header() {
   std::printf("| chain | payload | free RMS f / τ | free peak f / τ | free-motion FP | detection | "
               "delay mean / max | hand-guiding FP | impact: filtered / human |\n"
               "| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
 }
 
-inline void print_row(const std::string& chain, const Payload& payload, const Scores& s) {
+void print_row(const std::string& chain, const Payload& payload, const Scores& s) {
   std::printf("| %s | %s | %.3f N / %.4f N·m | %.2f N / %.3f N·m | %d | %.3f | %.0f / %.0f ms%s | %d | "
               "%.2f N / %.2f N |%s\n",
               chain.c_str(), payload.name.c_str(), s.residual_rms_force, s.residual_rms_torque,
@@ -224,4 +190,4 @@ inline void print_row(const std::string& chain, const Payload& payload, const Sc
               s.offset_refused ? " offset refused" : "");
 }
 
-}  // namespace loadcomp::contact::scenarios
+}  // namespace loadcomp::demo::scenarios
