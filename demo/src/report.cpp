@@ -81,7 +81,7 @@ ReportResult run_report(const ReportOptions& options, std::ostream& progress) {
   ReportResult result;
   fs::create_directories(options.out_dir);
   const ExperimentContext ctx{options.out_dir, options.quick, &progress};
-  const int steps = 7;
+  const int steps = 8;
   int step = 0;
   const auto banner = [&](const std::string& what) {
     progress << "[" << ++step << "/" << steps << "] " << what << "\n" << std::flush;

@@ -21,6 +21,7 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <filesystem>
 #include <iostream>
 #include <sstream>
 #include <string>
@@ -46,6 +47,9 @@
 #ifndef LOADCOMP_SOURCE_DIR
 #define LOADCOMP_SOURCE_DIR "."
 #endif
+#ifndef LOADCOMP_DATA_FROM_BIN
+#define LOADCOMP_DATA_FROM_BIN "../share/loadcomp"
+#endif
 #ifndef LOADCOMP_VERSION
 #define LOADCOMP_VERSION "unknown"
 #endif
@@ -54,6 +58,19 @@ namespace {
 
 using namespace loadcomp;
 using namespace loadcomp::cli;
+
+/// A file bundled with loadcomp: <bin>/LOADCOMP_DATA_FROM_BIN/<name> beside an installed
+/// binary, else <source tree>/<source_path>.
+std::string bundled(const char* name, const char* source_path) {
+  std::error_code error;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", error);
+  if (!error) {
+    const std::filesystem::path installed =
+        (exe.parent_path() / LOADCOMP_DATA_FROM_BIN / name).lexically_normal();
+    if (std::filesystem::exists(installed, error)) return installed.string();
+  }
+  return std::string(LOADCOMP_SOURCE_DIR) + "/" + source_path;
+}
 
 /// Seconds or metres per unit: s, ms, us, ns, m, mm (the options' IsMember checks the names).
 double unit_scale(const std::string& unit) {
@@ -164,8 +181,8 @@ int main(int argc, char** argv) {
 
   std::string demo_config_path;
   demo::ReportOptions demo_report;
-  demo_report.replay.in_path = std::string(LOADCOMP_SOURCE_DIR) + "/data/example_log.csv";
-  demo_report.plot_script = std::string(LOADCOMP_SOURCE_DIR) + "/tools/plot_report.py";
+  demo_report.replay.in_path = bundled("example_log.csv", "data/example_log.csv");
+  demo_report.plot_script = bundled("plot_report.py", "tools/plot_report.py");
   auto* demo_cmd = app.add_subcommand(
       "demo", "Run the paper's experiments in simulation and write a report (report.md, CSVs, "
               "figures); includes the replay of the bundled example log");
