@@ -91,6 +91,8 @@ void ServoFitOptions::validate() const {
   require(std::isfinite(settle) && settle >= 0.0, "settle", "must be finite and >= 0");
   require_positive(min_reference_travel, "min_reference_travel");
   require_positive(min_reference_rotation, "min_reference_rotation");
+  require(std::isfinite(max_duration) && max_duration > settle, "max_duration",
+          "must be finite and longer than settle");
   require_positive(time_scale, "time_scale");
   require_positive(position_scale, "position_scale");
 }
@@ -112,10 +114,34 @@ ServoModelErrors servo_model_errors(const std::vector<ServoSample>& samples,
   return e;
 }
 
-ServoFitReport fit_servo(const std::vector<ServoSample>& samples, const ServoFitOptions& options) {
+namespace {
+
+/// The samples of the window of options.max_duration in which the reference travels most
+/// (metres plus radians), or all of them when the log is not longer.
+std::vector<ServoSample> fitted_window(const std::vector<ServoSample>& all, double max_duration) {
+  if (all.size() < 2 || all.back().t - all.front().t <= max_duration) return all;
+  std::vector<double> travel(all.size(), 0.0);  // cumulative
+  for (std::size_t k = 1; k < all.size(); ++k)
+    travel[k] = travel[k - 1] + (all[k].reference.p - all[k - 1].reference.p).norm() +
+                all[k].reference.q.angularDistance(all[k - 1].reference.q);
+  std::size_t best_first = 0, best_last = 0, last = 0;
+  double best = -1.0;
+  for (std::size_t first = 0; first < all.size(); ++first) {
+    while (last + 1 < all.size() && all[last + 1].t - all[first].t <= max_duration) ++last;
+    if (travel[last] - travel[first] > best) best = travel[last] - travel[first], best_first = first, best_last = last;
+  }
+  return {all.begin() + static_cast<std::ptrdiff_t>(best_first),
+          all.begin() + static_cast<std::ptrdiff_t>(best_last) + 1};
+}
+
+}  // namespace
+
+ServoFitReport fit_servo(const std::vector<ServoSample>& all, const ServoFitOptions& options) {
   options.validate();
   ServoFitReport report;
-  report.rows_read = samples.size();
+  report.rows_read = all.size();
+  const std::vector<ServoSample> samples = fitted_window(all, options.max_duration);
+  if (!samples.empty()) report.t_first = samples.front().t, report.t_last = samples.back().t;
   for (std::size_t k = 1; k < samples.size(); ++k) {
     if (!(samples[k].t > samples[k - 1].t)) {
       report.why = fmt("the time does not increase at row %zu", k + 1);
@@ -244,9 +270,9 @@ void write_servo_yaml(const ServoFitReport& report, const std::string& path) {
 }
 
 void print_servo_summary(const ServoFitReport& r, std::ostream& out) {
-  out << fmt("identify-servo: %s: %llu rows read, %llu counted; the reference travels %.4g m, "
-             "turns %.4g rad\n",
-             r.in_path.c_str(), static_cast<unsigned long long>(r.rows_read),
+  out << fmt("identify-servo: %s: %llu rows read; fitted on t %.6g .. %.6g s (%llu counted); the "
+             "reference travels %.4g m, turns %.4g rad there\n",
+             r.in_path.c_str(), static_cast<unsigned long long>(r.rows_read), r.t_first, r.t_last,
              static_cast<unsigned long long>(r.rows_used), r.reference_travel,
              r.reference_rotation);
   if (!r.ok) {

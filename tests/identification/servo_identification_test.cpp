@@ -70,6 +70,33 @@ TEST(ServoIdentification, RecoversTheSimulatedRobotsLoopAndDelay) {
   }
 }
 
+TEST(ServoIdentification, ALongLogIsFittedOnItsWindowWithTheMostMotion) {
+  // 8 s of motion between 20 s of rest before and after, fitted on 10 s: the window holds
+  // the whole motion.
+  std::vector<ServoSample> moving = follow(8.0, 2), samples;
+  const auto rest = [&](double t0, const ServoSample& at) {
+    for (int k = 0; k < 10000; ++k) samples.push_back({t0 + k * kDt, at.measured, at.reference});
+  };
+  rest(0.0, moving.front());
+  for (ServoSample s : moving) {
+    s.t += 20.0;
+    samples.push_back(s);
+  }
+  rest(samples.back().t + kDt, moving.back());
+  ServoFitOptions options;
+  options.max_duration = 10.0;
+  const ServoFitReport r = fit_servo(samples, options);
+  ASSERT_TRUE(r.ok) << r.why;
+  EXPECT_EQ(r.rows_read, samples.size());
+  EXPECT_LE(r.t_last - r.t_first, 10.0);
+  double travel = 0.0;  // of the whole log: all in the moving part
+  for (std::size_t k = 1; k < moving.size(); ++k)
+    travel += (moving[k].reference.p - moving[k - 1].reference.p).norm();
+  EXPECT_NEAR(r.reference_travel, travel, 1e-9 * travel);  // the window holds all of it
+  EXPECT_NEAR(r.fitted.natural_frequency, 8.0, 0.24);
+  EXPECT_NEAR(r.fitted.delay, 2 * kDt, 0.3e-3);
+}
+
 TEST(ServoIdentification, AStillReferenceHasNothingToFit) {
   std::vector<ServoSample> samples = follow(15.0, 0);
   for (ServoSample& s : samples) s.reference = samples.front().reference;

@@ -90,6 +90,8 @@ void write_json(const identification::ServoFitReport& r, const std::string& out_
   json.value("ok", r.ok)
       .value("rows_read", r.rows_read)
       .value("rows_used", r.rows_used)
+      .value("t_first_s", r.t_first)
+      .value("t_last_s", r.t_last)
       .value("reference_travel_m", r.reference_travel)
       .value("reference_rotation_rad", r.reference_rotation);
   if (r.ok) {

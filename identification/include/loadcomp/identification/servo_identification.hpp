@@ -26,6 +26,9 @@ struct ServoFitOptions {
   /// A log whose reference travels less than both of these has nothing to fit.
   double min_reference_travel = 0.005;   ///< m, summed ‖Δp‖ of the references
   double min_reference_rotation = 0.05;  ///< rad, summed angle between successive references
+  /// s: a longer log is fitted on its window of this length where the reference travels most
+  /// (each model run is one pass over the samples).
+  double max_duration = 60.0;
   double time_scale = 1.0;      ///< s per unit of the log's t column
   double position_scale = 1.0;  ///< m per unit of the log's positions
 
@@ -36,6 +39,7 @@ struct ServoFitOptions {
 struct ServoFitReport {
   std::string in_path;
   std::uint64_t rows_read = 0, rows_used = 0;
+  double t_first = 0.0, t_last = 0.0;  ///< s, the span fitted (the whole log up to max_duration)
   /// Travel of the reference: summed ‖Δp‖ (m) and summed rotation angle (rad).
   double reference_travel = 0.0, reference_rotation = 0.0;
   estimation::ServoModelParams fitted;  ///< enabled; meaningful when ok
