@@ -431,40 +431,56 @@ HeavyPayloads run_heavy_payloads(const ExperimentContext& ctx) {
     const char* key;
     estimation::PoseDifferentiatorParams params;
   };
-  estimation::PoseDifferentiatorParams jerk;
-  jerk.model = estimation::DifferentiatorModel::kConstantJerk;
-  jerk.angular.filter = estimation::AngularFilter::kEskf;
+  const auto jerk = [](estimation::AngularFilter filter) {
+    estimation::PoseDifferentiatorParams p;
+    p.model = estimation::DifferentiatorModel::kConstantJerk;
+    p.angular.filter = filter;
+    return p;
+  };
   sim::RobotParams robot;  // the simulated robot's position loop: critically damped, no delay
   const std::vector<Variant> variants = {
       {"paper/ekf (default)", "paper", estimation::PoseDifferentiatorParams{}},
-      {"constant_jerk/eskf", "jerk", jerk},
+      {"constant_jerk/eskf", "jerk", jerk(estimation::AngularFilter::kEskf)},
+      {"constant_jerk/ukf", "jerk_ukf", jerk(estimation::AngularFilter::kUkf)},
       {"servo model", "servo",
        estimation::PoseDifferentiatorParams::with_servo({true, robot.bandwidth, 1.0, 0.0})}};
+  struct Case {
+    scenarios::Payload payload;
+    bool compliant;
+    const char* key;
+  };
+  scenarios::Payload mounted = scenarios::heavy();
+  mounted.name = "25 kg, compliant mount";
+  const std::vector<Case> cases = {{scenarios::light(), false, "light"},
+                                   {scenarios::heavy(), false, "heavy"},
+                                   {mounted, true, "heavy_compliant"}};
   HeavyPayloads out;
   out.csv = path_in(ctx, "heavy_payloads.csv");
-  io::CsvWriter csv(out.csv, {"payload_kg", "variant", "detection_share", "delay_mean_s",
-                              "delay_max_s", "undetected_pushes", "false_positives",
-                              "impact_human_n", "residual_rms_n", "exact_residual_rms_n"});
-  for (const scenarios::Payload& payload : {scenarios::light(), scenarios::heavy()}) {
+  io::CsvWriter csv(out.csv, {"payload_kg", "compliant", "variant", "detection_share",
+                              "delay_mean_s", "delay_max_s", "undetected_pushes",
+                              "false_positives", "impact_human_n", "residual_rms_n",
+                              "exact_residual_rms_n"});
+  for (const Case& c : cases) {
     for (std::size_t v = 0; v < variants.size(); ++v) {
-      sim::ClosedLoop loop = scenarios::hand_guiding(payload, contact::ContactEstimatorParams{}, 0,
-                                                     variants[v].params);
+      sim::ClosedLoopParams p = scenarios::hand_guiding_params(
+          c.payload, contact::ContactEstimatorParams{}, 0, variants[v].params);
+      p.mount.enabled = c.compliant;
       HeavyPayloadRow row;
-      row.payload = payload.name;
+      row.payload = c.payload.name;
       row.differentiator = variants[v].name;
-      row.key = std::string(payload.load.mass() > 5.0 ? "heavy." : "light.") + variants[v].key;
+      row.key = std::string(c.key) + "." + variants[v].key;
+      sim::ClosedLoop loop(p);
       const std::vector<sim::StepRecord>& log = run_with_progress(loop, ctx);
-      scenarios::score_hand_guiding(log, payload, row.scores);
+      scenarios::score_hand_guiding(log, c.payload, row.scores);
       row.scores.offset_refused = scenarios::refused(log);
-      sim::ClosedLoopParams exact = scenarios::hand_guiding_params(
-          payload, contact::ContactEstimatorParams{}, 0, variants[v].params);
-      exact.parameter_error = 0.0;
-      sim::ClosedLoop exact_loop(exact);
+      p.parameter_error = 0.0;
+      sim::ClosedLoop exact_loop(p);
       scenarios::Scores exact_scores;
-      scenarios::score_hand_guiding(run_with_progress(exact_loop, ctx), payload, exact_scores);
+      scenarios::score_hand_guiding(run_with_progress(exact_loop, ctx), c.payload, exact_scores);
       row.exact_residual = exact_scores.hand_guiding_residual;
       const scenarios::Scores& s = row.scores;
-      csv.number(payload.load.mass());
+      csv.number(c.payload.load.mass());
+      csv.number(c.compliant ? 1.0 : 0.0);
       csv.number(static_cast<double>(v));
       for (const double x : {s.detection_share, s.delay_mean, s.delay_max,
                              static_cast<double>(s.undetected_pushes),

@@ -234,9 +234,10 @@ void write_report_md(const ReportResult& result, const ReportOptions& options,
   md << "## 6. Heavy payloads (beyond the paper)\n\n"
         "The sections above keep the paper's settings. Here the default chain guides the 1 kg cylinder "
         "(pushes 6–12 N) and a 25 kg payload with its centre of mass 15 cm out on a large sensor "
-        "(±2500 N, σ 0.2 N; pushes 10–30 N), both knocked twice with 40 N for 15 ms, 2 % parameter "
-        "error (demo/include/loadcomp/demo/payload_scenarios.hpp). Three differentiators: the paper's "
-        "(the default), the constant-jerk model, and the loop's own command — the servo model of the "
+        "(±2500 N, σ 0.2 N; pushes 10–30 N), rigidly and on a compliant mount, knocked twice with 40 N "
+        "for 15 ms, 2 % parameter error (demo/include/loadcomp/demo/payload_scenarios.hpp). The "
+        "differentiators: the paper's (the default), the constant-jerk model with the error-state and "
+        "the unscented orientation filter, and the loop's own command — the servo model of the "
         "robot's position loop fed the pipeline's references (`differentiator.servo`, exact for the "
         "simulated robot; `loadcomp identify-servo` fits it on a real one). Detection: share of push "
         "samples whose human output points along the push; delay: push start to the first such sample; "
@@ -255,7 +256,12 @@ void write_report_md(const ReportResult& result, const ReportOptions& options,
   }
   md << "\nWith the loop's own command the filters estimate only what the servo model does not "
         "predict: at 25 kg every push is followed, the 10 N one included, where the paper's "
-        "differentiator misses two; docs/estimation.md has the model 30 % off and late.\n\n";
+        "differentiator misses two; docs/estimation.md has the model 30 % off and late. The "
+        "compliant mount (the simulator's 20 Hz / 30 Hz mount between flange and sensor) rings "
+        "where no pose-based estimate sees it: the jerk model amplifies it, and the servo model's "
+        "low threshold lets it through as human input after a knock (false positives above). Its "
+        "rows are reported, not bounded: on a mount that is not stiff, keep the servo model off "
+        "or raise the threshold (`contact.scale`, `contact.f_min`).\n\n";
   merit_table(md, result.merits, "heavy_payloads.");
 
   // Replay

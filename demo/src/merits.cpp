@@ -118,7 +118,11 @@ std::vector<FigureOfMerit> figures_of_merit(const Experiments& experiments) {
   // Heavy payloads: bounds on the loop's own command (the servo rows); the others are reported.
   for (const HeavyPayloadRow& row : experiments.heavy_payloads.rows) {
     const scenarios::Scores& s = row.scores;
-    const bool servo = row.key.ends_with(".servo"), heavy = row.key.starts_with("heavy.");
+    // The rigid mount's rows are bounded (the servo rows' floors, no false positive for any);
+    // the compliant mount's are reported.
+    const bool rigid = !row.key.starts_with("heavy_compliant.");
+    const bool servo = rigid && row.key.ends_with(".servo");
+    const bool heavy = row.key.starts_with("heavy");
     const std::string what = row.payload + ", " + row.differentiator + ": ";
     const auto bound = [&](FigureOfMerit::Bound b) { return servo ? b : kNone; };
     merit.add("heavy_payloads." + row.key + ".detection", what + "push detection share",
@@ -127,7 +131,7 @@ std::vector<FigureOfMerit> figures_of_merit(const Experiments& experiments) {
               s.delay_mean < 0 ? NAN : 1e3 * s.delay_mean, "ms", bound(kAtMost), 140.0);
     merit.add("heavy_payloads." + row.key + ".false_positives",
               what + "human output outside the pushes and their guards",
-              static_cast<double>(s.hand_guiding_false), "rows", kAtMost, 0.0);
+              static_cast<double>(s.hand_guiding_false), "rows", rigid ? kAtMost : kNone, 0.0);
     merit.add("heavy_payloads." + row.key + ".residual",
               what + "raw contact force error RMS (worst axis), exact parameters", row.exact_residual,
               "N", bound(kAtMost), heavy ? 0.8 : 0.065);

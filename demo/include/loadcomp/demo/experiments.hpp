@@ -161,14 +161,15 @@ HandGuiding run_hand_guiding(const ExperimentContext& ctx);
 // -------------------------------------------------------------------------------------------
 // Beyond the paper: heavy payloads (payload_scenarios.hpp)
 
-/// Hand guiding of the 1 kg cylinder and of the 25 kg payload on a large sensor, the default
-/// contact chain, with three differentiators: the paper's (the default), the constant-jerk
-/// model, and the loop's own command (the servo model, exact for the simulated robot, with the
-/// residual tuning of PoseDifferentiatorParams::with_servo).
+/// Hand guiding of the 1 kg cylinder and of the 25 kg payload on a large sensor (rigidly and on
+/// the simulator's compliant mount), the default contact chain, with four differentiators: the
+/// paper's (the default), the constant-jerk model with the error-state and with the unscented
+/// orientation filter, and the loop's own command (the servo model, exact for the simulated
+/// robot, with the residual tuning of PoseDifferentiatorParams::with_servo).
 struct HeavyPayloadRow {
-  std::string payload;         ///< "1 kg", "25 kg"
-  std::string differentiator;  ///< "paper/ekf", "constant_jerk/eskf", "servo model"
-  std::string key;             ///< for the figures of merit: "light.paper", "heavy.servo", …
+  std::string payload;         ///< "1 kg", "25 kg", "25 kg, compliant mount"
+  std::string differentiator;  ///< "paper/ekf (default)", "constant_jerk/eskf", …, "servo model"
+  std::string key;             ///< for the figures of merit: "light.paper", "heavy_compliant.servo", …
   scenarios::Scores scores;
   /// N, the residual (Scores::hand_guiding_residual) of the same run with exact parameters:
   /// the differentiator's part (with 2 % error, ≈ 0.02·m·g more at rest)
@@ -176,8 +177,8 @@ struct HeavyPayloadRow {
 };
 struct HeavyPayloads {
   std::vector<HeavyPayloadRow> rows;
-  /// heavy_payloads.csv: payload_kg, variant (0 paper/ekf, 1 constant_jerk/eskf, 2 servo
-  /// model), then the scores of each row and exact_residual_n
+  /// heavy_payloads.csv: payload_kg, compliant, variant (0 paper/ekf, 1 constant_jerk/eskf,
+  /// 2 constant_jerk/ukf, 3 servo model), then the scores of each row and exact_residual_rms_n
   std::string csv;
 };
 HeavyPayloads run_heavy_payloads(const ExperimentContext& ctx);
