@@ -74,7 +74,10 @@ IdentifyReport identify_log(const std::string& in_path, const IdentifyOptions& o
     pose.q_base_flange = Eigen::Quaterniond(v[4], v[5], v[6], v[7]);
     poses.push_back(pose);
     readings.push_back(Eigen::Map<const Vector6d>(v.data() + io::kPoseColumns.size()));
+    if (options.progress && poses.size() % 4096 == 0)
+      options.progress(reader.bytes_consumed(), reader.file_size());
   }
+  if (options.progress) options.progress(reader.file_size(), reader.file_size());
   report.rows_read = poses.size();
   if (!poses.empty()) {
     report.t_first = poses.front().t;

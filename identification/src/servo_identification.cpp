@@ -225,7 +225,10 @@ ServoFitReport fit_servo_log(const std::string& in_path, const ServoFitOptions& 
       continue;
     }
     samples.push_back({v[0] * options.time_scale, sensor(v.data() + 1), sensor(v.data() + 8)});
+    if (options.progress && samples.size() % 4096 == 0)
+      options.progress(reader.bytes_consumed(), reader.file_size());
   }
+  if (options.progress) options.progress(reader.file_size(), reader.file_size());
   ServoFitReport report = fit_servo(samples, options);
   report.in_path = in_path;
   report.rows_read += unusable;

@@ -479,6 +479,7 @@ int main(int argc, char** argv) {
       servo_fit.flange_to_sensor = config.differentiator.flange_to_sensor;
       servo_fit.time_scale = unit_scale(servo_time_unit);
       servo_fit.position_scale = unit_scale(servo_position_unit);
+      servo_fit.progress = terminal_progress();
       const identification::ServoFitReport result =
           identification::fit_servo_log(servo_in, servo_fit);
       if (servo_json)
@@ -505,6 +506,7 @@ int main(int argc, char** argv) {
       ident.sensor_range = config.contact.sensor_range;
       if (!reading_std.empty())
         ident.identification.reading_std = Eigen::Map<const Vector6d>(reading_std.data());
+      ident.progress = terminal_progress();
       const identification::IdentifyReport result = identification::identify_log(ident_in, ident);
       if (identify_json)
         write_json(result, ident, result.ok() ? ident_out : std::string{}, std::cout);

@@ -11,6 +11,7 @@
 /// io::format_load_section.
 
 #include <cstdint>
+#include <functional>
 #include <iosfwd>
 #include <string>
 
@@ -32,6 +33,8 @@ struct IdentifyOptions {
   /// The written uncertainty.absolute is this many σ of Φ. σ from σ̂²(AᵀWA)⁻¹ assumes white
   /// residuals and is optimistic (the errors measured in tests/load are ≈ 2σ), hence 3.
   double sigma_factor = 3.0;
+  /// Called while the log is read (bytes read so far, file size); may be empty.
+  std::function<void(std::uint64_t bytes_done, std::uint64_t bytes_total)> progress;
 
   /// Throws std::invalid_argument naming the offending option.
   void validate() const;

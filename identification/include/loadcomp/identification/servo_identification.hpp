@@ -3,6 +3,7 @@
 /// (what `loadcomp identify-servo` does): the `differentiator.servo` section.
 
 #include <cstdint>
+#include <functional>
 #include <iosfwd>
 #include <string>
 #include <vector>
@@ -29,6 +30,8 @@ struct ServoFitOptions {
   /// s: a longer log is fitted on its window of this length where the reference travels most
   /// (each model run is one pass over the samples).
   double max_duration = 60.0;
+  /// Called while the log is read (bytes read so far, file size); may be empty.
+  std::function<void(std::uint64_t bytes_done, std::uint64_t bytes_total)> progress;
   double time_scale = 1.0;      ///< s per unit of the log's t column
   double position_scale = 1.0;  ///< m per unit of the log's positions
 
