@@ -53,6 +53,8 @@ void IdentifyOptions::validate() const {
   require_finite(g_base, "g_base");
   require_positive(sensor_range, "sensor_range");
   require_positive(sigma_factor, "sigma_factor");
+  require_positive(time_scale, "time_scale");
+  require_positive(position_scale, "position_scale");
   require_finite(sigma_factor, "sigma_factor");
 }
 
@@ -69,8 +71,8 @@ IdentifyReport identify_log(const std::string& in_path, const IdentifyOptions& o
   std::array<double, io::kPoseColumns.size() + io::kWrenchColumns.size()> v{};
   while (reader.next(v)) {
     estimation::FlangePoseSample pose;
-    pose.t = v[0];
-    pose.p_base_flange = Eigen::Vector3d(v[1], v[2], v[3]);
+    pose.t = options.time_scale * v[0];
+    pose.p_base_flange = options.position_scale * Eigen::Vector3d(v[1], v[2], v[3]);
     pose.q_base_flange = Eigen::Quaterniond(v[4], v[5], v[6], v[7]);
     poses.push_back(pose);
     readings.push_back(Eigen::Map<const Vector6d>(v.data() + io::kPoseColumns.size()));

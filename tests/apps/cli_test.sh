@@ -90,6 +90,28 @@ assert len(d["com"]) == 3 and len(d["inertia_com"]) == 6 and len(d["inertia_com_
 assert d["variance_factor"] > 0 and d["condition_number"] > 1, d
 PY
 cmp -s "$dir/load.yaml" "$dir/load_json.yaml" || fail "--json changed the load section written"
+# The same log in ms and mm, read with --time-unit and --position-unit: the same load.
+python3 - "$dir/ident.csv" "$dir/ident_ms_mm.csv" <<'PY' || fail "writing the ms/mm log"
+import csv, sys
+rows = list(csv.reader(open(sys.argv[1])))
+header = rows[0]
+scale = {name: 1e3 for name in ("t", "px", "py", "pz")}
+with open(sys.argv[2], "w", newline="") as f:
+    w = csv.writer(f)
+    w.writerow(header)
+    for r in rows[1:]:
+        w.writerow([repr(float(x) * scale.get(n, 1.0)) for n, x in zip(header, r)])
+PY
+"$loadcomp" identify --json --time-unit ms --position-unit mm --in "$dir/ident_ms_mm.csv" \
+  --out "$dir/load_ms_mm.yaml" >"$dir/identify_ms_mm.json" 2>"$dir/identify_ms_mm.err" ||
+  fail "identify --time-unit ms --position-unit mm exited $?: $(cat "$dir/identify_ms_mm.err")"
+python3 - "$dir/identify.json" "$dir/identify_ms_mm.json" <<'PY' || fail "units: $(cat "$dir/identify_ms_mm.json")"
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:])
+assert b["ok"] is True, b
+assert abs(a["mass"] - b["mass"]) < 1e-9 * a["mass"], (a["mass"], b["mass"])
+assert all(abs(x - y) < 1e-9 for x, y in zip(a["com"], b["com"])), (a["com"], b["com"])
+PY
 grep -Eq "^  variance factor [0-9.e+-]+ = residual variance / weights' sigma\^2: the residuals" \
   "$dir/identify.out" || fail "variance factor unexplained: $(cat "$dir/identify.out")"
 # The sensor's noise sets the weights: ten times the default σ on every component leaves the fit

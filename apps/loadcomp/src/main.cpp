@@ -267,6 +267,11 @@ int main(int argc, char** argv) {
                            "rad/s^2, refuse a log whose RMS |domega| is below this")
       ->capture_default_str();
   std::vector<double> reading_std;
+  std::string ident_time_unit = "s", ident_position_unit = "m";
+  identify_cmd->add_option("--time-unit", ident_time_unit, "unit of the t column: s, ms, us or ns")
+      ->check(CLI::IsMember({"s", "ms", "us", "ns"}))->capture_default_str();
+  identify_cmd->add_option("--position-unit", ident_position_unit, "unit of px, py, pz: m or mm")
+      ->check(CLI::IsMember({"m", "mm"}))->capture_default_str();
   identify_cmd->add_option("--reading-std", reading_std,
                            "the sensor's noise sigma per component, fx fy fz (N) tx ty tz (N m): "
                            "the fit's weights (default: an ATI Mini45's, 0.0347 N, 8.9e-4 N m)")
@@ -507,6 +512,8 @@ int main(int argc, char** argv) {
       if (!reading_std.empty())
         ident.identification.reading_std = Eigen::Map<const Vector6d>(reading_std.data());
       ident.progress = terminal_progress();
+      ident.time_scale = unit_scale(ident_time_unit);
+      ident.position_scale = unit_scale(ident_position_unit);
       const identification::IdentifyReport result = identification::identify_log(ident_in, ident);
       if (identify_json)
         write_json(result, ident, result.ok() ? ident_out : std::string{}, std::cout);

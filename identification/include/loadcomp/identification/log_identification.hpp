@@ -33,6 +33,8 @@ struct IdentifyOptions {
   /// The written uncertainty.absolute is this many σ of Φ. σ from σ̂²(AᵀWA)⁻¹ assumes white
   /// residuals and is optimistic (the errors measured in tests/load are ≈ 2σ), hence 3.
   double sigma_factor = 3.0;
+  double time_scale = 1.0;      ///< s per unit of the log's t column
+  double position_scale = 1.0;  ///< m per unit of the log's px, py, pz
   /// Called while the log is read (bytes read so far, file size); may be empty.
   std::function<void(std::uint64_t bytes_done, std::uint64_t bytes_total)> progress;
 
