@@ -75,6 +75,18 @@ differentiator:
       snap_psd: [1000.0, 1000.0, 1000.0]
       jerk_psd: [0.0, 0.0, 0.0]      # rad²/s⁵, PSD of a white jerk added on ω̈; >= 0
 
+  # The robot's position loop: with enabled, the flange references sent to the robot (the
+  # pipeline's own; replay's columns ref_px … ref_qz) drive a model of the loop, and the filters
+  # above estimate only what it does not predict (docs/estimation.md). Per axis
+  # G(s) = ω_n² e^(−sτ) / (s² + 2ζω_n s + ω_n²), ω_n = 2π·natural_frequency, behind an
+  # interpolator that moves to each reference over one cycle. `loadcomp identify-servo` fits
+  # this section to a log.
+  servo:
+    enabled: false
+    natural_frequency: 15.0          # Hz; > 0
+    damping_ratio: 1.0               # ζ; > 0
+    delay: 0.0                       # s, τ, from sending a reference to the move toward it; [0, 0.1]
+
 # The load carried by the F/T sensor (paper Eq. 29), in the sensor frame. Default: the paper's
 # aluminium cylinder, 1.042 kg, 11.5 cm diameter, 3.6 cm high, its axis along the sensor's z and
 # its centre of mass 3.8 cm along z (a 2 cm adapter plus half the height: the offset used by
