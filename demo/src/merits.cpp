@@ -115,11 +115,10 @@ std::vector<FigureOfMerit> figures_of_merit(const Experiments& experiments) {
   merit.add("hand_guiding.peak_speed", "peak reference speed", hg.peak_speed, "m/s", kAtMost, 0.25 + 1e-9,
             "≤ 0.25 m/s (ISO/TS 15066)");
 
-  // Heavy payloads: bounds on the loop's own command (the servo rows); the others are reported.
+  // Heavy payloads: on the rigid mount no row may have a false positive and the servo rows
+  // meet the floors; the compliant mount's rows are reported.
   for (const HeavyPayloadRow& row : experiments.heavy_payloads.rows) {
     const scenarios::Scores& s = row.scores;
-    // The rigid mount's rows are bounded (the servo rows' floors, no false positive for any);
-    // the compliant mount's are reported.
     const bool rigid = !row.key.starts_with("heavy_compliant.");
     const bool servo = rigid && row.key.ends_with(".servo");
     const bool heavy = row.key.starts_with("heavy");
