@@ -10,7 +10,8 @@
       <ONLYSEND>FALSE</ONLYSEND>           <!-- loadcomp answers every cycle -->
    </CONFIG>
    <!-- Robot to PC, every interpolation cycle. loadcomp needs DEF_RIst (the actual TCP of the
-        active $TOOL in the active $BASE: its feedback); the others are recorded. -->
+        active $TOOL in the active $BASE: its feedback); DEF_RSol (the programmed TCP) tells it
+        a KRL motion under the corrections; the others are recorded. -->
    <SEND>
       <ELEMENTS>
          <ELEMENT TAG="DEF_RIst" TYPE="DOUBLE" INDX="INTERNAL" />

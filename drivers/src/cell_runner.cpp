@@ -244,7 +244,8 @@ void CellRunner::on_cycle(const RobotCycle& c, double now) noexcept {
   }
   const WrenchReading& reading = sensor_.take();
   const control::WrenchSample* wrench = select_wrench(reading, c, now);
-  const control::PipelineOutput& out = pipeline_.step(c.t, &c.pose, wrench);
+  const control::PipelineOutput& out =
+      pipeline_.step(c.t, &c.pose, wrench, false, c.has_program ? &c.program : nullptr);
   if ((out.faults & kTrackingFaults) != 0 && phase_ < RunPhase::kStopping) {
     set_reason("the robot does not follow: %.1f mm and %.3f rad from the reference "
                "(drivers.max_tracking_error, max_tracking_angle; correction clamped at "
@@ -284,6 +285,8 @@ void CellRunner::on_cycle(const RobotCycle& c, double now) noexcept {
   r.sequence = c.sequence;
   r.t = c.t;
   r.pose = c.pose;
+  r.has_program = c.has_program;
+  r.program = c.program;
   r.wrench_given = wrench != nullptr;
   r.wrench_fresh = wrench != nullptr && wrench->t == c.t;
   r.wrench = wrench_;

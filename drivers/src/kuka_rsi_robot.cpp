@@ -61,6 +61,7 @@ RobotRead KukaRsiRobot::read(RobotCycle& cycle) noexcept {
     return RobotRead::kIgnored;
   }
   const Pose pose = pose_from_kuka(message.rist);
+  const Pose programmed = message.has_rsol ? pose_from_kuka(message.rsol) : pose;
   const std::uint64_t ipoc = message.ipoc.value;
   std::uint32_t skipped = 0;
   if (!have_robot_) {
@@ -78,6 +79,10 @@ RobotRead KukaRsiRobot::read(RobotCycle& cycle) noexcept {
     skipped = steps > 1 ? static_cast<std::uint32_t>(std::min<std::uint64_t>(steps - 1, 1u << 30)) : 0;
     stats_.skipped += skipped;
   }
+  if (message.has_rsol && !have_program_) {  // the programmed pose the corrections start from
+    have_program_ = true;
+    program_start_ = programmed;
+  }
   ipoc_last_ = ipoc;
   message_ = message;
   pending_ = true;
@@ -88,6 +93,8 @@ RobotRead KukaRsiRobot::read(RobotCycle& cycle) noexcept {
   cycle.pose.t = cycle.t;
   cycle.pose.p_base_flange = pose.p;
   cycle.pose.q_base_flange = pose.q;
+  cycle.has_program = message.has_rsol && have_program_;
+  cycle.program = {program_start_, programmed};
   cycle.late_replies = message.has_delay ? message.delay : -1;
   cycle.skipped = skipped;
   return RobotRead::kCycle;

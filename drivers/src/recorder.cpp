@@ -74,6 +74,8 @@ Recorder::Recorder(SpscQueue<CycleRecord>& queue, RecorderOptions options)
                              "samples", "health", "sensor_status", "link", "late_replies",
                              "skipped", "wrench_age", "t_received", "latency", "processing"})
       column(name);
+    for (const char* pose : {"prog0_", "prog_"})
+      for (const char* name : {"px", "py", "pz", "qw", "qx", "qy", "qz"}) column(pose, name);
     header += "\n";
     std::memcpy(buffer_.data(), header.data(), header.size());
     used_ = header.size();
@@ -205,6 +207,11 @@ void Recorder::write_row(const CycleRecord& r) {
   integer(r.late_replies), integer(r.skipped);
   number(r.wrench_age), number(r.t_received), number(r.t_replied - r.t_received);
   number(r.t_replied - r.t_read);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const Pose none{Eigen::Vector3d::Constant(nan), Eigen::Quaterniond(nan, nan, nan, nan)};
+  const Pose& start = r.has_program ? r.program.base_flange_start : none;
+  const Pose& now = r.has_program ? r.program.base_flange_now : none;
+  pose(start.p, start.q), pose(now.p, now.q);
   *p++ = '\n';
   used_ = static_cast<std::size_t>(p - buffer_.data());
 }

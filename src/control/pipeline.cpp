@@ -187,14 +187,27 @@ std::uint32_t Pipeline::feed_wrench(double t, const WrenchSample* wrench) noexce
   return faults;
 }
 
+Pose Pipeline::robot_as_reference() const noexcept {
+  const estimation::PoseDerivatives& m = differentiator_.estimate();
+  if (!have_program_) return {m.p_base_sensor, m.q_base_sensor};
+  const Pose& flange_to_sensor = params_.differentiator.flange_to_sensor;
+  const Pose& start = program_.base_flange_start;
+  const Pose& now = program_.base_flange_now;
+  const Eigen::Quaterniond q_flange = m.q_base_sensor * flange_to_sensor.q.conjugate();
+  const Eigen::Vector3d p_flange = m.p_base_sensor - q_flange * flange_to_sensor.p;
+  const Eigen::Quaterniond q_ref = (q_flange * now.q.conjugate() * start.q).normalized();
+  const Eigen::Vector3d p_ref = p_flange - (now.p - start.p);
+  return {p_ref + q_ref * flange_to_sensor.p, (q_ref * flange_to_sensor.q).normalized()};
+}
+
 std::uint32_t Pipeline::check_tracking() noexcept {
   PipelineOutput& out = output_;
   out.tracking_error_position = out.tracking_error_orientation = 0.0;
   if (!reference_started_ || !differentiator_.initialized()) return kFaultNone;
   const AdmittanceReference& ref = admittance_.reference();  // what the robot was last sent
-  const estimation::PoseDerivatives& measured = differentiator_.estimate();
-  out.tracking_error_position = (ref.p_base_ref - measured.p_base_sensor).norm();
-  out.tracking_error_orientation = ref.q_base_ref.angularDistance(measured.q_base_sensor);
+  const Pose measured = robot_as_reference();
+  out.tracking_error_position = (ref.p_base_ref - measured.p).norm();
+  out.tracking_error_orientation = ref.q_base_ref.angularDistance(measured.q);
   std::uint32_t faults = kFaultNone;
   if (!(out.tracking_error_position <= params_.max_tracking_error_position))
     faults |= kFaultTrackingPosition;
@@ -249,7 +262,7 @@ void Pipeline::supervise(std::uint32_t faults, double t) noexcept {
   if (!at_rest) {
     t_rest_ = t;
   } else if (!settled_ && t - t_rest_ >= params_.resume_delay &&
-             accepted(admittance_.reset({measured.p_base_sensor, measured.q_base_sensor}))) {
+             accepted(admittance_.reset(robot_as_reference()))) {
     admittance_.stop();
     differentiator_.restart_servo();  // the model followed the references, not the robot
     settled_ = true;
@@ -263,10 +276,11 @@ void Pipeline::supervise(std::uint32_t faults, double t) noexcept {
     t_quiet_ = t;
     return;
   }
-  if (t - t_quiet_ < params_.resume_delay) return;
+  // Not before the robot, too, was at rest (settled_): a reference restarted on a robot still
+  // moving (its own program, its lag) would jump by the robot's motion since.
+  if (t - t_quiet_ < params_.resume_delay || !settled_) return;
   // Restart at rest from the measured pose: the robot is not sent back to the held reference.
-  if (accepted(admittance_.reset({measured.p_base_sensor, measured.q_base_sensor})))
-    held_ = latched_ = acknowledged_ = false;
+  if (accepted(admittance_.reset(robot_as_reference()))) held_ = latched_ = acknowledged_ = false;
 }
 
 void Pipeline::publish() noexcept {
@@ -286,8 +300,14 @@ void Pipeline::publish() noexcept {
 }
 
 const PipelineOutput& Pipeline::step(double t, const estimation::FlangePoseSample* pose,
-                                     const WrenchSample* wrench, bool enabled) noexcept {
+                                     const WrenchSample* wrench, bool enabled,
+                                     const ProgramMotion* program) noexcept {
   PipelineOutput& out = output_;
+  have_program_ = program != nullptr && program->base_flange_start.p.allFinite() &&
+                  program->base_flange_now.p.allFinite() &&
+                  std::abs(program->base_flange_start.q.norm() - 1.0) < 1e-6 &&
+                  std::abs(program->base_flange_now.q.norm() - 1.0) < 1e-6;
+  if (have_program_) program_ = *program;
   std::uint32_t faults = kFaultNone;
   double dt = params_.differentiator.nominal_dt;  // the stop of a step whose time is unusable
   if (!std::isfinite(t) || (started_ && !(t > t_step_))) {
@@ -312,7 +332,7 @@ const PipelineOutput& Pipeline::step(double t, const estimation::FlangePoseSampl
   running_ = running_ || (reference_started_ && contact.offset_ready);
   record(faults, t_step_);
   if (!reference_started_ && differentiator_.initialized()) {
-    out.admittance_status = admittance_.reset({motion.p_base_sensor, motion.q_base_sensor});
+    out.admittance_status = admittance_.reset(robot_as_reference());
     reference_started_ = accepted(out.admittance_status);
   } else if (reference_started_) {
     supervise(faults, t_step_);

@@ -387,6 +387,60 @@ TEST(Pipeline, TrackingErrorFaultsAndTheHeldReferenceMovesToTheRobot) {
   EXPECT_GT(speed(pipeline), 0.2);
 }
 
+// A robot whose own program moves it 0.3 m along y (minimum jerk, 1 s) under the pipeline's
+// reference, as RSI superposes corrections on a KRL motion: p = p_ref + Δp_program.
+TEST(Pipeline, TheRobotsOwnProgramIsNeitherATrackingErrorNorWhereAHeldReferenceGoes) {
+  Pipeline pipeline(params());
+  Cell cell;
+  cell.pose.q = Eigen::Quaterniond(Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, 2, 3).normalized()));
+  ProgramMotion program{cell.pose, cell.pose};
+  const Eigen::Vector3d travel(0.0, 0.3, 0.0);
+  const double t_move = 1.0, t_end = 2.0;
+  Pose reference;
+  const auto step = [&](double dt) {
+    cell.t += dt;
+    const double tau = std::clamp(cell.t - t_move, 0.0, t_end - t_move);
+    const double s = tau * tau * tau * (10.0 - 15.0 * tau + 6.0 * tau * tau);
+    const double s_dd = 60.0 * tau - 180.0 * tau * tau + 120.0 * tau * tau * tau;
+    program.base_flange_now.p = program.base_flange_start.p + s * travel;
+    const Pose& ref = pipeline.output().ready ? pipeline.output().base_flange_ref : cell.pose;
+    const Pose robot{ref.p + s * travel, ref.q};
+    const estimation::FlangePoseSample pose{cell.t, robot.p, robot.q};
+    const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
+    const WrenchSample wrench{cell.t, non_contact(cylinder(), robot.q, s_dd * travel, zero, zero) + cell.offset};
+    return pipeline.step(cell.t, &pose, &wrench, true, &program);
+  };
+  while (cell.t < t_move - 1e-9) step(kDt);
+  ASSERT_TRUE(pipeline.contact_estimator().estimate().offset_ready);
+  reference = pipeline.output().base_flange_ref;
+  double error = 0.0;
+  while (cell.t < t_move + 0.5) error = std::max(error, step(kDt).tracking_error_position);
+  EXPECT_FALSE(pipeline.output().latched);
+  EXPECT_LT(error, 1e-3);  // the estimate's lag at 0.56 m/s, not the 0.15 m travelled
+  // A stalled loop mid-move latches; the program moves on while the reference is held.
+  EXPECT_NE(step(0.04).faults & kFaultTime, 0u);
+  double t_released = -1.0;
+  while (cell.t < t_end + 0.6) {
+    step(kDt);
+    if (t_released < 0.0 && !pipeline.output().latched) t_released = cell.t;
+  }
+  // Released once the robot stood still for resume_delay (below the rest speed of 0.01 m/s
+  // from t ≈ 1.966 s on); the held reference stayed where loadcomp had left it, the robot where
+  // its program took it.
+  EXPECT_GT(t_released, 1.96 + 0.2);
+  EXPECT_LT((pipeline.output().base_flange_ref.p - reference.p).norm(), 1e-4);
+  EXPECT_LT(pipeline.output().base_flange_ref.q.angularDistance(reference.q), 1e-4);
+  EXPECT_EQ(pipeline.output().faults, kFaultNone);
+  // Without the program the same robot is 0.3 m off its reference.
+  cell.t += kDt;
+  const Pose robot{reference.p + travel, reference.q};
+  const estimation::FlangePoseSample pose{cell.t, robot.p, robot.q};
+  const WrenchSample wrench{cell.t, non_contact(cylinder(), robot.q, Eigen::Vector3d::Zero(),
+                                                Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()) +
+                                        cell.offset};
+  EXPECT_NE(pipeline.step(cell.t, &pose, &wrench, true).faults & kFaultTrackingPosition, 0u);
+}
+
 TEST(Pipeline, TrackingOrientationFault) {
   PipelineParams p = params();
   p.max_tracking_error_orientation = 0.01;

@@ -59,6 +59,10 @@ struct CellSetup {
   io::NetFtConfig sensor;
   std::string record_path;   ///< "": records are collected in memory instead
   double shutdown_at = -1.0; ///< s of robot time at which request_shutdown() is called
+  /// s after the start at which the runner's thread stops running for `stall` s, once (a
+  /// starved loop: the datagrams of that time wait in the sockets); < 0: never.
+  double stall_at = -1.0;
+  double stall = 0.04;
 };
 
 CellSetup setup(double emulator_duration, double runner_duration,
@@ -120,10 +124,59 @@ struct Outcome {
   double wall = 0.0;  ///< s
 };
 
+#ifdef LOADCOMP_WITH_ABB_EGM
+/// The EGM driver, with the emulated robot's program (CellEmulatorParams::program, which real
+/// position guidance has not and the driver cannot see) told to the pipeline as the KUKA driver
+/// tells RSol: the test knows it.
+class EgmWithKnownProgram final : public drivers::Robot {
+ public:
+  EgmWithKnownProgram(const io::AbbEgmConfig& config, const emulators::CellEmulatorParams& e)
+      : egm_(config), emulator_(e) {}
+  std::uint16_t port() const { return egm_.local().port(); }
+
+  int fd() const noexcept override { return egm_.fd(); }
+  drivers::RobotRead read(drivers::RobotCycle& cycle) noexcept override {
+    const drivers::RobotRead r = egm_.read(cycle);
+    if (r == drivers::RobotRead::kCycle) {
+      cycle.has_program = true;
+      cycle.program = {programmed_flange(0.0), programmed_flange(cycle.t)};
+    }
+    return r;
+  }
+  bool reply(const Pose* ref) noexcept override { return egm_.reply(ref); }
+  void request_stop() noexcept override { egm_.request_stop(); }
+  bool can_request_stop() const noexcept override { return egm_.can_request_stop(); }
+  const Pose& commanded() const noexcept override { return egm_.commanded(); }
+  bool clamped() const noexcept override { return egm_.clamped(); }
+  double cycle_time() const noexcept override { return egm_.cycle_time(); }
+  const drivers::RobotStats& stats() const noexcept override { return egm_.stats(); }
+  std::string describe() const override { return egm_.describe(); }
+
+ private:
+  /// The program's flange pose at the emulator's time t (the driver's clock starts with it).
+  Pose programmed_flange(double t) const noexcept {
+    const trajectory::Trajectory& program = *emulator_.program;
+    const double tau = std::clamp(t - emulator_.program_delay, 0.0, program.duration());
+    const trajectory::TrajectoryPoint m = program.at(tau);
+    const Pose& flange_to_sensor = emulator_.world.robot.flange_to_sensor;
+    const Eigen::Quaterniond q = (m.q_base * flange_to_sensor.q.conjugate()).normalized();
+    return {m.p_base - q * flange_to_sensor.p, q};
+  }
+
+  drivers::AbbEgmRobot egm_;
+  emulators::CellEmulatorParams emulator_;
+};
+#endif
+
 /// The robot's driver of the setup, listening before the controller starts; its port goes to
 /// the emulator.
 std::unique_ptr<drivers::Robot> make_robot(CellSetup& s) {
 #ifdef LOADCOMP_WITH_ABB_EGM
+  if (s.emulator.robot.protocol == RobotProtocol::kAbbEgm && s.emulator.program) {
+    auto robot = std::make_unique<EgmWithKnownProgram>(s.egm, s.emulator);
+    s.emulator.robot.port = robot->port();
+    return robot;
+  }
   if (s.emulator.robot.protocol == RobotProtocol::kAbbEgm) {
     auto robot = std::make_unique<drivers::AbbEgmRobot>(s.egm);
     s.emulator.robot.port = robot->local().port();
@@ -165,7 +218,22 @@ Outcome run(CellSetup s) {
     });
   }
   const auto t0 = std::chrono::steady_clock::now();
-  std::thread control([&] { out.result = runner.run(); });
+  std::thread control([&] {
+    if (s.stall_at < 0.0) {
+      out.result = runner.run();
+      return;
+    }
+    // CellRunner::run() with one stall of its thread.
+    drivers::make_realtime(kPriority);
+    bool stalled = false;
+    while ((out.result = runner.poll(robot.cycle_time())) == RunResult::kRunning) {
+      if (stalled || std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < s.stall_at)
+        continue;
+      stalled = true;
+      std::this_thread::sleep_for(std::chrono::duration<double>(s.stall));
+    }
+    sensor.stop();
+  });
   std::thread controller([&] {
     drivers::make_realtime(kPriority);
     out.emulator = emulator.run();
@@ -246,59 +314,99 @@ TEST_P(CellWithEitherRobot, APushMovesTheRobotAlongThePushAndItStopsWhenReleased
   EXPECT_EQ(o.sensor.lost, 0u);
 }
 
-TEST_P(CellWithEitherRobot, FreeMotionOfThePayloadMovesTheRobotByLessThanHalfAMillimetre) {
-  CellSetup s = setup(5.3, 0.0, GetParam());
+/// The paper's free-motion test, programmed: up to 1 m/s and 3 m/s² with rotations up to 90°,
+/// after the offset window and the release; no human.
+CellSetup free_motion(RobotProtocol protocol) {
+  CellSetup s = setup(5.3, 0.0, protocol);
   trajectory::MinimumJerkTrajectory::Params m;
   m.p_start = kStart.p;
   m.q_start = kStart.q;
   m.rest = 0.3;
-  // The paper's free-motion test reaches 1 m/s and 3 m/s² with rotations up to 90°.
   m.moves = {{Eigen::Vector3d(0.45, 0.15, -0.15), Eigen::Vector3d::UnitX(), 0.8,
               Eigen::Vector3d::UnitY(), 0.6, 1.0},
              {Eigen::Vector3d(-0.45, -0.15, 0.15), Eigen::Vector3d::UnitY(), -0.6,
               Eigen::Vector3d::UnitX(), -0.8, 1.0}};
   s.emulator.program = std::make_shared<trajectory::MinimumJerkTrajectory>(m);
-  s.emulator.program_delay = 1.2;  // the offset window and the release first
-  // The programmed motion takes the flange far from loadcomp's reference by design.
-  s.runner.max_tracking_error = 10.0;
-  s.runner.max_tracking_angle = 10.0;
+  s.emulator.program_delay = 1.2;
   s.runner.duration = 1.2 + s.emulator.program->duration() + 0.2;
-  const Outcome o = run(s);
-  ASSERT_EQ(o.result, RunResult::kCompleted) << o.reason << "; emulator: " << o.emulator.reason;
-  double worst = 0.0, worst_angle = 0.0, peak_speed = 0.0;
-  for (std::size_t k = 1; k < o.emulator.log.size(); ++k)
-    peak_speed = std::max(peak_speed, (o.emulator.log[k].programmed.p - o.emulator.log[k - 1].programmed.p).norm() / 0.004);
-  // What loadcomp commanded: its motion of the flange from where it started.
+  return s;
+}
+
+/// What loadcomp commanded in a free motion: the largest motion of the flange command from
+/// where it started (mm, deg); and the emulated robot's peak speed and acceleration.
+struct FreeMotionResult {
+  double command = 0.0, command_angle = 0.0, peak_speed = 0.0, peak_acceleration = 0.0;
+};
+
+FreeMotionResult measure_free_motion(const Outcome& o, RobotProtocol protocol) {
+  FreeMotionResult f;
+  const std::vector<emulators::EmulatorSample>& l = o.emulator.log;
+  for (std::size_t k = 1; k < l.size(); ++k)
+    f.peak_speed = std::max(f.peak_speed, (l[k].programmed.p - l[k - 1].programmed.p).norm() / 0.004);
+  for (std::size_t k = 2; k < l.size(); ++k)
+    f.peak_acceleration = std::max(
+        f.peak_acceleration, (l[k].actual.p - 2.0 * l[k - 1].actual.p + l[k - 2].actual.p).norm() / (0.004 * 0.004));
   const Pose& first = o.records.front().commanded;
   for (const CycleRecord& r : o.records) {
-    worst = std::max(worst, (r.commanded.p - first.p).norm() * 1e3);
-    worst_angle = std::max(worst_angle, r.commanded.q.angularDistance(first.q) * 180.0 / M_PI);
-  }
-  // The emulated robot moved as smoothly as its program (≈ 2.9 m/s² at most), whatever the
-  // scheduling of the emulator's thread.
-  double peak_acceleration = 0.0;
-  for (std::size_t k = 2; k < o.emulator.log.size(); ++k) {
-    const auto& l = o.emulator.log;
-    peak_acceleration = std::max(
-        peak_acceleration, (l[k].actual.p - 2.0 * l[k - 1].actual.p + l[k - 2].actual.p).norm() / (0.004 * 0.004));
+    f.command = std::max(f.command, (r.commanded.p - first.p).norm() * 1e3);
+    f.command_angle = std::max(f.command_angle, r.commanded.q.angularDistance(first.q) * 180.0 / M_PI);
   }
   std::printf("%s: free motion up to %.2f m/s and %.2f m/s^2: largest command %.3f mm, %.4f deg\n",
-              GetParam() == RobotProtocol::kAbbEgm ? "EGM" : "RSI", peak_speed, peak_acceleration,
-              worst, worst_angle);
-  EXPECT_GT(peak_speed, 0.8);
-  EXPECT_LT(peak_acceleration, 3.5);
-  EXPECT_LT(worst, 0.5);
+              protocol == RobotProtocol::kAbbEgm ? "EGM" : "RSI", f.peak_speed,
+              f.peak_acceleration, f.command, f.command_angle);
+  return f;
+}
+
+/// The first record with a human input, if any, as a failure.
+void expect_no_human_input(const Outcome& o) {
   for (const CycleRecord& r : o.records) {
     if ((r.contact.human.array() == 0.0).all()) continue;
     ADD_FAILURE() << "human input at t = " << r.t << ": " << r.contact.human.transpose()
                   << "; contact " << r.contact.contact.transpose() << "; threshold "
                   << r.contact.threshold.transpose() << "; samples " << r.samples << ", skipped "
-                  << r.skipped;
-    break;
+                  << r.skipped << "; faults " << r.faults;
+    return;
   }
+}
+
+TEST_P(CellWithEitherRobot, FreeMotionOfThePayloadMovesTheRobotByLessThanHalfAMillimetre) {
+  const Outcome o = run(free_motion(GetParam()));
+  ASSERT_EQ(o.result, RunResult::kCompleted) << o.reason << "; emulator: " << o.emulator.reason;
+  const FreeMotionResult f = measure_free_motion(o, GetParam());
+  EXPECT_GT(f.peak_speed, 0.8);
+  // The emulated robot moved as smoothly as its program (≈ 2.9 m/s² at most), whatever the
+  // scheduling of the emulator's thread.
+  EXPECT_LT(f.peak_acceleration, 3.5);
+  EXPECT_LT(f.command, 0.5);
+  expect_no_human_input(o);
   bool ran = false;
   for (const CycleRecord& r : o.records) ran = ran || r.phase == RunPhase::kRunning;
   EXPECT_TRUE(ran);
+}
+
+TEST_P(CellWithEitherRobot, AStarvedLoopInFreeMotionHoldsAndResumesWithoutMovingTheRobot) {
+  CellSetup s = free_motion(GetParam());
+  s.stall_at = 3.3;  // in the second move, at ≈ 0.6 m/s: 10 cycles wait in the socket
+  const Outcome o = run(s);
+  ASSERT_EQ(o.result, RunResult::kCompleted) << o.reason << "; emulator: " << o.emulator.reason;
+  std::uint32_t faults = 0;
+  double t_latched = -1.0, t_released = -1.0;
+  for (const CycleRecord& r : o.records) {  // the latch of the stall (not an earlier one)
+    if (t_latched < 0.0 && r.latched && r.t >= s.stall_at) t_latched = r.t, faults = r.faults;
+    if (t_latched >= 0.0 && t_released < 0.0 && !r.latched) t_released = r.t;
+  }
+  std::printf("%s: a %.0f ms stall at %.1f s latched at %.3f s (faults 0x%x), released at %.3f s\n",
+              GetParam() == RobotProtocol::kAbbEgm ? "EGM" : "RSI", s.stall * 1e3, s.stall_at,
+              t_latched, faults, t_released);
+  EXPECT_NE(faults & control::kFaultTime, 0u);  // the stalled step latched
+  // Released once the robot stood still after its move (3.8 s) for resume_delay, before the end.
+  EXPECT_GT(t_released, 3.8 + 0.2);
+  EXPECT_LT(t_released, s.runner.duration);
+  const FreeMotionResult f = measure_free_motion(o, GetParam());
+  // The held reference moved to the robot less its program's motion: nowhere.
+  EXPECT_LT(f.command, 0.5);
+  EXPECT_LT(f.peak_acceleration, 3.5);
+  expect_no_human_input(o);
 }
 
 TEST(Cell, SensorSilenceMidPushStopsTheRobotSmoothly) {
@@ -474,12 +582,14 @@ TEST_P(CellWithEitherRobot, TheRecordingReplaysToTheSameHumanWrenchAndReference)
                                  "tx", "ty", "tz", "wrench_given", "ref_px", "ref_py", "ref_pz",
                                  "ref_qw", "ref_qx", "ref_qy", "ref_qz"};
   in.insert(in.end(), human.begin(), human.end());
+  for (const char* pose : {"prog0_", "prog_"})
+    for (const char* name : {"px", "py", "pz", "qw", "qx", "qy", "qz"}) in.push_back(std::string(pose) + name);
   io::CsvReader rows(s.record_path, in);
   std::vector<double> v(in.size());
   control::Pipeline pipeline(config.pipeline_params());
   control::WrenchSample wrench;
   bool have_wrench = false;
-  std::size_t steps = 0;
+  std::size_t steps = 0, programs = 0;
   double moved = 0.0;
   while (rows.next(v)) {
     const estimation::FlangePoseSample pose{v[0], Eigen::Vector3d(v[1], v[2], v[3]),
@@ -488,8 +598,16 @@ TEST_P(CellWithEitherRobot, TheRecordingReplaysToTheSameHumanWrenchAndReference)
       wrench = {v[0], Eigen::Map<const Vector6d>(v.data() + 8)};
       have_wrench = true;
     }
+    const auto pose_at = [&v](std::size_t i) {
+      return Pose{Eigen::Vector3d(v[i], v[i + 1], v[i + 2]),
+                  Eigen::Quaterniond(v[i + 3], v[i + 4], v[i + 5], v[i + 6])};
+    };
+    const control::ProgramMotion program{pose_at(28), pose_at(35)};
+    const bool has_program = !std::isnan(v[28]);
+    programs += has_program;
     const control::PipelineOutput& out =
-        pipeline.step(v[0], &pose, v[14] != 0.0 && have_wrench ? &wrench : nullptr);
+        pipeline.step(v[0], &pose, v[14] != 0.0 && have_wrench ? &wrench : nullptr, false,
+                      has_program ? &program : nullptr);
     const Pose& ref = out.base_flange_ref;
     ASSERT_EQ(ref.p, Eigen::Vector3d(v[15], v[16], v[17])) << "t = " << v[0];
     ASSERT_EQ(ref.q.coeffs(), Eigen::Quaterniond(v[18], v[19], v[20], v[21]).coeffs()) << v[0];
@@ -498,6 +616,8 @@ TEST_P(CellWithEitherRobot, TheRecordingReplaysToTheSameHumanWrenchAndReference)
     ++steps;
   }
   EXPECT_EQ(steps, o.cycles);
+  // The emulated KUKA sends RSol (its program, at rest here); EGM has none.
+  EXPECT_EQ(programs, GetParam() == RobotProtocol::kKukaRsi ? steps : 0u);
   EXPECT_GT(moved, 0.005);  // the reference did move during the run
   std::remove(s.record_path.c_str());
   std::remove(replayed.c_str());

@@ -26,11 +26,17 @@ class FakeController {
                         reinterpret_cast<const std::uint8_t*>(xml.data()), xml.size()),
                     robot_);
   }
-  void send_cycle(std::uint64_t ipoc, const rsi::Cartesian& rist, int delay = -1) {
-    std::string xml = "<Rob Type=\"KUKA\"><RIst";
+  void send_cycle(std::uint64_t ipoc, const rsi::Cartesian& rist, int delay = -1,
+                  const rsi::Cartesian* rsol = nullptr) {
+    std::string xml = "<Rob Type=\"KUKA\">";
     const char* names[6] = {"X", "Y", "Z", "A", "B", "C"};
-    for (int i = 0; i < 6; ++i) xml += std::string(" ") + names[i] + "=\"" + std::to_string(rist[i]) + "\"";
-    xml += " />";
+    const auto frame = [&](const char* tag, const rsi::Cartesian& f) {
+      xml += std::string("<") + tag;
+      for (int i = 0; i < 6; ++i) xml += std::string(" ") + names[i] + "=\"" + std::to_string(f[i]) + "\"";
+      xml += " />";
+    };
+    frame("RIst", rist);
+    if (rsol != nullptr) frame("RSol", *rsol);
     if (delay >= 0) xml += "<Delay D=\"" + std::to_string(delay) + "\" />";
     xml += "<IPOC>" + std::to_string(ipoc) + "</IPOC></Rob>";
     send(xml);
@@ -100,6 +106,41 @@ TEST(KukaRsiRobot, ReadsTheActualPoseOnTheRobotsClock) {
   EXPECT_DOUBLE_EQ(c.t, 0.012);
   EXPECT_EQ(c.skipped, 2u);
   EXPECT_EQ(c.late_replies, 2);
+}
+
+TEST(KukaRsiRobot, ReportsTheProgrammedMotionFromTheFirstRSol) {
+  KukaRsiRobot robot(config());
+  FakeController controller(robot.local().port());
+  RobotCycle c;
+  std::uint64_t ipoc = kIpoc;
+  // One cycle at kDown with this RSol (none: nullptr); the program's start and pose (m).
+  const auto cycle = [&](const rsi::Cartesian* rsol) {
+    controller.send_cycle(ipoc, kDown, -1, rsol);
+    ipoc += 4;
+    ASSERT_EQ(read_cycle(robot, c), RobotRead::kCycle);
+    robot.reply(nullptr);
+    controller.reply();
+  };
+  cycle(nullptr);
+  EXPECT_FALSE(c.has_program);
+  const Eigen::Vector3d start(0.501, 0.0, 0.4);
+  const rsi::Cartesian sol0 = {501.0, 0.0, 400.0, 180.0, 0.0, 180.0};
+  cycle(&sol0);
+  ASSERT_TRUE(c.has_program);
+  EXPECT_TRUE(c.program.base_flange_start.p.isApprox(start, 1e-12));
+  EXPECT_TRUE(c.program.base_flange_now.p.isApprox(start, 1e-12));
+  // The program moves 20 mm along y and turns 10° about the base's z (A).
+  const rsi::Cartesian sol1 = {501.0, 20.0, 400.0, 190.0, 0.0, 180.0};
+  cycle(&sol1);
+  ASSERT_TRUE(c.has_program);
+  EXPECT_TRUE(c.program.base_flange_start.p.isApprox(start, 1e-12));
+  EXPECT_TRUE(c.program.base_flange_now.p.isApprox(Eigen::Vector3d(0.501, 0.02, 0.4), 1e-12));
+  const Eigen::Quaterniond turn =
+      c.program.base_flange_now.q * c.program.base_flange_start.q.conjugate();
+  EXPECT_NEAR(turn.angularDistance(Eigen::Quaterniond(Eigen::AngleAxisd(10.0 * kDegree, Eigen::Vector3d::UnitZ()))),
+              0.0, 1e-9);
+  // The actual pose is still RIst, never RSol.
+  EXPECT_TRUE(c.pose.p_base_flange.isApprox(Eigen::Vector3d(0.5, 0.0, 0.4), 1e-12));
 }
 
 TEST_F(KukaRsiRobotStarted, AnswersWithTheCorrectionFromTheFirstPoseAndTheIpocUnchanged) {

@@ -499,11 +499,13 @@ struct CellEmulator::State {
                        " s: the robot stopped, RAPID stopped";
       return false;
     }
-    // The pose EGM moves to: loadcomp's target, then the program's motion since its start.
+    // The pose EGM moves to: loadcomp's target with the program's motion since its start
+    // superposed as RSI superposes corrections on a KRL motion (control::ProgramMotion). Real
+    // position guidance has no program of its own; this one moves the payload in free motion.
     const Pose program0 = flange_of(program_at(0.0), flange_to_sensor);
     const Pose program = flange_of(program_at(t), flange_to_sensor);
     Pose goal{egm_goal.p + (program.p - program0.p),
-              (program.q * program0.q.conjugate() * egm_goal.q).normalized()};
+              (egm_goal.q * program0.q.conjugate() * program.q).normalized()};
     if (egm_ending) {
       const double s_ramp = std::min(1.0, (t - t_ending) / rp.ramp_out_time);
       goal = {egm_ramp_from.p + s_ramp * (egm_start.p - egm_ramp_from.p),

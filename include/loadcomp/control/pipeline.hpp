@@ -35,7 +35,8 @@ struct PipelineSupervisionParams {
   double resume_delay = 0.2;
   ResumeMode resume = ResumeMode::kAutomatic;
   /// m and rad: ‖p_ref − p̂‖ and the angle between q_ref and q̂ (the reference last sent and the
-  /// measured sensor pose) above these are a tracking fault; kNoLimit (+inf) disables. A stiff
+  /// measured sensor pose, less the robot's own programmed motion) above these are a tracking
+  /// fault; kNoLimit (+inf) disables. A stiff
   /// robot lags a ramp of speed v by v·2/λ (critically damped loop G = λ²/(s+λ)²: 21 ms at
   /// 15 Hz, 5.3 mm at 0.25 m/s) plus v·T for a transport delay T (RSI 8–12 ms round trip, EGM
   /// up to ≈ 25 ms: 6 mm). The defaults are twice that worst case at the admittance's default
@@ -64,6 +65,17 @@ struct PipelineParams : PipelineSupervisionParams {
 struct WrenchSample {
   double t = 0.0;                               ///< s, when the sensor measured it (pipeline clock)
   Vector6d reading_sensor = Vector6d::Zero();   ///< N, N·m
+};
+
+/// The robot's own programmed motion under loadcomp's corrections (KUKA: a KRL motion with RSI
+/// corrections superposed, RSol): its programmed flange pose now and at the reference's start.
+/// For a flange reference ref the robot goes to
+///   p = ref.p + (now.p − start.p),   q = ref.q · start.q⁻¹ · now.q   (base frame),
+/// so the measured pose {p̂, q̂} stands for the reference {p̂ − (now.p − start.p), q̂ · now.q⁻¹ ·
+/// start.q}: the tracking error and the held reference's moves to the robot use that one.
+struct ProgramMotion {
+  Pose base_flange_start;  ///< programmed flange pose when the corrections started (base frame)
+  Pose base_flange_now;    ///< programmed flange pose of this step (base frame)
 };
 
 /// Fault bits of PipelineOutput::faults. Any fault latches and stops the motion at the
@@ -157,7 +169,8 @@ struct PipelineOutput {
 /// differentiator.nominal_dt; a stalled step integrates over that period too) and holds it.
 /// Once the held reference and the robot have been at rest (‖v̂‖, ‖ω̂‖ within the offset
 /// estimation's max_speed, max_angular_speed, with a current pose) for resume_delay, the held
-/// reference is moved once to the measured pose p̂, q̂: a robot that was held back (an obstacle,
+/// reference is moved once to the measured pose p̂, q̂ (less the robot's own programmed motion,
+/// ProgramMotion): a robot that was held back (an obstacle,
 /// its own protective stop) is not left pressing toward a reference ahead of it, and does not
 /// jump there when it can move again; that also clears its tracking fault. Release: no fault, the offset known, the reference at
 /// rest and the human input zero (inside the dead-zone) without a break for resume_delay — with
@@ -189,9 +202,11 @@ class Pipeline {
   explicit Pipeline(const Params& params);
 
   /// `enabled`: the enabling input is held; used only with params.enabling_input (then a
-  /// released input, including the default false, is kFaultNotEnabled).
+  /// released input, including the default false, is kFaultNotEnabled). `program`: the robot's
+  /// own programmed motion this step, nullptr when its program stands still (ProgramMotion).
   const PipelineOutput& step(double t, const estimation::FlangePoseSample* pose,
-                             const WrenchSample* wrench, bool enabled = false) noexcept;
+                             const WrenchSample* wrench, bool enabled = false,
+                             const ProgramMotion* program = nullptr) noexcept;
   /// Forgets everything (fault log included): the next accepted pose restarts the reference.
   void reset() noexcept;
   /// ResumeMode::kAcknowledge: takes the acknowledgement of the latch when the last step had no
@@ -215,6 +230,8 @@ class Pipeline {
   std::uint32_t check_tracking() noexcept;
   void record(std::uint32_t faults, double t) noexcept;
   void supervise(std::uint32_t faults, double t) noexcept;
+  /// The estimated sensor pose as the reference that puts the robot there (ProgramMotion).
+  Pose robot_as_reference() const noexcept;
   /// The differentiator's estimate at time t (see the class comment).
   void motion_at(double t) noexcept;
   void publish() noexcept;
@@ -244,6 +261,8 @@ class Pipeline {
   int history_size_ = 0;
   int history_head_ = 0;
   MotionEstimate reading_motion_;
+  bool have_program_ = false;  ///< this step's ProgramMotion was given
+  ProgramMotion program_;
   PipelineOutput output_;
 };
 

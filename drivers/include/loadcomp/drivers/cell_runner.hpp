@@ -66,6 +66,8 @@ struct CycleRecord {
   std::uint64_t sequence = 0;
   double t = 0.0;           ///< s, robot time (the pipeline's step time)
   estimation::FlangePoseSample pose;       ///< as given to the pipeline
+  bool has_program = false;                ///< the robot reported its own programmed motion
+  control::ProgramMotion program;          ///< ... as given to the pipeline (when has_program)
   bool wrench_given = false;               ///< a reading was given (possibly the previous one)
   bool wrench_fresh = false;               ///< ... and it is new this cycle (then `wrench` was fed)
   control::WrenchSample wrench;            ///< the reading given

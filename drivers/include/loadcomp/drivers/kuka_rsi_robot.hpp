@@ -33,6 +33,12 @@ namespace loadcomp::drivers {
 /// p = p₀ + X, R = R(A, B, C)·R₀ (rotation about the TCP, in base axes): check it at
 /// commissioning (docs/kuka_rsi.md). commanded() is P₀ composed with the total sent.
 ///
+/// Programmed motion: a KRL motion under the corrections moves the robot to p = p_sol + X,
+/// R = R(A, B, C)·R_sol. When the robot sends RSol (its programmed TCP pose, without the
+/// corrections), each cycle carries it with the first RSol as the start (RobotCycle::program,
+/// control::ProgramMotion), so that the pipeline does not take that motion for a tracking
+/// error, nor move a held reference onto it.
+///
 /// Late replies: the driver never repeats a reply and cannot know which ones the robot counted
 /// late, except through <Delay> (reported in RobotCycle::late_replies). In absolute mode HOLDON=1
 /// must be set in the RECEIVE list (a late reply then repeats the previous correction instead of
@@ -72,6 +78,8 @@ class KukaRsiRobot final : public Robot {
   std::uint64_t sequence_ = 0;
   rsi::RobotMessage message_;
   Pose start_;
+  bool have_program_ = false;  ///< RSol seen
+  Pose program_start_;         ///< the first RSol
   Pose commanded_;
   /// Total correction sent so far, as the robot applies it: translation (m) and rotation.
   Eigen::Vector3d total_p_ = Eigen::Vector3d::Zero();

@@ -18,6 +18,9 @@
 ///   wrench_given                      1 when a reading (new, or the previous one) was given
 ///   faults, latched, ready, phase, samples, health, sensor_status, link, late_replies,
 ///   skipped, wrench_age, t_received, latency, processing
+///   prog0_px … prog0_qz, prog_px … prog_qz
+///                                     the robot's own programmed motion given to the pipeline
+///                                     (control::ProgramMotion: start, now); nan when none
 /// latency = reply handed to the kernel − kernel receipt of the robot's datagram (s);
 /// processing = reply − the datagram read by the runner (s).
 

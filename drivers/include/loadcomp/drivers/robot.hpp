@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <string>
 
+#include "loadcomp/control/pipeline.hpp"
 #include "loadcomp/core/types.hpp"
 #include "loadcomp/estimation/pose_differentiator.hpp"
 
@@ -18,6 +19,10 @@ struct RobotCycle {
   double t_received = 0.0;     ///< s, host monotonic clock: kernel receipt of the datagram
   /// The actual flange pose in the robot base frame (feedback, never the setpoint).
   estimation::FlangePoseSample pose;
+  /// The robot's own programmed motion under the corrections (KUKA: RSol, when the robot sends
+  /// it), valid when has_program; the pipeline then tracks and re-anchors relative to it.
+  bool has_program = false;
+  control::ProgramMotion program;
   std::int64_t late_replies = -1;  ///< the robot's own count of late replies; −1 if not reported
   std::uint32_t skipped = 0;       ///< robot cycles between this one and the previous one read
   /// The robot follows the replies now. False while it cannot (ABB: motors off, RAPID stopped or

@@ -179,9 +179,10 @@ struct EmulatorReport {
 ///    one (the interpolator's first-order hold), through sim::Robot's critically damped lag.
 ///  - EGM instead: every cycle the newest EgmSensor received (libprotobuf: mtype CORRECTION,
 ///    planned.cartesian pos and orient; Euler angles win when both are sent) is the TCP pose to
-///    go to, taken only while EGM runs (mciState RUNNING from run_delay on). The target, plus the
-///    program's motion since its start (a test device for motion loadcomp does not command, as
-///    EGMMoveL path corrections would carry), goes through EGM's first-order \LpFilter and the
+///    go to, taken only while EGM runs (mciState RUNNING from run_delay on). The target with the
+///    program's motion since its start superposed as RSI's (control::ProgramMotion; a test
+///    device for motion loadcomp does not command, as EGMMoveL path corrections would carry; the
+///    EGM driver cannot see it) goes through EGM's first-order \LpFilter and the
 ///    speed limit to the servo. No EgmSensor for comm_timeout while running is error 41822: the
 ///    session ends (kStopRequested when replies had come, kTimeout when none ever did), and
 ///    EGM_STOP_RAMP_DOWN then drives the robot back to where EGM started over ramp_out_time.
