@@ -2,7 +2,6 @@
 
 #include <array>
 #include <cmath>
-#include <fstream>
 #include <ostream>
 #include <stdexcept>
 #include <vector>
@@ -146,11 +145,7 @@ std::string load_yaml(const IdentifyReport& report, const IdentifyOptions& optio
 
 void write_load_yaml(const IdentifyReport& report, const IdentifyOptions& options,
                      const std::string& path) {
-  const std::string text = load_yaml(report, options);
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out << text;
-  out.close();
-  if (!out) throw std::runtime_error(path + ": cannot write");
+  io::write_text(path, load_yaml(report, options));
 }
 
 void print_identification_summary(const IdentifyReport& rep, const IdentifyOptions& options,

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <fstream>
 #include <limits>
 #include <ostream>
 #include <stdexcept>
@@ -14,6 +13,7 @@
 #include "loadcomp/core/validate.hpp"
 #include "loadcomp/estimation/pose_differentiator.hpp"
 #include "loadcomp/estimation/so3.hpp"
+#include "loadcomp/io/config_writer.hpp"
 #include "loadcomp/io/csv.hpp"
 #include "loadcomp/io/log_format.hpp"
 #include "printf.hpp"
@@ -265,11 +265,7 @@ std::string servo_yaml(const ServoFitReport& r) {
 }
 
 void write_servo_yaml(const ServoFitReport& report, const std::string& path) {
-  const std::string text = servo_yaml(report);
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out << text;
-  out.close();
-  if (!out) throw std::runtime_error(path + ": cannot write");
+  io::write_text(path, servo_yaml(report));
 }
 
 void print_servo_summary(const ServoFitReport& r, std::ostream& out) {

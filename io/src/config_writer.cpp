@@ -1,5 +1,7 @@
 #include "loadcomp/io/config_writer.hpp"
 
+#include <fstream>
+#include <stdexcept>
 #include <string_view>
 
 #include "loadcomp/io/csv.hpp"
@@ -45,6 +47,13 @@ std::string format_load_section(const LoadSection& section) {
     y += std::string(j > 0 ? ", " : "") + exact(section.uncertainty_absolute(j));
   y += "]\n";
   return y;
+}
+
+void write_text(const std::string& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out << text;
+  out.close();
+  if (!out) throw std::runtime_error(path + ": cannot write");
 }
 
 }  // namespace loadcomp::io

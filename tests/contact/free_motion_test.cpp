@@ -17,6 +17,7 @@
 #include <gtest/gtest.h>
 
 #include "loadcomp/contact/contact_estimator.hpp"
+#include "loadcomp/demo/scoring.hpp"
 #include "loadcomp/estimation/pose_differentiator.hpp"
 #include "loadcomp/sim/ft_sensor.hpp"
 #include "loadcomp/sim/pose_noise.hpp"
@@ -211,18 +212,18 @@ Vector6d push(double t) {
 
 TEST(FreeMotion, HumanPushIsDetectedAndTracked) {
   const std::vector<Sample> r = run(cylinder(), push);
-  // Raw and filtered errors against the true push over the push.
-  double best_lag = 0.0, best_rms = 1e9;
-  for (int lag = 0; lag <= 150; ++lag) {
-    double sum = 0.0;
-    int n = 0;
-    for (std::size_t k = lag; k < r.size(); ++k) {
-      if (r[k].t < 1.0 || r[k].t > 4.2) continue;
-      sum += std::pow(r[k].est.filtered(0) - r[k - lag].truth(0), 2);
-      ++n;
-    }
-    if (std::sqrt(sum / n) < best_rms) best_rms = std::sqrt(sum / n), best_lag = lag / kRate;
+  // Raw and filtered errors against the true push over the push; the filtered x force's lag
+  // behind the true one over 1.0 … 4.2 s (shifts up to 0.3 s).
+  std::vector<Eigen::Vector3d> filtered_x, truth_x;
+  std::size_t first = 0;
+  for (const Sample& x : r) {
+    if (x.t > 4.2) break;
+    if (x.t < 1.0) first = filtered_x.size() + 1;
+    filtered_x.emplace_back(x.est.filtered(0), 0.0, 0.0);
+    truth_x.emplace_back(x.truth(0), 0.0, 0.0);
   }
+  const demo::LagScore lag = demo::score_lag(filtered_x, truth_x, first, 1.0 / kRate, 0, 150);
+  const double best_lag = lag.lag, best_rms = lag.rms_aligned;
   const Stats raw = error_stats(r, [](const Sample& x) { return x.est.contact - x.truth; }, 1.0);
   const Stats filt = error_stats(r, [](const Sample& x) { return x.est.filtered - x.truth; }, 1.0);
   print("raw - truth", raw);
@@ -238,7 +239,7 @@ TEST(FreeMotion, HumanPushIsDetectedAndTracked) {
   }
   std::printf("detected %d / %d, wrong sign %d\n", detected, n_mid, wrong_sign);
   // Measured: detected on f_x, τ_y, τ_z in every sample of [1.4, 3.8] s, never with the wrong
-  // sign; the filtered estimate lags the push by 0.176 s (the filter's group delay, ≈ 0.17 s
+  // sign; the filtered estimate lags the push by 0.175 s (the filter's group delay, ≈ 0.17 s
   // at low frequency) and then follows it with 0.35 N rms (raw − truth: 0.12–0.16 N rms).
   EXPECT_EQ(detected, n_mid);
   EXPECT_EQ(wrong_sign, 0);

@@ -5,11 +5,16 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <fstream>
+#include <iterator>
+#include <stdexcept>
 #include <string>
 
 #include <Eigen/Geometry>
 
 #include "loadcomp/io/config.hpp"
+#include "support/temp_path.hpp"
 
 namespace loadcomp::io {
 namespace {
@@ -56,6 +61,21 @@ TEST(FormatLoadSection, CommentsAboveTheSectionAndAboveTheUncertainty) {
   s.comment.clear();
   s.uncertainty_comment.clear();
   EXPECT_EQ(format_load_section(s).rfind("load:\n", 0), 0u);
+}
+
+TEST(WriteText, ReplacesTheFileAndNamesAPathItCannotWrite) {
+  const std::string path = test::temp_path("config_writer_test", "out.yaml");
+  write_text(path, "a longer first text\n");
+  write_text(path, "load:\n");
+  std::ifstream in(path, std::ios::binary);
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in), {}), "load:\n");
+  std::remove(path.c_str());
+  try {
+    write_text("/nonexistent_folder/x.yaml", "load:\n");
+    ADD_FAILURE() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_STREQ(e.what(), "/nonexistent_folder/x.yaml: cannot write");
+  }
 }
 
 }  // namespace

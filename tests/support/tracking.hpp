@@ -1,11 +1,12 @@
 #pragma once
 /// @file Runs the pose differentiator along an analytic trajectory and measures its errors.
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
-#include <utility>
 #include <vector>
 
+#include "loadcomp/demo/scoring.hpp"
 #include "loadcomp/estimation/pose_differentiator.hpp"
 #include "loadcomp/sim/pose_noise.hpp"
 #include "loadcomp/trajectory/trajectory.hpp"
@@ -27,10 +28,9 @@ struct ErrorStats {
 struct TrackingErrors {
   ErrorStats v, a, omega, domega;
   int samples = 0;
-  /// The delay τ (s, on a 1 ms grid up to 60 ms) that minimises the RMS of a(t) − a_true(t − τ),
-  /// and that RMS; the same for ω̇. A causal filter's error is mostly such a delay.
-  double a_lag = 0.0, a_rms_after_lag = 0.0;
-  double domega_lag = 0.0, domega_rms_after_lag = 0.0;
+  /// s: how late a and ω̇ are (demo::score_lag over the samples after settle, shifts of up to
+  /// 0.12 s and 60 samples). A causal filter's error is mostly such a delay.
+  double a_lag = 0.0, domega_lag = 0.0;
 };
 
 struct TrackingRun {
@@ -48,7 +48,8 @@ struct TrackingRun {
 inline TrackingErrors track(estimation::PoseDifferentiator& diff, const TrackingRun& run) {
   sim::PoseNoise noise(run.position_noise, run.rotation_noise, run.seed);
   TrackingErrors err;
-  std::vector<std::pair<double, estimation::PoseDerivatives>> settled;
+  std::vector<Eigen::Vector3d> a, a_true, domega, domega_true;  // every accepted sample
+  std::size_t first = 0;                                        // the first after settle
   for (int k = 0;; ++k) {
     const double t = run.time_of ? run.time_of(k) : k * run.dt;
     if (t > run.trajectory->duration()) break;
@@ -59,28 +60,21 @@ inline TrackingErrors track(estimation::PoseDifferentiator& diff, const Tracking
     s.q_base_flange = noise.orientation(truth.q_base);
     if (!accepted(diff.update(s))) continue;
     ++err.samples;
-    if (t < run.settle) continue;
     const auto& e = diff.estimate();
-    settled.emplace_back(t, e);
+    a.push_back(e.a_base_sensor), a_true.push_back(truth.a_base);
+    domega.push_back(e.domega_sensor), domega_true.push_back(truth.domega_body);
+    if (t < run.settle) {
+      first = a.size();
+      continue;
+    }
     err.v.add(e.v_base_sensor - truth.v_base);
     err.a.add(e.a_base_sensor - truth.a_base);
     err.omega.add(e.omega_sensor - truth.omega_body);
     err.domega.add(e.domega_sensor - truth.domega_body);
   }
-  err.a_rms_after_lag = err.a.rms;
-  err.domega_rms_after_lag = err.domega.rms;
-  for (int lag_ms = 1; lag_ms <= 60; ++lag_ms) {
-    const double lag = 1e-3 * lag_ms;
-    ErrorStats a, domega;
-    for (const auto& [t, e] : settled) {
-      const trajectory::TrajectoryPoint truth = run.trajectory->at(std::max(0.0, t - lag));
-      a.add(e.a_base_sensor - truth.a_base);
-      domega.add(e.domega_sensor - truth.domega_body);
-    }
-    if (a.rms < err.a_rms_after_lag) err.a_rms_after_lag = a.rms, err.a_lag = lag;
-    if (domega.rms < err.domega_rms_after_lag)
-      err.domega_rms_after_lag = domega.rms, err.domega_lag = lag;
-  }
+  const int max_lag = std::max(2, std::min(60, static_cast<int>(std::ceil(0.12 / run.dt))));
+  err.a_lag = demo::score_lag(a, a_true, first, run.dt, 5, max_lag).lag;
+  err.domega_lag = demo::score_lag(domega, domega_true, first, run.dt, 5, max_lag).lag;
   return err;
 }
 

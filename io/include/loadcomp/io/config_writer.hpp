@@ -29,4 +29,8 @@ struct LoadSection {
 ///       absolute: [… 10 values …]
 std::string format_load_section(const LoadSection& section);
 
+/// Writes `text` to `path` (created or truncated); throws std::runtime_error "<path>: cannot
+/// write" when the file cannot be written.
+void write_text(const std::string& path, const std::string& text);
+
 }  // namespace loadcomp::io
