@@ -77,6 +77,7 @@ loadcomp_add_test(servo_identification_test identification/servo_identification_
                   LIBS loadcomp::identification loadcomp::sim)
 loadcomp_add_test(replay_score_test demo/replay_score_test.cpp LIBS loadcomp::demo)
 loadcomp_add_test(scoring_test demo/scoring_test.cpp LIBS loadcomp::demo)
+loadcomp_add_test(report_summary_test demo/report_summary_test.cpp LIBS loadcomp::demo)
 # The loadcomp command-line tool (apps/loadcomp) end to end, and the report folder its demo
 # writes (loadcomp_demo_report checks what loadcomp_demo wrote).
 if(TARGET loadcomp_app)

@@ -43,6 +43,18 @@ def save(fig, folder, name):
     print(f"  {name}")
 
 
+def offset_window_end(t, values):
+    """The end (s) of the run's first span where `values` is all zero or nan: the offset window,
+    during which the contact estimator holds its outputs at zero."""
+    live = np.isfinite(values) & (values != 0.0)
+    return t[np.argmax(live)] if live.any() else t[-1]
+
+
+def mark_offset_window(g, t_end, label=True):
+    g.axvspan(0.0, t_end, color="0.85", zorder=0,
+              label="offset window (outputs held at 0)" if label else None)
+
+
 def zoom_window(t, length=2.0):
     """A window of `length` s in the middle of the run."""
     mid = 0.5 * (t[0] + t[-1]) + 1.0
@@ -53,6 +65,7 @@ def fig3(d, out):
     t = d["t"]
     z0, z1 = zoom_window(t)
     moving = t >= 1.5  # the script starts at 1 s (its truth jumps there)
+    scored_from = t[np.argmax(d["scored"] > 0)]
     fig, ax = plt.subplots(3, 2, figsize=(12, 8), sharex="col",
                            gridspec_kw={"width_ratios": [2.2, 1]})
     for i, a in enumerate(AXES3):
@@ -61,6 +74,10 @@ def fig3(d, out):
         g.plot(t[moving], d[f"kf_w{a}"][moving], color="tab:blue", lw=1.2, label="Kalman filter")
         g.plot(t[moving], d[f"true_w{a}"][moving], color="black", lw=1.0, ls="--", label="truth")
         g.axvspan(z0, z1, color="0.9", zorder=0)
+        if i == 0:
+            g.axvline(scored_from, color="0.4", lw=0.8, ls=":", label="scored from here")
+        else:
+            g.axvline(scored_from, color="0.4", lw=0.8, ls=":")
         g.set_ylabel(f"ω{a} (rad/s)")
         g.grid(alpha=0.3)
         # The curves overlap at this scale: the right column shows the errors.
@@ -73,7 +90,7 @@ def fig3(d, out):
         g.grid(alpha=0.3)
     ax[0, 0].set_title("Estimates and truth (grey: the window on the right)")
     ax[0, 1].set_title(f"Errors, {z0:.0f}–{z1:.0f} s")
-    ax[0, 0].legend(loc="upper right", ncol=3, fontsize=8)
+    ax[0, 0].legend(loc="upper right", ncol=4, fontsize=8)
     ax[0, 1].legend(loc="upper right", fontsize=8)
     ax[2, 0].set_xlabel("time (s)")
     ax[2, 1].set_xlabel("time (s)")
@@ -114,6 +131,7 @@ def fig6(d, out):
     for g in ax[0, :]:
         g.remove()
     top = fig.add_subplot(gs[0, :])
+    offset_end = offset_window_end(t, d["contact_fx"])
     top.plot(t, d["speed"], color="tab:purple", label="speed (m/s)")
     top.plot(t, d["acceleration"], color="tab:gray", label="acceleration (m/s²)")
     top.set_ylabel("m/s, m/s²")
@@ -124,6 +142,7 @@ def fig6(d, out):
         for col, (prefix, title) in enumerate((("measured_", "measured (offset removed)"),
                                                ("contact_", "estimated contact (Eq. 30, raw)"))):
             g = ax[row, col]
+            mark_offset_window(g, offset_end, label=(row, col) == (1, 1))
             for i, n in enumerate(names):
                 g.plot(t, d[prefix + n], color=COLORS[i], lw=0.8, label=n)
             g.set_ylabel(f"{'force' if unit == 'N' else 'torque'} ({unit})")
@@ -144,24 +163,40 @@ def fig6(d, out):
 
 def identification_fig(d, out):
     t = d["t"]
+    offset_end = offset_window_end(t, d["contact_fx"])
     fig, ax = plt.subplots(3, 1, figsize=(12, 7.5), sharex=True)
     for i, n in enumerate(WRENCH[:3]):
         g = ax[i]
-        g.plot(t, d["model1_" + n], color="tab:orange", lw=0.8, label="true Φ ± 2 %")
-        g.plot(t, d["contact_" + n], color="black", lw=0.8, label="true Φ")
-        g.plot(t, d["model0_" + n], color="tab:green", lw=0.8, ls="--", label="identified Φ (on top of true Φ)")
-        g.set_ylabel(f"{n} residual (N)")
+        mark_offset_window(g, offset_end, label=i == 0)
+        g.plot(t, d["contact_" + n], color="0.75", lw=0.6, label="residual with true Φ (for scale)")
+        g.plot(t, d["model1_" + n] - d["contact_" + n], color="tab:orange", lw=0.8,
+               label="true Φ ± 2 % − true Φ")
+        g.axhline(0, color="black", lw=0.5)
+        g.set_ylabel(f"{n} (N)")
         g.grid(alpha=0.3)
-    ax[0].legend(loc="upper right", ncol=3, fontsize=8)
+        # The identified parameters' difference is far smaller: on its own scale, in mN.
+        z = g.twinx()
+        z.plot(t, 1e3 * (d["model0_" + n] - d["contact_" + n]), color="darkgreen", lw=1.0,
+               label="identified Φ − true Φ (right axis, mN)")
+        z.set_ylabel("identified − true (mN)", color="darkgreen")
+        z.tick_params(axis="y", colors="darkgreen")
+        lim = 1.1 * np.max(np.abs(g.get_ylim()))
+        g.set_ylim(-lim, lim)
+        zlim = 1.1 * np.max(np.abs(z.get_ylim()))
+        z.set_ylim(-zlim, zlim)
+    handles, labels = ax[0].get_legend_handles_labels()
+    twin = [a for a in fig.axes if a not in ax]
+    zh, zl = twin[0].get_legend_handles_labels()
+    ax[0].legend(handles + zh, labels + zl, loc="upper right", ncol=4, fontsize=8)
     ax[2].set_xlabel("time (s)")
-    fig.suptitle("Free-motion contact residual (raw Eq. 30, should be 0) with three sets of load parameters")
+    fig.suptitle("Free motion: what each set of load parameters adds to the contact residual of the true ones (raw Eq. 30)")
     fig.tight_layout()
     save(fig, out, "identification_free_motion.png")
 
 
 def fig7(d, out):
     t = d["t"]
-    fig, ax = plt.subplots(6, 1, figsize=(12, 12), sharex=True)
+    fig, ax = plt.subplots(6, 1, figsize=(12, 12.5), sharex=True)
     for i, n in enumerate(WRENCH):
         g = ax[i]
         th, fm, c = d["threshold_" + n], d["fmin_" + n], d["contact_" + n]
@@ -177,31 +212,53 @@ def fig7(d, out):
         g.grid(alpha=0.3)
         lim = 1.15 * max(np.max(th), np.max(np.abs(c)), np.max(fm))
         g.set_ylim(-lim, lim)
+        # The band's adaptation is small against its noise floor: F_th on its own scale.
+        z = g.twinx()
+        z.plot(t, th, color="darkgreen", lw=1.0, label="F_th, right axis (zoomed)")
+        z.set_ylabel(f"F_th ({unit})", color="darkgreen")
+        z.tick_params(axis="y", colors="darkgreen")
+        z.ticklabel_format(axis="y", useOffset=False)
     handles, labels = ax[0].get_legend_handles_labels()
-    ax[0].legend(handles, labels, loc="upper right", ncol=4, fontsize=8)
+    twin = [a for a in fig.axes if a not in ax]
+    zh, zl = twin[0].get_legend_handles_labels()
+    fig.legend(handles + zh, labels + zl, loc="upper center", ncol=5, fontsize=8,
+               bbox_to_anchor=(0.5, 0.965))
     ax[-1].set_xlabel("time (s)")
     fig.suptitle("Fig. 7 — free motion with 2 % load-parameter errors: raw contact estimate vs thresholds (no contact)")
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0, 1, 0.95))
     save(fig, out, "fig7_thresholds.png")
 
 
 def fig8(d, out):
     t = d["t"]
+    offset_end = offset_window_end(t, d["raw_fx"])
     fig, ax = plt.subplots(2, 1, figsize=(12, 7.5), sharex=True)
     for row, names, unit in ((0, WRENCH[:3], "N"), (1, WRENCH[3:], "N·m")):
         g = ax[row]
+        mark_offset_window(g, offset_end, label=row == 0)
         for i, n in enumerate(names):
-            g.plot(t, d["raw_" + n], color=COLORS[i], lw=0.7, alpha=0.9, label=f"{n} raw")
+            g.plot(t, d["raw_" + n], color=COLORS[i], lw=0.6, alpha=0.35, label=f"{n} raw")
         for i, n in enumerate(names):
-            g.plot(t, d["filtered_" + n], color="black", lw=1.2, label="filtered" if i == 0 else None)
+            g.plot(t, d["filtered_" + n], color=COLORS[i], lw=1.4, label=f"{n} filtered")
         g.set_ylabel(f"{'force' if unit == 'N' else 'torque'} ({unit})")
         g.grid(alpha=0.3)
         g.legend(loc="upper left", ncol=4, fontsize=8)
-    ax[0].annotate("impacts: 40 N, 15 ms\n(filtered: a few N)", xy=(12.0, -38), xytext=(9.0, -30),
-                   fontsize=9, arrowprops={"arrowstyle": "->", "color": "0.3"})
+    # What the filter makes of the first impact, on its own scale.
+    m = (t >= 11.9) & (t <= 12.8)
+    inset = ax[0].inset_axes([0.52, 0.06, 0.3, 0.42])
+    for i, n in enumerate(WRENCH[:3]):
+        inset.plot(t[m], d["filtered_" + n][m], color=COLORS[i], lw=1.2)
+        inset.plot(t[m], d["human_" + n][m], color=COLORS[i], lw=0.8, ls="--")
+    peak = max(np.max(np.abs(d["filtered_" + n][m])) for n in WRENCH[:3])
+    leak = max(np.max(np.abs(d["human_" + n][m])) for n in WRENCH[:3])
+    inset.set_title(f"impact at 12 s: filtered (solid, peak {peak:.2f} N), human output (dashed, "
+                    f"peak {leak:.2f} N)", fontsize=7)
+    inset.tick_params(labelsize=7)
+    inset.grid(alpha=0.3)
+    ax[0].indicate_inset_zoom(inset, edgecolor="0.4")
     ax[1].set_xlabel("time (s)")
-    ax[0].set_title("Contact force at the sensor (sensor axes): pushes 1–10 s, impacts at 12 s and 14 s")
-    fig.suptitle("Fig. 8 — hand guiding: contact estimate not filtered (coloured) and filtered (black)")
+    ax[0].set_title("Contact force at the sensor (sensor axes): pushes 1–10 s, impacts (40 N, 15 ms) at 12 s and 14 s")
+    fig.suptitle("Fig. 8 — hand guiding: contact estimate not filtered (light) and filtered (dark), one colour per axis")
     fig.tight_layout()
     save(fig, out, "fig8_hand_guiding.png")
 

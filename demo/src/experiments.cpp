@@ -101,6 +101,7 @@ EstimatorComparison run_estimator_comparison(const ExperimentContext& ctx) {
   std::vector<std::string> cols{"t"};
   for (const char* q : {"w", "dw", "a"})
     for (const char* who : {"true_", "kf_", "diff_", "fir_"}) append(cols, names(std::string(who) + q, kXyz, 3));
+  cols.push_back("scored");  // 1 on the rows the scores cover
   io::CsvWriter csv(out.csv, cols);
 
   // [quantity][estimator or truth (3)] per row.
@@ -128,6 +129,9 @@ EstimatorComparison run_estimator_comparison(const ExperimentContext& ctx) {
     for (const std::size_t q : {std::size_t{1}, std::size_t{2}, std::size_t{0}})
       for (const std::size_t e : {std::size_t{3}, std::size_t{0}, std::size_t{1}, std::size_t{2}})
         csv.numbers(row[q][e]);
+    // score_lag's span: from score_from (and max_lag = 60 rows in) to max_lead = 5 rows before the end.
+    const std::size_t k = series[0][0].size() - 1;
+    csv.number(r.t >= out.score_from && k >= 61 && k + 5 < log.size() ? 1.0 : 0.0);
     csv.end_row();
   }
   csv.close();
@@ -195,6 +199,10 @@ Identification run_identification(const ExperimentContext& ctx) {
   out.samples = r.samples;
   out.data_consistent = r.data_consistent;
   if (r.status == identification::IdentificationStatus::kOk) {
+    const identification::DerivedStd derived =
+        identification::derived_std(r.load.vector(), r.covariance.topLeftCorner<10, 10>());
+    out.com_std = derived.com;
+    out.inertia_com_std = derived.inertia_com;
     out.mass_error = std::abs(r.load.mass() - out.truth.mass()) / out.truth.mass();
     out.com_error = (r.load.com() - out.truth.com()).norm();
     out.inertia_error = (r.load.inertia_com() - out.truth.inertia_com()).norm() /

@@ -50,7 +50,8 @@ void write_report_md(const ReportResult& result, const ReportOptions& options,
   md << "# loadcomp demo: the paper's experiments in simulation\n\n"
      << "This report reproduces Sec. V of Farsoni et al., *Compensation of Load Dynamics for Admittance "
         "Controlled Interactive Industrial Robots using a Quaternion-based Kalman Filter* (RA-L 2017), "
-        "Fig. 3–8, on loadcomp's closed-loop simulator (`sim/`, built-in scenarios `sim/scenarios/*.yaml`): "
+        "Fig. 3, 4 and 6–8 (not Fig. 5, an IMU's raw angular velocity against the filter's: loadcomp does not "
+        "fuse an IMU yet), on loadcomp's closed-loop simulator (`sim/`, built-in scenarios `sim/scenarios/*.yaml`): "
         "a stiff position-controlled robot at 500 Hz with 10 µm / 1e-5 rad pose noise, an ATI Mini45 twin "
         "(noise, 1/16 N quantisation, an untared offset) and the paper's aluminium cylinder (1.042 kg). "
         "Unlike the paper's robot, the simulator knows the truth, so every curve is scored against it. "
@@ -114,10 +115,14 @@ void write_report_md(const ReportResult& result, const ReportOptions& options,
     };
     row("m", id.truth.mass(), id.identified.mass(), id.phi_std(0), "kg");
     const char* c[] = {"c_x", "c_y", "c_z"};
-    for (int i = 0; i < 3; ++i) row(c[i], 1e3 * id.truth.com()(i), 1e3 * id.identified.com()(i), 0.0, "mm");
-    const char* in[] = {"I_xx", "I_yy", "I_zz"};
-    for (int i = 0; i < 3; ++i) row(std::string(in[i]) + " about the CoM", 1e4 * It(i, i), 1e4 * Ii(i, i), 0.0, "kg·cm²");
-    row("I_xy about the CoM", 1e4 * It(0, 1), 1e4 * Ii(0, 1), 0.0, "kg·cm²");
+    for (int i = 0; i < 3; ++i)
+      row(c[i], 1e3 * id.truth.com()(i), 1e3 * id.identified.com()(i), 1e3 * id.com_std(i), "mm");
+    // I_c's entries in the order of InertialParameters: xx xy xz yy yz zz.
+    const char* in[] = {"I_xx", "I_xy", "I_xz", "I_yy", "I_yz", "I_zz"};
+    const int rows[] = {0, 0, 0, 1, 1, 2}, cols[] = {0, 1, 2, 1, 2, 2};
+    for (int k = 0; k < 6; ++k)
+      row(std::string(in[k]) + " about the CoM", 1e4 * It(rows[k], cols[k]), 1e4 * Ii(rows[k], cols[k]),
+          1e4 * id.inertia_com_std(k), "kg·cm²");
     for (int i = 0; i < 6; ++i)
       row(std::string("offset ") + kAxes[i], id.offset_truth(i), id.offset(i), id.offset_std(i), i < 3 ? "N" : "N·m");
   }

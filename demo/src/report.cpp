@@ -7,7 +7,6 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
-#include <iomanip>
 #include <ostream>
 #include <sstream>
 
@@ -20,7 +19,9 @@ namespace loadcomp::demo {
 namespace fs = std::filesystem;
 using detail::bound_text;
 using detail::fixed;
+using detail::display_width;
 using detail::num;
+using detail::padded;
 
 bool FigureOfMerit::ok() const noexcept {
   if (!std::isfinite(value)) return false;
@@ -132,16 +133,18 @@ ReportResult run_report(const ReportOptions& options, std::ostream& progress) {
 }
 
 void print_report_summary(const ReportResult& result, std::ostream& out) {
-  std::size_t width = 0;
-  for (const FigureOfMerit& m : result.merits) width = std::max(width, m.id.size());
-  out << std::left << std::setw(static_cast<int>(width)) << "figure of merit" << "  "
-      << std::right << std::setw(10) << "value" << "  " << std::left << std::setw(6) << "unit"
-      << "  bound\n";
+  std::size_t width = display_width("figure of merit"), unit_width = display_width("unit");
+  for (const FigureOfMerit& m : result.merits) {
+    width = std::max(width, display_width(m.id));
+    unit_width = std::max(unit_width, display_width(m.unit));
+  }
+  out << padded("figure of merit", width) << "  " << padded("value", 10, true) << "  "
+      << padded("unit", unit_width) << "  bound\n";
   for (const FigureOfMerit& m : result.merits)
-    out << std::left << std::setw(static_cast<int>(width)) << m.id << "  " << std::right << std::setw(10)
-        << num(m.value, 4) << "  " << std::left << std::setw(6) << m.unit << "  " << bound_text(m)
-        << (m.ok() ? "" : "   <-- FAIL") << "\n";
-  out << std::right << "\nreport: " << result.report_md << " ("
+    out << padded(m.id, width) << "  " << padded(num(m.value, 4), 10, true) << "  "
+        << padded(m.unit, unit_width) << "  " << bound_text(m) << (m.ok() ? "" : "   <-- FAIL")
+        << "\n";
+  out << "\nreport: " << result.report_md << " ("
       << (result.figures ? "with figures" : "figures skipped: " + result.figures_note) << ", "
       << fixed(result.elapsed, 1) << " s)\n";
   if (result.passed()) {

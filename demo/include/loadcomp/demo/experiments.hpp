@@ -54,6 +54,8 @@ struct Identification {
   std::string status;                  ///< identification::IdentificationStatus as text
   load::InertialParameters truth, identified;
   Vector10d phi_std = Vector10d::Zero();
+  Eigen::Vector3d com_std = Eigen::Vector3d::Zero();  ///< m, σ of c (first-order from Φ's covariance)
+  Vector6d inertia_com_std = Vector6d::Zero();        ///< kg·m², σ of I_c's xx xy xz yy yz zz
   Vector6d offset_truth = Vector6d::Zero(), offset = Vector6d::Zero(), offset_std = Vector6d::Zero();
   Vector6d residual_rms = Vector6d::Zero();  ///< N, N·m: reading − model over the data set
   Vector6d reading_std = Vector6d::Zero();   ///< the σ the fit assumes (sensor noise)
