@@ -264,9 +264,12 @@ void CellRunner::on_cycle(const RobotCycle& c, double now) noexcept {
     const bool still = recent_count_ >= kRestCycles &&
                        (c.pose.p_base_flange - oldest.p).norm() < kStillDistance &&
                        angle_between(c.pose.q_base_flange, oldest.q) < kStillAngle;
-    // A robot that did not follow is not waited for: only its own motion has to end.
+    // A robot that did not follow is not waited for: only its own motion has to end. The
+    // robot's own program moved it by (now − start) besides the reference (ProgramMotion).
+    Eigen::Vector3d p_robot = c.pose.p_base_flange;
+    if (c.has_program) p_robot -= c.program.base_flange_now.p - c.program.base_flange_start.p;
     const bool caught_up = params_.dry_run || !out.ready || pending_ == RunResult::kTrackingError ||
-                           (out.base_flange_ref.p - c.pose.p_base_flange).norm() < kCaughtUp;
+                           (out.base_flange_ref.p - p_robot).norm() < kCaughtUp;
     const bool late = now - t_stop_ > params_.stop_timeout;
     if ((pipeline_.admittance().at_rest() && still && caught_up) || late) {
       if (late && pending_ == RunResult::kCompleted) {

@@ -384,6 +384,25 @@ TEST_P(CellWithEitherRobot, FreeMotionOfThePayloadMovesTheRobotByLessThanHalfAMi
   EXPECT_TRUE(ran);
 }
 
+TEST_P(CellWithEitherRobot, AProgramThatEndsElsewhereLeavesTheRobotThereAndTheRunCompletes) {
+  CellSetup s = free_motion(GetParam());
+  trajectory::MinimumJerkTrajectory::Params m;
+  m.p_start = kStart.p;
+  m.q_start = kStart.q;
+  m.rest = 0.3;
+  m.moves = {{Eigen::Vector3d(0.2, -0.1, 0.05), Eigen::Vector3d::UnitX(), 0.3,
+              Eigen::Vector3d::UnitY(), 0.2, 1.0}};
+  s.emulator.program = std::make_shared<trajectory::MinimumJerkTrajectory>(m);
+  s.runner.duration = 1.2 + s.emulator.program->duration() + 0.2;
+  const Outcome o = run(s);
+  // Stopped at rest where the program left it: caught up with the reference less the program.
+  ASSERT_EQ(o.result, RunResult::kCompleted) << o.reason << "; emulator: " << o.emulator.reason;
+  const FreeMotionResult f = measure_free_motion(o, GetParam());
+  EXPECT_LT(f.command, 0.5);
+  EXPECT_GT((o.emulator.log.back().actual.p - kStart.p).norm(), 0.2);
+  expect_no_human_input(o);
+}
+
 TEST_P(CellWithEitherRobot, AStarvedLoopInFreeMotionHoldsAndResumesWithoutMovingTheRobot) {
   CellSetup s = free_motion(GetParam());
   s.stall_at = 3.3;  // in the second move, at ≈ 0.6 m/s: 10 cycles wait in the socket
