@@ -510,13 +510,19 @@ TEST(Cell, ASensorFaultBringsTheRobotToRestAndEndsTheRun) {
 }
 
 TEST(Cell, ARobotThatDoesNotFollowEndsTheRun) {
-  CellSetup s = setup(5.0, 0.0);
-  s.emulator.world.human.pushes = {push(1.5, 2.0, Eigen::Vector3d(10.0, 0.0, 0.0))};
-  s.emulator.robot.poscorr_limit.head<3>().setConstant(0.005);  // the controller stops at 5 mm
-  const Outcome o = run(s);
-  EXPECT_EQ(o.result, RunResult::kTrackingError);
-  EXPECT_NE(o.reason.find("does not follow"), std::string::npos) << o.reason;
-  EXPECT_LT(o.emulator.log.back().actual.p.x() - kStart.p.x(), 0.0051);
+  // Also after a starved loop in the first push: its latch holds the reference and moves it
+  // onto the robot, which clears the tracking error; the second push runs it ahead again.
+  for (const double stall_at : {-1.0, 1.7}) {
+    CellSetup s = setup(5.0, 0.0);
+    s.emulator.world.human.pushes = {push(1.5, 1.0, Eigen::Vector3d(10.0, 0.0, 0.0)),
+                                     push(3.4, 1.2, Eigen::Vector3d(10.0, 0.0, 0.0))};
+    s.emulator.robot.poscorr_limit.head<3>().setConstant(0.005);  // the controller stops at 5 mm
+    s.stall_at = stall_at;
+    const Outcome o = run(s);
+    EXPECT_EQ(o.result, RunResult::kTrackingError) << "stall at " << stall_at << " s";
+    EXPECT_NE(o.reason.find("does not follow"), std::string::npos) << o.reason;
+    EXPECT_LT(o.emulator.log.back().actual.p.x() - kStart.p.x(), 0.0051);
+  }
 }
 
 TEST(Cell, ARobotThatStopsSendingEndsTheRunWithAnError) {
