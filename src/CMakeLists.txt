@@ -9,6 +9,7 @@ loadcomp_add_core_library(estimation
           estimation/quaternion_ekf.cpp estimation/error_state_quaternion_filter.cpp
           estimation/pose_differentiator.cpp estimation/smoother.cpp
           estimation/frequency_response.cpp estimation/servo_model.cpp
+          estimation/imu_fusion.cpp
   DEPENDS loadcomp_math)
 loadcomp_add_core_library(load
   SOURCES load/inertial_parameters.cpp load/regressor.cpp load/compensation.cpp

@@ -34,6 +34,7 @@ loadcomp_add_test(quaternion_ekf_test estimation/quaternion_ekf_test.cpp LIBS lo
 loadcomp_add_test(pose_differentiator_test estimation/pose_differentiator_test.cpp LIBS loadcomp::sim loadcomp::demo)
 loadcomp_add_test(frequency_response_test estimation/frequency_response_test.cpp)
 loadcomp_add_test(smoother_test estimation/smoother_test.cpp LIBS loadcomp::sim)
+loadcomp_add_test(imu_fusion_test estimation/imu_fusion_test.cpp LIBS loadcomp::sim loadcomp::demo)
 loadcomp_add_test(servo_model_test estimation/servo_model_test.cpp LIBS loadcomp::sim loadcomp::demo)
 loadcomp_add_test(pose_differentiator_sim_test estimation/pose_differentiator_sim_test.cpp LIBS loadcomp::sim loadcomp::demo)
 loadcomp_add_test(kdl_differentiator_test baseline/kdl_differentiator_test.cpp LIBS loadcomp::baseline loadcomp::sim)

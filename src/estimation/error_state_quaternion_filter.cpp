@@ -221,17 +221,29 @@ bool ErrorStateQuaternionFilter<N>::predict_unscented(double dt) noexcept {
 
 template <int N>
 void ErrorStateQuaternionFilter<N>::correct(const Eigen::Quaterniond& q_measured) noexcept {
-  const Eigen::Vector3d z = so3::log(x_.q.conjugate() * q_measured.normalized());
-  Eigen::Matrix3d S = P_.template topLeftCorner<3, 3>();
-  S.diagonal() += params_.rotation_noise;
+  correct_block(kTheta, so3::log(x_.q.conjugate() * q_measured.normalized()),
+                params_.rotation_noise);
+}
+
+template <int N>
+void ErrorStateQuaternionFilter<N>::correct_rate(const Eigen::Vector3d& omega_measured,
+                                                 const Eigen::Vector3d& variance) noexcept {
+  correct_block(kOmega, omega_measured - omega(), variance);
+}
+
+template <int N>
+void ErrorStateQuaternionFilter<N>::correct_block(int offset, const Eigen::Vector3d& z,
+                                                  const Eigen::Vector3d& variance) noexcept {
+  Eigen::Matrix3d S = P_.template block<3, 3>(offset, offset);
+  S.diagonal() += variance;
   const Eigen::Matrix<double, kErrorSize, 3> K =
-      P_.template leftCols<3>().lazyProduct(S.inverse());
+      P_.template middleCols<3>(offset).lazyProduct(S.inverse());
   const ErrorVector delta = K * z;
   // Joseph form, T·P⁻·Tᵀ + K·R·Kᵀ with T = 1 − K·H:
   //   W = T·P⁻ = P⁻ − K·(H·P⁻),   T·P⁻·Tᵀ + K·R·Kᵀ = W − (W·Hᵀ − K·R)·Kᵀ.
-  const Covariance W = P_ - K.lazyProduct(P_.template topRows<3>());
+  const Covariance W = P_ - K.lazyProduct(P_.template middleRows<3>(offset));
   const Eigen::Matrix<double, kErrorSize, 3> WHt_KR =
-      W.template leftCols<3>() - K * params_.rotation_noise.asDiagonal();
+      W.template middleCols<3>(offset) - K * variance.asDiagonal();
   P_ = W - WHt_KR.lazyProduct(K.transpose());
   // Reset: the error moves to the tangent space of the corrected nominal.
   const Eigen::Matrix3d G = reset_jacobian(delta.template head<3>());

@@ -53,16 +53,22 @@ void LinearKalmanFilter<N>::predict(double dt) noexcept {
 
 template <int N>
 void LinearKalmanFilter<N>::correct(const Eigen::Vector3d& position) noexcept {
+  correct_derivative(kPosition, position, params_.measurement_noise);
+}
+
+template <int N>
+void LinearKalmanFilter<N>::correct_derivative(int d, const Eigen::Vector3d& value,
+                                               const Eigen::Vector3d& variance) noexcept {
   for (int i = 0; i < 3; ++i) {
     Axis& axis = axes_[i];
-    const double R = params_.measurement_noise(i);
-    const double S = axis.P(0, 0) + R;
-    const AxisState K = axis.P.col(0) / S;                                    // Eq. 17
-    axis.x += K * (position(i) - axis.x(kPosition));                          // Eq. 18
+    const double R = variance(i);
+    const double S = axis.P(d, d) + R;
+    const AxisState K = axis.P.col(d) / S;                                    // Eq. 17
+    axis.x += K * (value(i) - axis.x(d));                                     // Eq. 18
     // Eq. 19 in Joseph form, T·P⁻·Tᵀ + K·R·Kᵀ with T = 1 − K·C (symmetric positive definite by
     // construction): W = T·P⁻ = P⁻ − K·(C·P⁻),  T·P⁻·Tᵀ + K·R·Kᵀ = W − (W·Cᵀ − K·R)·Kᵀ.
-    const AxisCovariance W = axis.P - K * axis.P.row(0);
-    axis.P = W - (W.col(0) - R * K) * K.transpose();
+    const AxisCovariance W = axis.P - K * axis.P.row(d);
+    axis.P = W - (W.col(d) - R * K) * K.transpose();
     axis.P = 0.5 * (axis.P + axis.P.transpose()).eval();
   }
 }

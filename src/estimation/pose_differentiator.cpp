@@ -68,6 +68,9 @@ void PoseDifferentiatorParams::validate() const {
   require(max_dt >= nominal_dt, "max_dt", "must be at least nominal_dt");
   require_pose(flange_to_sensor, "flange_to_sensor");
   servo.validate();
+  imu.validate();
+  require(!imu.enabled || angular.filter != AngularFilter::kEkf, "angular.filter",
+          "ekf takes no rate measurement; an IMU (imu.enabled) needs eskf or ukf");
 }
 
 namespace {
@@ -187,7 +190,10 @@ PoseDifferentiator::PoseDifferentiator(const Params& params)
     : params_(validated(params)),
       linear_(make_linear_filter(params)),
       angular_(make_angular_filter(params)),
-      servo_(params.servo) {
+      linear_reference_(linear_),
+      angular_reference_(angular_),
+      servo_(params.servo),
+      imu_(params.imu) {
   params_.flange_to_sensor.q.normalize();
 }
 
@@ -222,8 +228,10 @@ Status PoseDifferentiator::update(const FlangePoseSample& sample) noexcept {
     servo_.reset(sample.t, base_sensor);
     const Eigen::Vector3d r = servo ? Eigen::Vector3d::Zero() : base_sensor.p;
     const Eigen::Quaterniond q_r = servo ? Eigen::Quaterniond::Identity() : base_sensor.q;
-    std::visit([&](auto& f) { f.initialize(r); }, linear_);
-    std::visit([&](auto& f) { f.initialize(q_r); }, angular_);
+    for_each_filter_pair([&](auto& linear, auto& angular) {
+      std::visit([&](auto& f) { f.initialize(r); }, linear);
+      std::visit([&](auto& f) { f.initialize(q_r); }, angular);
+    });
     initialized_ = true;
     status = Status::kInitialized;
   } else {
@@ -234,11 +242,17 @@ Status PoseDifferentiator::update(const FlangePoseSample& sample) noexcept {
       r -= servo_.motion().p_base_sensor;
       q_r = servo_.motion().q_base_sensor.conjugate() * base_sensor.q;
     }
-    std::visit([&](auto& f) { f.update(r, dt); }, linear_);
-    std::visit([&](auto& f) { f.update(q_r, dt); }, angular_);
+    for_each_filter_pair([&](auto& linear, auto& angular) {
+      std::visit([&](auto& f) { f.update(r, dt); }, linear);
+      std::visit([&](auto& f) { f.update(q_r, dt); }, angular);
+    });
   }
   t_last_ = sample.t;
   publish(sample.t);
+  if (params_.imu.enabled) {
+    if (status == Status::kInitialized) imu_.clear();
+    else correct_with_imu(sample.t, dt);
+  }
   return status;
 }
 
@@ -253,13 +267,78 @@ Status PoseDifferentiator::command(const FlangePoseSample& flange_ref) noexcept 
 void PoseDifferentiator::restart_servo() noexcept {
   if (!params_.servo.enabled || !initialized_) return;
   servo_.reset(t_last_, {estimate_.p_base_sensor, estimate_.q_base_sensor});
-  std::visit([&](auto& f) { f.initialize(Eigen::Vector3d::Zero()); }, linear_);
-  std::visit([&](auto& f) { f.initialize(Eigen::Quaterniond::Identity()); }, angular_);
+  for_each_filter_pair([&](auto& linear, auto& angular) {
+    std::visit([&](auto& f) { f.initialize(Eigen::Vector3d::Zero()); }, linear);
+    std::visit([&](auto& f) { f.initialize(Eigen::Quaterniond::Identity()); }, angular);
+  });
   publish(t_last_);
 }
 
+Status PoseDifferentiator::imu(const ImuSample& sample) noexcept {
+  if (!params_.imu.enabled) return Status::kOk;
+  if (!initialized_) return Status::kNotReady;
+  return imu_.add(sample);
+}
+
+namespace {
+
+template <int N>
+void correct_rate(ErrorStateQuaternionFilter<N>& f, const Eigen::Vector3d& omega,
+                  const Eigen::Vector3d& variance) noexcept {
+  f.correct_rate(omega, variance);
+}
+void correct_rate(QuaternionEkf&, const Eigen::Vector3d&, const Eigen::Vector3d&) noexcept {}
+
+}  // namespace
+
+void PoseDifferentiator::correct_with_imu(double t, double dt) noexcept {
+  ImuMeasurement m;
+  if (!imu_.take(t, m)) return;
+  PoseDerivatives e;  // the pose's alone: the biases' reference
+  estimate_of(linear_reference_, angular_reference_, t, e);
+  const Eigen::Vector3d& g = params_.imu.g_base;
+  const Eigen::Vector3d& r = params_.imu.sensor_to_imu.p;
+  const Eigen::Matrix3d R_bs = e.q_base_sensor.toRotationMatrix();
+  const Eigen::Matrix3d R2 = R_bs.cwiseAbs2();
+  const Eigen::Vector3d lever =
+      e.domega_sensor.cross(r) + e.omega_sensor.cross(e.omega_sensor.cross(r));
+  const Eigen::Vector3d omega = m.omega_sensor + e.domega_sensor * (t - m.t);
+  const Eigen::Vector3d force = m.specific_force_sensor - lever;  // at the sensor origin
+
+  imu_.update_biases(omega - e.omega_sensor,
+                     (e.omega_sensor_std.cwiseAbs2().array() + m.omega_variance).matrix(),
+                     force - R_bs.transpose() * (e.a_base_sensor - g),
+                     (R2.transpose() * e.a_base_sensor_std.cwiseAbs2()).array() + m.force_variance,
+                     dt);
+
+  // The measurements, carried to t with the fused estimate's rates.
+  const PoseDerivatives& f = estimate_;
+  const Eigen::Vector3d lever_fused =
+      f.domega_sensor.cross(r) + f.omega_sensor.cross(f.omega_sensor.cross(r));
+  Eigen::Vector3d z_omega = m.omega_sensor + f.domega_sensor * (t - m.t) - imu_.gyro_bias_sensor();
+  Eigen::Vector3d z_a = R_bs * (m.specific_force_sensor - lever_fused - imu_.accel_bias_sensor()) + g;
+  const Eigen::Vector3d var_omega = imu_.gyro_bias_variance().array() + m.omega_variance;
+  const Eigen::Vector3d var_a = (R2 * imu_.accel_bias_variance()).array() + m.force_variance;
+  if (params_.servo.enabled) {
+    const ServoMotion& sm = servo_.motion();
+    const Eigen::Quaterniond q_model_sensor = std::visit([](const auto& f) { return f.orientation(); }, angular_);
+    z_a -= sm.a_base_sensor;
+    z_omega -= q_model_sensor.conjugate() * sm.omega_sensor;
+  }
+  std::visit([&](auto& f) { f.correct_derivative(2, z_a, var_a); }, linear_);
+  std::visit([&](auto& f) { correct_rate(f, z_omega, var_omega); }, angular_);
+  publish(t);
+  estimate_.imu = true;
+}
+
 void PoseDifferentiator::publish(double t) noexcept {
-  PoseDerivatives& e = estimate_;
+  estimate_of(linear_, angular_, t, estimate_);
+}
+
+void PoseDifferentiator::estimate_of(const LinearFilterVariant& linear,
+                                     const AngularFilterVariant& angular, double t,
+                                     PoseDerivatives& e) const noexcept {
+  e.imu = false;
   e.t = t;
   std::visit(
       [&](const auto& f) {
@@ -269,7 +348,7 @@ void PoseDifferentiator::publish(double t) noexcept {
         e.v_base_sensor_std = f.variance(1).cwiseSqrt();
         e.a_base_sensor_std = f.variance(2).cwiseSqrt();
       },
-      linear_);
+      linear);
   std::visit(
       [&](const auto& f) {
         e.q_base_sensor = f.orientation();
@@ -278,8 +357,11 @@ void PoseDifferentiator::publish(double t) noexcept {
         e.omega_sensor_std = variance_of(f, 1).cwiseSqrt();
         e.domega_sensor_std = variance_of(f, 2).cwiseSqrt();
       },
-      angular_);
-  if (!params_.servo.enabled) return;
+      angular);
+  if (params_.servo.enabled) compose_servo(e);
+}
+
+void PoseDifferentiator::compose_servo(PoseDerivatives& e) const noexcept {
   // The residual filters' estimates on top of the model's motion.
   const ServoMotion& m = servo_.motion();
   e.p_base_sensor += m.p_base_sensor;

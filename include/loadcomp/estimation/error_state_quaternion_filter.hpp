@@ -91,6 +91,9 @@ class ErrorStateQuaternionFilter {
   void predict(double dt) noexcept;
   /// Correction with a unit quaternion (either sign), then the reset.
   void correct(const Eigen::Quaterniond& q_measured) noexcept;
+  /// Correction with a measured angular velocity (body frame, rad/s, e.g. a gyro's) of the
+  /// given variance per axis (rad²/s²): z = ω_measured − ω, H = [0 1₃ 0 …], then the reset.
+  void correct_rate(const Eigen::Vector3d& omega_measured, const Eigen::Vector3d& variance) noexcept;
   /// predict(dt), then correct(q_measured).
   /// Precondition (checked by PoseDifferentiator, not here): finite input, dt > 0, ‖q‖ ≈ 1.
   void update(const Eigen::Quaterniond& q_measured, double dt) noexcept {
@@ -127,6 +130,8 @@ class ErrorStateQuaternionFilter {
 
  private:
   void predict_extended(double dt) noexcept;
+  /// The correction of the 3-block at `offset` of the error state by z with variance R.
+  void correct_block(int offset, const Eigen::Vector3d& z, const Eigen::Vector3d& variance) noexcept;
   bool predict_unscented(double dt) noexcept;
   /// Q(Δt) of the last step, recomputed when Δt changes (kSameStep).
   const Covariance& prepared_noise(double dt) noexcept;

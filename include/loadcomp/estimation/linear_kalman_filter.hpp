@@ -55,6 +55,9 @@ class LinearKalmanFilter {
   void predict(double dt) noexcept;
   /// Correction with a measured position (Eq. 17–19).
   void correct(const Eigen::Vector3d& position) noexcept;
+  /// Correction with a measurement of derivative d (1 = velocity, 2 = acceleration, …; e.g. an
+  /// accelerometer's) of the given variance per axis: C = e_dᵀ in Eq. 17–19.
+  void correct_derivative(int d, const Eigen::Vector3d& value, const Eigen::Vector3d& variance) noexcept;
   /// predict(dt), then correct(position).
   /// Precondition (checked by PoseDifferentiator, not here): finite input, dt > 0.
   void update(const Eigen::Vector3d& position, double dt) noexcept {

@@ -13,7 +13,9 @@
 #include "loadcomp/core/motion.hpp"
 #include "loadcomp/core/status.hpp"
 #include "loadcomp/core/types.hpp"
+#include "loadcomp/core/imu_sample.hpp"
 #include "loadcomp/estimation/error_state_quaternion_filter.hpp"
+#include "loadcomp/estimation/imu_fusion.hpp"
 #include "loadcomp/estimation/linear_kalman_filter.hpp"
 #include "loadcomp/estimation/quaternion_ekf.hpp"
 #include "loadcomp/estimation/servo_model.hpp"
@@ -117,6 +119,8 @@ struct PoseDifferentiatorParams {
   Pose flange_to_sensor;  ///< sensor frame in the flange frame (p_flange_sensor, q_flange_sensor)
   /// The robot's position loop: with `enabled`, the references sent are a known input.
   ServoModelParams servo;
+  /// An IMU on the sensor or the load: with `enabled`, its samples give a, ω, ω̇.
+  ImuFusionParams imu;
 
   /// This servo model, enabled, with the residual filters tuned for what a fitted model leaves:
   /// constant_acceleration/eskf, white jerk 0.02 m²/s⁵ and 0.3 rad²/s⁵ (docs/estimation.md).
@@ -139,6 +143,8 @@ struct PoseDerivatives : MotionEstimate {
   double t = 0.0;                                           ///< s
   Eigen::Vector3d p_base_sensor = Eigen::Vector3d::Zero();  ///< m, filtered
   Eigen::Vector3d v_base_sensor_std = Eigen::Vector3d::Zero();  ///< m/s
+  /// The update used IMU samples (PoseDifferentiator: imu.enabled).
+  bool imu = false;
 };
 
 /// The position filter of each model, and the orientation filter of each (model, filter).
@@ -180,7 +186,21 @@ using AngularFilterVariant =
 /// leaves about a third of the lag error. The published σ are the residual filters'. A (re)start
 /// puts the model at rest at the measured pose with that pose as its reference.
 ///
-/// `update` and `command` are real-time safe: no allocation, no exceptions, no I/O.
+/// An IMU on the sensor or the load (imu.enabled; needs angular.filter eskf or ukf). imu()
+/// collects its samples (ImuFusion). Each pose update after the pose's correction takes their
+/// mean (if at most imu.max_age old, carried to the pose's time by ω̂̇·δ for ω) and, with the
+/// biases b̂ removed, corrects both filters with two more measurements (ImuFusion's frames):
+///   position filter:    a = R_bs(R_si·f̄ − ω̂̇×r − ω̂×(ω̂×r) − b̂_a) + g   (correct_derivative),
+///   orientation filter: ω = R_si·ω̄ − b̂_g                                   (correct_rate),
+/// of variance σ²/n plus the bias's (rotated into base axes for a). With servo.enabled the
+/// model's a_m and R_rᵀω_m are subtracted first (the filters hold the residual motion). The
+/// biases are updated before, from the same means minus the estimate of a second pair of the
+/// same filters on the pose alone: the fused filters cannot be the reference, since a
+/// constant accelerometer bias moves the position by only ½·b·Δt² per step (0.2 µm for
+/// 0.1 m/s² at 500 Hz), far below the pose's noise, so they would follow it. PoseDerivatives::imu says whether the update used the IMU. Call imu() before
+/// the update of the same loop period: a sample that arrives after it waits for the next.
+///
+/// `update`, `command` and `imu` are real-time safe: no allocation, no exceptions, no I/O.
 class PoseDifferentiator {
  public:
   using Params = PoseDifferentiatorParams;
@@ -194,14 +214,22 @@ class PoseDifferentiator {
   /// non-finite values, a quaternion off by more than the tolerance or a time before the last
   /// reference's is rejected with a status, state untouched.
   Status command(const FlangePoseSample& flange_ref) noexcept;
+  /// An IMU sample (imu.enabled; otherwise ignored), for the next update. Before the first
+  /// pose it returns Status::kNotReady and changes nothing; see ImuFusion::add for the
+  /// rejections.
+  Status imu(const ImuSample& sample) noexcept;
   /// Restarts the servo model at rest at the estimated pose, with that pose as its reference
   /// (the robot was held away from its references; the residual filters restart too).
   void restart_servo() noexcept;
   /// Forgets every sample: the next one initialises.
-  void reset() noexcept { initialized_ = false; }
+  void reset() noexcept {
+    initialized_ = false;
+    imu_.reset();
+  }
 
   bool initialized() const noexcept { return initialized_; }
   const PoseDerivatives& estimate() const noexcept { return estimate_; }
+  const ImuFusion& imu_fusion() const noexcept { return imu_; }
   const LinearFilterVariant& linear_filter() const noexcept { return linear_; }
   const AngularFilterVariant& angular_filter() const noexcept { return angular_; }
   const Params& params() const noexcept { return params_; }
@@ -210,11 +238,26 @@ class PoseDifferentiator {
 
  private:
   void publish(double t) noexcept;
+  void correct_with_imu(double t, double dt) noexcept;
+  /// The estimate at t of one pair of filters (composed with the servo model's motion).
+  void estimate_of(const LinearFilterVariant& linear, const AngularFilterVariant& angular,
+                   double t, PoseDerivatives& e) const noexcept;
+  /// fn(linear, angular) on the filters, and on the pose-only reference pair with an IMU.
+  template <typename Fn>
+  void for_each_filter_pair(Fn&& fn) {
+    fn(linear_, angular_);
+    if (params_.imu.enabled) fn(linear_reference_, angular_reference_);
+  }
+  void compose_servo(PoseDerivatives& e) const noexcept;
 
   Params params_;
   LinearFilterVariant linear_;
   AngularFilterVariant angular_;
+  /// With an IMU: the same filters on the pose alone, the reference of its biases.
+  LinearFilterVariant linear_reference_;
+  AngularFilterVariant angular_reference_;
   ServoModel servo_;
+  ImuFusion imu_;
   bool initialized_ = false;
   double t_last_ = 0.0;
   PoseDerivatives estimate_;
