@@ -87,6 +87,27 @@ differentiator:
     damping_ratio: 1.0               # ζ; > 0
     delay: 0.0                       # s, τ, from sending a reference to the move toward it; [0, 0.1]
 
+  # An IMU rigidly on the sensor or the load: with enabled, its gyro and accelerometer samples
+  # (the pipeline's imu(); replay's columns imu_gx … imu_az, IMU axes) are two more measurements
+  # of the filters (ω and a), their biases estimated against the pose (docs/estimation.md).
+  # Needs angular.filter eskf or ukf (the default when enabled and filter is not given).
+  # Defaults: a BMI088-class MEMS IMU at the sensor origin in sensor axes.
+  imu:
+    enabled: false
+    sensor_to_imu:                   # the IMU frame in the sensor frame (from the drawing)
+      translation: [0.0, 0.0, 0.0]   # m, p_sensor_imu, sensor axes: the lever arm
+      rotation: [1.0, 0.0, 0.0, 0.0] # q_sensor_imu, (w, x, y, z), unit (|norm - 1| <= 1e-3)
+    rate: 1000.0                     # Hz, the IMU's output rate (noise bandwidth rate/2); > 0
+    max_age: 0.01                    # s, older samples are not used by a pose update; > 0
+    gyro:
+      noise_density: 2.4e-4          # rad/s/√Hz (0.014 °/s/√Hz); > 0
+      bias_std: 0.0175               # rad/s, prior σ of the bias (±1 °/s); > 0
+      bias_walk: 1.0e-5              # rad/s/√s, random walk of the bias; > 0
+    accel:
+      noise_density: 1.9e-3          # m/s²/√Hz (190 µg/√Hz); > 0
+      bias_std: 0.2                  # m/s², prior σ of the bias (±20 mg); > 0
+      bias_walk: 1.0e-4              # m/s²/√s, random walk of the bias; > 0
+
 # The load carried by the F/T sensor (paper Eq. 29), in the sensor frame. Default: the paper's
 # aluminium cylinder, 1.042 kg, 11.5 cm diameter, 3.6 cm high, its axis along the sensor's z and
 # its centre of mass 3.8 cm along z (a 2 cm adapter plus half the height: the offset used by

@@ -386,8 +386,24 @@ void read_differentiator(Section& section, estimation::PoseDifferentiatorParams&
     servo.read("damping_ratio", p.damping_ratio, Bound::kPositive);
     servo.read("delay", p.delay, Bound::kNonNegative);
   });
-  // The ekf exists for the paper's model only: another model takes the error-state filter.
-  if (!filter_given && params.model != estimation::DifferentiatorModel::kPaper)
+  section.section("imu", [&p = params.imu, &params, filter_given](Section& imu) {
+    imu.read("enabled", p.enabled);
+    if (p.enabled && filter_given && params.angular.filter == estimation::AngularFilter::kEkf)
+      imu.fail("enabled", "an IMU needs differentiator.angular.filter eskf or ukf (the ekf takes no rate measurement)");
+    imu.section("sensor_to_imu", [&p](Section& mount) { read_flange_to_sensor(mount, p.sensor_to_imu); });
+    imu.read("rate", p.rate, Bound::kPositive);
+    imu.read("max_age", p.max_age, Bound::kPositive);
+    const auto channel = [](Section& c, estimation::ImuChannelParams& q) {
+      c.read("noise_density", q.noise_density, Bound::kPositive);
+      c.read("bias_std", q.bias_std, Bound::kPositive);
+      c.read("bias_walk", q.bias_walk, Bound::kPositive);
+    };
+    imu.section("gyro", [&](Section& c) { channel(c, p.gyro); });
+    imu.section("accel", [&](Section& c) { channel(c, p.accel); });
+  });
+  // The ekf exists for the paper's model only, and takes no IMU: these take the error-state filter.
+  if (!filter_given &&
+      (params.model != estimation::DifferentiatorModel::kPaper || params.imu.enabled))
     params.angular.filter = estimation::AngularFilter::kEskf;
 }
 
@@ -712,6 +728,7 @@ void read_config(Section& root, Config& config) {
   });
   config.differentiator.nominal_dt = 1.0 / config.rate;
   config.contact.compensation.g_base = config.gravity_base;
+  config.differentiator.imu.g_base = config.gravity_base;
   config.contact.low_pass.sample_rate = config.rate;
 }
 

@@ -58,6 +58,7 @@ const char* fault_name(std::uint32_t bit) noexcept {
     case kFaultTrackingPosition: return "tracking_position";
     case kFaultTrackingOrientation: return "tracking_orientation";
     case kFaultNotEnabled: return "not_enabled";
+    case kFaultImu: return "imu";
     default: return "";
   }
 }
@@ -79,6 +80,8 @@ void PipelineParams::validate() const {
           "contact.low_pass.sample_rate", "must equal the loop rate 1/differentiator.nominal_dt");
   require(max_input_age > differentiator.nominal_dt, "max_input_age",
           "must exceed the loop period differentiator.nominal_dt");
+  require(!differentiator.imu.enabled || differentiator.imu.g_base == contact.compensation.g_base,
+          "differentiator.imu.g_base", "must equal contact.compensation.g_base (the one gravity)");
 }
 
 Pipeline::Pipeline(const Params& params)
@@ -92,6 +95,7 @@ void Pipeline::reset() noexcept {
   contact_.reset();
   started_ = reference_started_ = running_ = latched_ = held_ = acknowledged_ = false;
   offset_hold_ = offset_restarted_ = have_pose_ = have_wrench_ = false;
+  have_imu_ = imu_rejected_ = false;
   previous_faults_ = kFaultNone;
   history_size_ = 0;
   output_ = PipelineOutput{};
@@ -110,6 +114,22 @@ bool Pipeline::request_offset_estimation() noexcept {
   offset_restarted_ = false;
   output_.estimating_offset = true;
   return true;
+}
+
+Status Pipeline::imu(const ImuSample& sample) noexcept {
+  const Status s = differentiator_.imu(sample);
+  imu_rejected_ = !(accepted(s) || s == Status::kNotReady);  // kNotReady: no pose yet
+  if (!imu_rejected_) {
+    have_imu_ = true;
+    t_imu_ = sample.t;
+  }
+  return s;
+}
+
+std::uint32_t Pipeline::check_imu(double t) const noexcept {
+  if (!params_.differentiator.imu.enabled || !differentiator_.initialized()) return kFaultNone;
+  if (imu_rejected_ || !have_imu_ || t - t_imu_ > params_.max_input_age) return kFaultImu;
+  return kFaultNone;
 }
 
 std::uint32_t Pipeline::feed_pose(double t, const estimation::FlangePoseSample* pose) noexcept {
@@ -320,7 +340,7 @@ const PipelineOutput& Pipeline::step(double t, const estimation::FlangePoseSampl
     }
     started_ = true;
     t_step_ = t;
-    faults |= feed_pose(t, pose) | feed_wrench(t, wrench);
+    faults |= feed_pose(t, pose) | feed_wrench(t, wrench) | check_imu(t);
   }
   faults |= check_tracking();
   if (params_.enabling_input && !enabled) faults |= kFaultNotEnabled;

@@ -731,6 +731,49 @@ TEST(Pipeline, StepNeitherAllocatesNorThrows) {
   }
 }
 
+TEST(Pipeline, AnImuThatFallsSilentOrIsRejectedIsAFault) {
+  PipelineParams p = params();
+  p.differentiator.imu.enabled = true;
+  p.differentiator.angular.filter = estimation::AngularFilter::kEskf;
+  Pipeline pipeline(p);
+  Cell cell;
+  // A resting IMU in sensor axes reads −g.
+  const auto imu_at = [&cell](double t) {
+    return ImuSample{t, Eigen::Vector3d::Zero(), cell.pose.q.conjugate() * -kGravity};
+  };
+  std::vector<estimation::FlangePoseSample> poses;
+  std::vector<WrenchSample> wrenches;
+  std::vector<ImuSample> imus;
+  for (int k = 1; k <= 1000; ++k) {  // a cell at rest
+    cell.t = k * kDt;
+    poses.push_back(cell.pose_sample());
+    wrenches.push_back(cell.wrench_sample());
+    imus.push_back(imu_at(cell.t));
+  }
+  imus[799].gyro_imu.x() = std::numeric_limits<double>::quiet_NaN();  // step 800
+  std::vector<std::uint32_t> faults;
+  faults.reserve(1000);
+  test::AllocationCounter allocations;
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    const int k = static_cast<int>(i) + 1;
+    if (k < 600 || k > 620) pipeline.imu(imus[i]);  // silent for 42 ms
+    pipeline.step(poses[i].t, &poses[i], &wrenches[i], true);
+    faults.push_back(pipeline.output().faults & kFaultImu);
+  }
+  EXPECT_EQ(allocations.count(), 0u);
+  const auto imu_fault = [&faults](int k) { return faults[static_cast<std::size_t>(k - 1)] != 0; };
+  for (int k = 1; k < 600; ++k) ASSERT_FALSE(imu_fault(k)) << k;
+  EXPECT_FALSE(imu_fault(608));  // 18 ms since the last sample; max_input_age is 20 ms
+  EXPECT_TRUE(imu_fault(611));
+  EXPECT_TRUE(imu_fault(620));
+  EXPECT_FALSE(imu_fault(621));
+  EXPECT_TRUE(imu_fault(800));
+  EXPECT_FALSE(imu_fault(801));
+  EXPECT_TRUE(pipeline.differentiator().estimate().imu);
+  EXPECT_GT(pipeline.output().fault_log.events[std::countr_zero(static_cast<std::uint32_t>(kFaultImu))], 0u);
+  EXPECT_STREQ(fault_name(kFaultImu), "imu");
+}
+
 TEST(PipelineParams, RejectsBadSettings) {
   PipelineParams p = params();
   p.contact.low_pass.sample_rate = 1000.0;
@@ -750,6 +793,11 @@ TEST(PipelineParams, RejectsBadSettings) {
   EXPECT_THROW(Pipeline{p}, std::invalid_argument);
   p.max_tracking_error_orientation = kNoLimit;
   EXPECT_NO_THROW(Pipeline{p});
+  p = params();
+  p.differentiator.imu.enabled = true;
+  p.differentiator.angular.filter = estimation::AngularFilter::kEskf;
+  p.differentiator.imu.g_base = Eigen::Vector3d(0.0, 0.0, -9.8);
+  EXPECT_THROW(Pipeline{p}, std::invalid_argument);
 }
 
 }  // namespace

@@ -212,6 +212,34 @@ TEST(Config, ReadsEveryModelAndFilter) {
   EXPECT_FALSE(parse_config("").differentiator.servo.enabled);
 }
 
+TEST(Config, ReadsTheImuAndMakesItsFilterTheErrorStateOne) {
+  const Config c = parse_config(
+      "gravity: [0, 0, -9.8]\n"
+      "differentiator:\n  imu:\n    enabled: true\n    rate: 400\n    max_age: 0.02\n"
+      "    sensor_to_imu: {translation: [0.01, 0.02, 0.03], rotation: [0.7071, 0, 0, 0.7071]}\n"
+      "    gyro: {noise_density: 1.0e-4, bias_std: 0.01, bias_walk: 2.0e-5}\n"
+      "    accel: {noise_density: 2.0e-3, bias_std: 0.1, bias_walk: 3.0e-4}\n");
+  const estimation::ImuFusionParams& imu = c.differentiator.imu;
+  EXPECT_TRUE(imu.enabled);
+  EXPECT_EQ(imu.rate, 400.0);
+  EXPECT_EQ(imu.max_age, 0.02);
+  EXPECT_EQ(imu.sensor_to_imu.p, Eigen::Vector3d(0.01, 0.02, 0.03));
+  EXPECT_NEAR(imu.sensor_to_imu.q.norm(), 1.0, 1e-15);
+  EXPECT_NEAR(imu.sensor_to_imu.q.z(), std::sqrt(0.5), 1e-12);
+  EXPECT_EQ(imu.gyro.noise_density, 1.0e-4);
+  EXPECT_EQ(imu.gyro.bias_std, 0.01);
+  EXPECT_EQ(imu.gyro.bias_walk, 2.0e-5);
+  EXPECT_EQ(imu.accel.noise_density, 2.0e-3);
+  EXPECT_EQ(imu.accel.bias_std, 0.1);
+  EXPECT_EQ(imu.accel.bias_walk, 3.0e-4);
+  EXPECT_EQ(imu.g_base, Eigen::Vector3d(0.0, 0.0, -9.8));
+  EXPECT_EQ(c.differentiator.angular.filter, estimation::AngularFilter::kEskf);
+  EXPECT_EQ(parse_config("differentiator: {imu: {enabled: true}, angular: {filter: ukf}}")
+                .differentiator.angular.filter,
+            estimation::AngularFilter::kUkf);
+  EXPECT_FALSE(parse_config("").differentiator.imu.enabled);
+}
+
 TEST(Config, DefaultsAreThePapersSetup) {
   const Config config;
   const load::InertialParameters& load = config.contact.compensation.load;
@@ -445,6 +473,10 @@ INSTANTIATE_TEST_SUITE_P(
                   "(expected one of: snap_psd, jerk_psd)"},
         Rejection{"differentiator:\n  servo:\n    natural_frequency: 0\n",
                   "cfg.yaml:3: differentiator.servo.natural_frequency: must be positive"},
+        Rejection{"differentiator:\n  imu:\n    accel:\n      bias_walk: 0\n",
+                  "cfg.yaml:4: differentiator.imu.accel.bias_walk: must be positive"},
+        Rejection{"differentiator:\n  angular:\n    filter: ekf\n  imu:\n    enabled: true\n",
+                  "cfg.yaml:5: differentiator.imu.enabled: an IMU needs"},
         Rejection{"differentiator:\n  servo: {delay: 0.5}\n",
                   "differentiator.servo.delay: must be within [0, 0.1] s"},
         Rejection{"differentiator:\n  model: constant_snap\n",

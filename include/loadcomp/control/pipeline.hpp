@@ -96,8 +96,11 @@ enum Fault : std::uint32_t {
   kFaultTrackingPosition = 1u << 8,     ///< ‖p_ref − p̂‖ > max_tracking_error_position
   kFaultTrackingOrientation = 1u << 9,  ///< ∠(q_ref, q̂) > max_tracking_error_orientation
   kFaultNotEnabled = 1u << 10,          ///< enabling_input configured and not held
+  /// differentiator.imu.enabled: no IMU sample given within max_input_age, or the last one
+  /// given was rejected (non-finite, time not after the previous one).
+  kFaultImu = 1u << 11,
 };
-inline constexpr int kFaultCount = 11;  ///< bits 0 … kFaultCount − 1 are used
+inline constexpr int kFaultCount = 12;  ///< bits 0 … kFaultCount − 1 are used
 
 /// The name of one fault bit ("pose_missing", …; "" for anything else).
 const char* fault_name(std::uint32_t bit) noexcept;
@@ -207,6 +210,10 @@ class Pipeline {
   const PipelineOutput& step(double t, const estimation::FlangePoseSample* pose,
                              const WrenchSample* wrench, bool enabled = false,
                              const ProgramMotion* program = nullptr) noexcept;
+  /// An IMU sample (differentiator.imu.enabled; otherwise ignored), to be given before the
+  /// step of the same loop period (PoseDifferentiator::imu). Its status is returned; a
+  /// rejected sample, or none within max_input_age, is kFaultImu at the next step.
+  Status imu(const ImuSample& sample) noexcept;
   /// Forgets everything (fault log included): the next accepted pose restarts the reference.
   void reset() noexcept;
   /// ResumeMode::kAcknowledge: takes the acknowledgement of the latch when the last step had no
@@ -228,6 +235,7 @@ class Pipeline {
   std::uint32_t feed_pose(double t, const estimation::FlangePoseSample* pose) noexcept;
   std::uint32_t feed_wrench(double t, const WrenchSample* wrench) noexcept;
   std::uint32_t check_tracking() noexcept;
+  std::uint32_t check_imu(double t) const noexcept;
   void record(std::uint32_t faults, double t) noexcept;
   void supervise(std::uint32_t faults, double t) noexcept;
   /// The estimated sensor pose as the reference that puts the robot there (ProgramMotion).
@@ -250,6 +258,8 @@ class Pipeline {
   bool offset_hold_ = false;        ///< a re-estimation was requested and has not completed
   bool offset_restarted_ = false;   ///< ... and the contact estimator has been restarted
   double t_step_ = 0.0;
+  bool have_imu_ = false, imu_rejected_ = false;
+  double t_imu_ = 0.0;     ///< timestamp of the newest IMU sample taken
   bool have_pose_ = false;
   double t_pose_ = 0.0;    ///< timestamp of the newest accepted pose
   bool have_wrench_ = false;
