@@ -27,7 +27,7 @@ const int kBuiltinScenarioCount = @scenario_count@;
 loadcomp_add_library(sim
   SOURCES src/pose_noise.cpp src/rigid_body.cpp src/ft_sensor.cpp src/robot.cpp src/payload.cpp src/human.cpp
           src/closed_loop.cpp src/scenario.cpp ${CMAKE_CURRENT_BINARY_DIR}/builtin_scenarios.cpp
-          src/generate.cpp src/rt_check.cpp
+          src/generate.cpp src/rt_check.cpp src/imu.cpp
   PUBLIC loadcomp::loadcomp loadcomp::io loadcomp::identification
   PRIVATE yaml-cpp)
 target_include_directories(loadcomp_sim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -68,6 +68,7 @@ loadcomp_add_test(csv_test io/csv_test.cpp LIBS loadcomp::io)
 loadcomp_add_test(config_writer_test io/config_writer_test.cpp LIBS loadcomp::io)
 loadcomp_add_test(replay_test io/replay_test.cpp LIBS loadcomp::io loadcomp::sim)
 loadcomp_add_test(generate_test sim/generate_test.cpp LIBS loadcomp::sim)
+loadcomp_add_test(imu_test sim/imu_test.cpp LIBS loadcomp::sim)
 loadcomp_add_test(rt_check_test sim/rt_check_test.cpp LIBS loadcomp::sim)
 loadcomp_add_test(excitation_file_test identification/excitation_file_test.cpp
                   LIBS loadcomp::identification loadcomp::sim)

@@ -47,6 +47,7 @@ void ClosedLoopParams::validate() const {
   require(std::isfinite(parameter_error) && parameter_error >= 0.0 && parameter_error < 0.5,
                 "parameter_error", "must be in [0, 0.5)");
   human.validate();
+  imu.validate();
   for (std::size_t i = 0; i < faults.size(); ++i) {
     const std::string f = "faults[" + std::to_string(i) + "]";
     require(std::isfinite(faults[i].start) && std::isfinite(faults[i].end) &&
@@ -79,7 +80,8 @@ ClosedLoop::ClosedLoop(const Params& params, std::shared_ptr<const trajectory::T
       robot_(params.robot),
       sensor_(params.sensor, params.load),
       payload_(params.load, params.mount, params.sensor.g_base),
-      human_(params.human) {
+      human_(params.human),
+      imu_(params.imu, params.sensor.g_base) {
   if (params_.mode == LoopMode::kOpen && !script_)
     throw std::invalid_argument("mode: open loop needs a trajectory");
   double duration = params_.duration;
@@ -93,6 +95,9 @@ ClosedLoop::ClosedLoop(const Params& params, std::shared_ptr<const trajectory::T
   }
   reference_ = {robot_.motion().p_base, robot_.motion().q_base};
   payload_.reset(robot_.motion());
+  period_.reserve(static_cast<std::size_t>(params_.substeps) + 1);
+  period_.push_back(robot_.motion());
+  period_.back().t = 0.0;
   log_.reserve(static_cast<std::size_t>(steps_));
 }
 
@@ -115,6 +120,24 @@ Vector6d ClosedLoop::env_load(double t) const noexcept {
 trajectory::TrajectoryPoint ClosedLoop::script_at(double t) const {
   trajectory::TrajectoryPoint m = script_->at(std::clamp(t - params_.script_delay, 0.0, script_->duration()));
   m.t = t;
+  return m;
+}
+
+trajectory::TrajectoryPoint ClosedLoop::period_motion(double t) const noexcept {
+  if (t <= period_.front().t) return period_.front();
+  if (t >= period_.back().t) return period_.back();
+  std::size_t j = 1;
+  while (period_[j].t < t) ++j;
+  const trajectory::TrajectoryPoint &a = period_[j - 1], &b = period_[j];
+  const double s = (t - a.t) / (b.t - a.t);
+  trajectory::TrajectoryPoint m;
+  m.t = t;
+  m.p_base = a.p_base + s * (b.p_base - a.p_base);
+  m.q_base = a.q_base.slerp(s, math::same_hemisphere(b.q_base, a.q_base));
+  m.v_base = a.v_base + s * (b.v_base - a.v_base);
+  m.a_base = a.a_base + s * (b.a_base - a.a_base);
+  m.omega_body = a.omega_body + s * (b.omega_body - a.omega_body);
+  m.domega_body = a.domega_body + s * (b.domega_body - a.domega_body);
   return m;
 }
 
@@ -152,6 +175,9 @@ bool ClosedLoop::step() {
   }
   if (active(FaultInjection::kReadingMissing, t)) wrench_in = nullptr;
 
+  if (params_.imu.enabled)
+    imu_.sample_at(t, [this](double t_k) { return period_motion(t_k); });
+
   // 2. Control.
   const bool enabled = !active(FaultInjection::kEnablingReleased, t);
   const control::PipelineOutput& out = pipeline_.step(t_clock, pose_in, wrench_in, enabled);
@@ -168,6 +194,8 @@ bool ClosedLoop::step() {
   r.reference_acceleration = pipeline_.admittance().reference().acceleration;
   r.human = payload_.load_to_sensor(env_load(t));
   r.reading = wrench.reading_sensor;
+  r.has_imu = params_.imu.enabled;
+  if (r.has_imu) r.imu = imu_.sample();
   r.faults = out.faults;
   r.latched = out.latched;
   r.ready = out.ready;
@@ -186,6 +214,9 @@ bool ClosedLoop::step() {
                                                                           : reference_;
   const Eigen::Quaterniond q_from = reference_.q;
   const Eigen::Quaterniond q_to = math::same_hemisphere(target.q, q_from);
+  period_.clear();
+  period_.push_back(robot_.motion());
+  period_.back().t = t;
   for (int j = 1; j <= n; ++j) {
     const double tj = t + j * h;
     const Vector6d env = env_load(tj - h);
@@ -197,6 +228,8 @@ bool ClosedLoop::step() {
       robot_.set_motion(script_at(tj));
     }
     payload_.advance(robot_.motion(), env, h);
+    period_.push_back(robot_.motion());
+    period_.back().t = tj;
   }
   reference_ = {target.p, q_to};
   ++k_;

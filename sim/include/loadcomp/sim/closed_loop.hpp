@@ -13,6 +13,7 @@
 #include "loadcomp/load/inertial_parameters.hpp"
 #include "loadcomp/sim/ft_sensor.hpp"
 #include "loadcomp/sim/human.hpp"
+#include "loadcomp/sim/imu.hpp"
 #include "loadcomp/sim/payload.hpp"
 #include "loadcomp/sim/robot.hpp"
 #include "loadcomp/trajectory/trajectory.hpp"
@@ -67,6 +68,9 @@ struct ClosedLoopParams {
   double parameter_error = 0.02;  ///< relative error of the controller's Φ (see perturbed())
   std::uint64_t parameter_seed = 5;
   HumanParams human;
+  /// An IMU on the sensor (imu.enabled; off by default): it sees the sensor frame's true motion,
+  /// also on a compliant mount; gravity is sensor.g_base.
+  ImuParams imu;
   std::vector<FaultInjection> faults;
   /// The controller. ClosedLoop overwrites: differentiator.nominal_dt = 1/rate,
   /// differentiator.flange_to_sensor = robot.flange_to_sensor, contact.low_pass.sample_rate =
@@ -91,13 +95,18 @@ struct StepRecord {
   Vector6d reference_acceleration = Vector6d::Zero();  ///< its (V[k] − V[k−1])/Δt
   Vector6d human = Vector6d::Zero();     ///< the true W_env (the human's wrench on the load)
   Vector6d reading = Vector6d::Zero();   ///< what the sensor reported (NaN when injected)
+  ImuSample imu;                         ///< the IMU's newest sample, stamped t_k ≤ t
+  bool has_imu = false;                  ///< imu.enabled (then imu holds a sample)
   std::uint32_t faults = 0;              ///< control::Fault bits
   bool latched = false;
   bool ready = false;
 };
 
 /// Per loop period at t_k = k/rate:
-///   1. the robot reports its flange pose and the sensor its reading (faults applied);
+///   1. the robot reports its flange pose and the sensor its reading (faults applied); with
+///      imu.enabled the IMU gives its newest sample (sim::Imu::sample_at at its own rate, from
+///      the sensor frame's true motion over the last period: the plant's substep states,
+///      interpolated linearly, slerp for q, at the IMU's tick);
 ///   2. control::Pipeline::step(t_k, pose*, reading*, enabled) gives the reference (the
 ///      enabling input is held except under kEnablingReleased);
 ///   3. the record is appended;
@@ -131,6 +140,8 @@ class ClosedLoop {
   bool active(FaultInjection::Kind kind, double t) const noexcept;
   Vector6d env_load(double t) const noexcept;
   trajectory::TrajectoryPoint script_at(double t) const;  ///< the script delayed by script_delay, at time t
+  /// The sensor frame's true motion at t within the last period (clamped to it).
+  trajectory::TrajectoryPoint period_motion(double t) const noexcept;
 
   Params params_;
   std::shared_ptr<const trajectory::Trajectory> script_;
@@ -140,6 +151,9 @@ class ClosedLoop {
   FtSensor sensor_;
   Payload payload_;
   Human human_;
+  Imu imu_;
+  /// The sensor frame's true motion at the substep instants of the last period (t − 1/rate … t).
+  std::vector<trajectory::TrajectoryPoint> period_;
   int steps_ = 0;
   int k_ = 0;
   Pose reference_;  ///< what the robot tracks
