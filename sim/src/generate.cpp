@@ -51,6 +51,13 @@ void GenerateOptions::validate() const {
   require(push_every == 0.0 || push_every >= 3.0, "push_every",
                 "must be 0 (no pushes) or at least 3 s (2 s pushes and 1 s of free motion)");
   require_finite(push_force, "push_force");
+  ImuParams imu_at_rate = imu_params;
+  imu_at_rate.rate = rate;
+  try {
+    imu_at_rate.validate();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("imu_params." + std::string(e.what()));
+  }
 }
 
 namespace {
@@ -159,9 +166,15 @@ std::uint64_t generate_log(const GenerateOptions& options, const std::string& ou
     ft.resolution.setZero();
   }
   FtSensor sensor(ft, options.load);
+  ImuParams imu_params = options.imu_params;
+  imu_params.rate = options.rate;
+  imu_params.seed = options.seed + 2000;
+  Imu imu(imu_params, options.g_base);
 
   io::CsvWriter out(out_path);
   for (const auto name : io::kPoseColumns) out.text(name);
+  if (options.imu)
+    for (const auto name : io::kImuColumns) out.text(name);
   for (const auto name : io::kEstimateColumns) out.text("true_" + std::string(name));
   for (const auto name : io::kWrenchColumns) out.text(name);
   for (const auto name : io::kWrenchColumns) out.text("true_contact_" + std::string(name));
@@ -188,6 +201,11 @@ std::uint64_t generate_log(const GenerateOptions& options, const std::string& ou
     out.exact(t);
     for (int k = 0; k < 3; ++k) out.number(p(k));
     for (const double c : {q.w(), q.x(), q.y(), q.z()}) out.number(c);
+    if (options.imu) {
+      const ImuSample& m = imu.sample_at(t, [&s](double) { return s; });
+      for (const Eigen::Vector3d* v : {&m.gyro_imu, &m.specific_force_imu})
+        for (int k = 0; k < 3; ++k) out.number((*v)(k));
+    }
     for (const Eigen::Vector3d* v : {&s.v_base, &s.a_base, &s.omega_body, &s.domega_body})
       for (int k = 0; k < 3; ++k) out.number((*v)(k));
     for (const Vector6d* v : {&reading, &contact})

@@ -1,7 +1,7 @@
 #!/bin/sh
 # End-to-end test of the loadcomp executable: cli_test.sh <path to loadcomp> <scratch dir>.
-# generate -> replay succeeds (with the contact columns); a malformed log exits 2 naming its
-# line; a missing column, or some but not all wrench columns, exits 2 naming it; a log that moves
+# generate -> replay succeeds (with the contact columns), also with --imu's columns; a malformed
+# log exits 2 naming its line; a missing column, or some but not all wrench columns, exits 2 naming it; a log that moves
 # during the offset window exits 1 saying so, unless the configuration tares the sensor;
 # excite -> generate --trajectory excitation -> identify round trip, a log without rotation
 # exits 3; identify-servo recovers a simulated robot's loop and replay uses it; bad options fail. The exit-code table and the messages: cli_contract_test.sh.
@@ -47,6 +47,16 @@ rc=$?
 grep -q "column 'tz'" "$dir/no_tz.err" || fail "stderr lacks the column: $(cat "$dir/no_tz.err")"
 
 # Motion from the first row: offset estimation refuses, a tare is accepted.
+# generate --imu: the IMU columns follow the pose columns, and replay reads the log.
+"$loadcomp" generate --seconds 2 --imu --out "$dir/imu.csv" >/dev/null || fail "generate --imu exited $?"
+head -n 1 "$dir/imu.csv" | grep -q "^t,px,py,pz,qw,qx,qy,qz,imu_gx,imu_gy,imu_gz,imu_ax,imu_ay,imu_az,true_vx," ||
+  fail "generate --imu header: $(head -n 1 "$dir/imu.csv")"
+awk -F, 'NR == 2 && ($14 < 9.6 || $14 > 10.1) { exit 1 }' "$dir/imu.csv" ||
+  fail "generate --imu at rest: imu_az not +9.81 + bias: $(sed -n 2p "$dir/imu.csv")"
+"$loadcomp" replay --in "$dir/imu.csv" --out "$dir/imu_out.csv" >/dev/null 2>&1 ||
+  fail "replay of a log with IMU columns exited $?"
+head -n 1 "$dir/log.csv" | grep -q imu_ && fail "IMU columns without --imu"
+
 "$loadcomp" generate --trajectory sinusoid --seconds 1 --rest 0 --out "$dir/moving.csv" 2>/dev/null ||
   fail "generate --rest 0 exited $?"
 "$loadcomp" replay --in "$dir/moving.csv" --out "$dir/moving_out.csv" 2>"$dir/moving.err"

@@ -3,7 +3,7 @@
 ///   loadcomp help     [SUBCOMMAND]            (also: --help after any subcommand, --version)
 ///   loadcomp replay   [--config FILE] --in LOG.csv --out OUT.csv [--json]
 ///   loadcomp generate [--trajectory sinusoid|minjerk|excitation] [--seconds S] [--rate HZ]
-///                     [--rest S] [--ft-exact] [--push-every S] ... --out LOG.csv
+///                     [--rest S] [--ft-exact] [--push-every S] [--imu] ... --out LOG.csv
 ///   loadcomp demo     [--config FILE] [--in LOG.csv] [--out-dir DIR] [--quick] [--json]
 ///   loadcomp excite   [--config FILE] [--seconds 24] [--rate HZ] [limits...] --out TRAJ.csv
 ///   loadcomp identify [--config FILE] --in LOG.csv --out LOAD.yaml [--json]
@@ -173,6 +173,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   generate_cmd->add_option("--push-force", gen.push_force, "peak force of each push, N")
       ->capture_default_str();
+  generate_cmd->add_flag("--imu", gen.imu,
+                         "IMU columns imu_gx..imu_gz (rad/s) and imu_ax..imu_az (specific force, "
+                         "m/s^2) of a BMI088-class IMU on the sensor, at the log's rate");
   generate_cmd->add_option("--config", gen_config_path,
                            "YAML configuration whose flange_to_sensor, gravity, load and "
                            "sensor are simulated")

@@ -5,7 +5,9 @@
 /// robot base frame, `px py pz` (m) and `qw qx qy qz` (either sign), optionally the F/T reading
 /// `fx fy fz` (N) `tx ty tz` (N·m) in the sensor frame, and the flange reference sent to the
 /// robot at that row's time, `ref_px ref_py ref_pz` (m) `ref_qw ref_qx ref_qy ref_qz` (read with
-/// differentiator.servo.enabled). Other columns are ignored.
+/// differentiator.servo.enabled), and an IMU's sample at that row's time, `imu_gx imu_gy imu_gz`
+/// (rad/s) `imu_ax imu_ay imu_az` (specific force, m/s²) in the IMU's axes. Other columns are
+/// ignored.
 /// The replay's output: `t`, the twelve estimates, then each with `_std`, then with the reading
 /// the contact outputs `<output>_<axis>`, `saturated` and `offset_ready` (replay.hpp).
 
@@ -23,6 +25,10 @@ inline constexpr std::array<std::string_view, 6> kWrenchColumns = {"fx", "fy", "
 /// The flange reference sent at the row's time (m, unit quaternion w x y z; robot base frame).
 inline constexpr std::array<std::string_view, 7> kReferenceColumns = {
     "ref_px", "ref_py", "ref_pz", "ref_qw", "ref_qx", "ref_qy", "ref_qz"};
+/// The IMU sample columns, in the order of ImuSample: gyro (rad/s), then specific force
+/// (m/s², f = a − g), IMU axes.
+inline constexpr std::array<std::string_view, 6> kImuColumns = {"imu_gx", "imu_gy", "imu_gz",
+                                                                "imu_ax", "imu_ay", "imu_az"};
 /// The twelve rate columns: v and a of the origin (base axes), ω and ω̇ (body axes).
 inline constexpr std::array<std::string_view, 12> kEstimateColumns = {
     "vx", "vy", "vz", "ax", "ay", "az", "wx", "wy", "wz", "dwx", "dwy", "dwz"};

@@ -7,7 +7,10 @@
 /// pose, p_base_flange = p_base_sensor − R_base_flange·p_flange_sensor and
 /// q_base_flange = q_base_sensor ⊗ q_flange_sensor⁻¹, with sim::PoseNoise added and the
 /// quaternion's sign toggled every `flip_sign_every` rows — in the replay input columns
-/// `t px py pz qw qx qy qz` (io/log_format.hpp), followed by the exact derivatives of the sensor frame in the
+/// `t px py pz qw qx qy qz` (io/log_format.hpp), with `imu` the IMU's sample at the row's time
+/// (a sim::Imu on the sensor at the log's rate with seed + 2000; mount, noise and biases from
+/// imu_params), `imu_gx imu_gy imu_gz` (rad/s) `imu_ax imu_ay imu_az` (specific force, m/s²)
+/// in the IMU's axes, followed by the exact derivatives of the sensor frame in the
 /// replay output's frames: `true_vx true_vy true_vz true_ax … true_wx … true_dwx … true_dwz`,
 /// then the F/T reading of a sim::FtSensor carrying the true load along the true motion of the
 /// sensor frame, `fx fy fz tx ty tz` (N, N·m, sensor frame, in the `reading` convention, with
@@ -39,6 +42,7 @@
 #include "loadcomp/load/compensation.hpp"
 #include "loadcomp/load/inertial_parameters.hpp"
 #include "loadcomp/core/types.hpp"
+#include "loadcomp/sim/imu.hpp"
 
 namespace loadcomp::sim {
 
@@ -78,6 +82,10 @@ struct GenerateOptions {
   bool ft_noise = true;
   double push_every = 0.0;        ///< s between push starts; 0 = no pushes
   double push_force = 10.0;       ///< N, peak of each push
+  bool imu = false;               ///< write the IMU columns (`--imu`)
+  /// The IMU's mount, noise and biases; it runs at the log's rate with seed + 2000
+  /// (imu_params.rate, .seed and .enabled are not read).
+  ImuParams imu_params;
 
   /// Throws std::invalid_argument naming the offending option.
   void validate() const;
