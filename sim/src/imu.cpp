@@ -6,21 +6,26 @@
 #include "loadcomp/core/validate.hpp"
 
 namespace loadcomp::sim {
+namespace {
+
+/// A noise or random-walk density: finite and non-negative.
+void require_density(double value, const char* field) {
+  require_finite(value, field);
+  require(value >= 0.0, field, "must be non-negative");
+}
+
+}  // namespace
 
 void ImuParams::validate() const {
   require_unit(q_sensor_imu, "q_sensor_imu");
   require_finite(p_sensor_imu, "p_sensor_imu");
   require_positive(rate, "rate");
-  require_finite(gyro_noise_density, "gyro_noise_density");
-  require(gyro_noise_density >= 0.0, "gyro_noise_density", "must be non-negative");
-  require_finite(accel_noise_density, "accel_noise_density");
-  require(accel_noise_density >= 0.0, "accel_noise_density", "must be non-negative");
+  require_density(gyro_noise_density, "gyro_noise_density");
+  require_density(accel_noise_density, "accel_noise_density");
   require_finite(gyro_bias, "gyro_bias");
   require_finite(accel_bias, "accel_bias");
-  require_finite(gyro_bias_walk, "gyro_bias_walk");
-  require(gyro_bias_walk >= 0.0, "gyro_bias_walk", "must be non-negative");
-  require_finite(accel_bias_walk, "accel_bias_walk");
-  require(accel_bias_walk >= 0.0, "accel_bias_walk", "must be non-negative");
+  require_density(gyro_bias_walk, "gyro_bias_walk");
+  require_density(accel_bias_walk, "accel_bias_walk");
 }
 
 Imu::Imu(const Params& params, const Eigen::Vector3d& g_base)
