@@ -357,7 +357,8 @@ void read_model_noise(Section& section, ModelParams& p) {
   });
 }
 
-void read_differentiator(Section& section, estimation::PoseDifferentiatorParams& params) {
+void read_differentiator(Section& section, estimation::PoseDifferentiatorParams& params,
+                         bool& imu_enabled_given) {
   section.read("model", params.model, kModels);
   section.read("max_dt", params.max_dt, Bound::kPositive);
   section.section("linear", [&p = params.linear](Section& linear) {
@@ -386,8 +387,8 @@ void read_differentiator(Section& section, estimation::PoseDifferentiatorParams&
     servo.read("damping_ratio", p.damping_ratio, Bound::kPositive);
     servo.read("delay", p.delay, Bound::kNonNegative);
   });
-  section.section("imu", [&p = params.imu, &params, filter_given](Section& imu) {
-    imu.read("enabled", p.enabled);
+  section.section("imu", [&p = params.imu, &params, filter_given, &imu_enabled_given](Section& imu) {
+    imu_enabled_given = imu.read("enabled", p.enabled);
     if (p.enabled && filter_given && params.angular.filter == estimation::AngularFilter::kEkf)
       imu.fail("enabled", "an IMU needs differentiator.angular.filter eskf or ukf (the ekf takes no rate measurement)");
     imu.section("sensor_to_imu", [&p](Section& mount) { read_flange_to_sensor(mount, p.sensor_to_imu); });
@@ -703,7 +704,7 @@ void read_config(Section& root, Config& config) {
     read_flange_to_sensor(section, config.differentiator.flange_to_sensor);
   });
   root.section("differentiator", [&config](Section& section) {
-    read_differentiator(section, config.differentiator);
+    read_differentiator(section, config.differentiator, config.imu_enabled_given);
   });
   root.section("load", [&config](Section& section) { read_load(section, config.contact); });
   root.section("sensor", [&config](Section& section) { read_sensor(section, config.contact); });

@@ -136,13 +136,13 @@ std::string rate_mismatch(const std::string& in_path, double measured, double co
 }
 
 /// The columns read: the pose, the wrench if all six are there, the reference if the servo
-/// model is enabled; offsets into InputRow::values (0: not read).
+/// model is enabled, the IMU's if all six are there; offsets into InputRow::values (0: not read).
 struct InputColumns {
   std::vector<std::string> names;
-  std::size_t wrench = 0, reference = 0;
+  std::size_t wrench = 0, reference = 0, imu = 0;
 };
 
-InputColumns input_columns(const std::string& in_path, bool servo) {
+InputColumns input_columns(const std::string& in_path, bool servo, bool imu) {
   InputColumns c;
   c.names.assign(kPoseColumns.begin(), kPoseColumns.end());
   const CsvReader probe(in_path, c.names);
@@ -170,6 +170,12 @@ InputColumns input_columns(const std::string& in_path, bool servo) {
                      "missing: differentiator.servo.enabled needs the flange reference sent "
                      "to the robot, columns ref_px, ref_py, ref_pz, ref_qw, ref_qx, ref_qy, ref_qz");
   }
+  c.imu = group(kImuColumns,
+                "missing: the IMU needs all of imu_gx, imu_gy, imu_gz, imu_ax, imu_ay, imu_az (or none)");
+  if (imu && c.imu == 0)
+    throw CsvError(in_path, 1, "imu_gx",
+                   "missing: differentiator.imu.enabled needs the IMU's samples, columns imu_gx, "
+                   "imu_gy, imu_gz (rad/s), imu_ax, imu_ay, imu_az (m/s^2)");
   return c;
 }
 
@@ -240,6 +246,7 @@ class RowFilter {
   /// std::runtime_error when the offset window is refused after the start-up. Then the row's
   /// reference goes to the servo model (as the Pipeline hands over the one it sends).
   bool filter(const InputRow& in, OutputRow& out) {
+    if (columns_.imu != 0) feed_imu(in);
     const bool written = filter_row(in, out);
     if (columns_.reference != 0) {
       const double* r = in.values.data() + columns_.reference;
@@ -261,6 +268,16 @@ class RowFilter {
   }
 
  private:
+  /// The row's IMU sample, before its pose (as the Pipeline takes them); a row whose six IMU
+  /// values are all nan has none (an IMU slower than the log).
+  void feed_imu(const InputRow& in) {
+    const Eigen::Map<const Vector6d> v(in.values.data() + columns_.imu);
+    if (v.array().isNaN().all()) return;
+    const ImuSample sample{in.values[0] * options_.time_scale, v.head<3>(), v.tail<3>()};
+    const Status s = differentiator_.imu(sample);
+    if (!accepted(s) && s != Status::kNotReady) ++report_.imu_ignored;
+  }
+
   bool filter_row(const InputRow& in, OutputRow& out) {
     const auto& v = in.values;
     estimation::FlangePoseSample sample;
@@ -484,7 +501,8 @@ ReplayReport replay(const std::string& in_path, const std::string& out_path,
   ReplayReport report;
   report.in_path = in_path;
   report.out_path = out_path;
-  const InputColumns columns = input_columns(in_path, requested.differentiator.servo.enabled);
+  const InputColumns columns = input_columns(in_path, requested.differentiator.servo.enabled,
+                                             requested.differentiator.imu.enabled);
   ReplayOptions options = requested;
   report.configured_rate = 1.0 / requested.differentiator.nominal_dt;
   report.measured_rate = measured_rate(in_path, options.time_scale);
@@ -496,6 +514,14 @@ ReplayReport replay(const std::string& in_path, const std::string& out_path,
     options.differentiator.nominal_dt = 1.0 / report.measured_rate;
     options.contact.low_pass.sample_rate = report.measured_rate;
     report.rate_adapted = true;
+  }
+  report.imu = columns.imu != 0 && (options.differentiator.imu.enabled || options.imu_from_columns);
+  if (report.imu && !options.differentiator.imu.enabled) {
+    estimation::PoseDifferentiatorParams& d = options.differentiator;
+    d.imu.enabled = report.imu_from_columns = true;
+    if (report.measured_rate > 0.0) d.imu.rate = report.measured_rate;
+    if (d.angular.filter == estimation::AngularFilter::kEkf) d.angular.filter = estimation::AngularFilter::kEskf;
+    d.validate();
   }
   CsvReader reader(in_path, columns.names);
   report.contact = columns.wrench != 0;
@@ -562,6 +588,10 @@ void print_summary(const ReplayReport& report, std::ostream& out) {
   if (report.references)
     out << "  references       ref_* columns into the servo model; " << report.references_ignored
         << " rows with a reference not used (non-finite, not unit, or going back)\n";
+  if (report.imu)
+    out << "  imu              imu_* columns fused"
+        << (report.imu_from_columns ? " (differentiator.imu not enabled: its settings at the log's rate, filter eskf)" : "")
+        << "; " << report.imu_ignored << " rows with a sample not used (non-finite or going back)\n";
   out
       << "  sign flips       " << report.sign_flips << " (q and -q: absorbed by the EKF)\n"
       << std::fixed << std::setprecision(2) << "  step time        "

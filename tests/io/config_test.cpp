@@ -238,6 +238,8 @@ TEST(Config, ReadsTheImuAndMakesItsFilterTheErrorStateOne) {
                 .differentiator.angular.filter,
             estimation::AngularFilter::kUkf);
   EXPECT_FALSE(parse_config("").differentiator.imu.enabled);
+  EXPECT_TRUE(c.imu_enabled_given);
+  EXPECT_FALSE(parse_config("").imu_enabled_given);
 }
 
 TEST(Config, DefaultsAreThePapersSetup) {

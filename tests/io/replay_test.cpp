@@ -215,6 +215,60 @@ TEST(Replay, TheReferenceColumnsFeedTheServoModelWhenItIsEnabled) {
   for (const auto& path : {log, out, bare}) std::filesystem::remove(path);
 }
 
+/// RMS of ‖â − a‖ after 1.5 s: the replay's output against the log's truth columns.
+double acceleration_rms(const std::string& log, const std::string& out) {
+  const std::vector<std::string> in = read_lines(log), res = read_lines(out);
+  const std::vector<std::string> in_head = split(in[0]), out_head = split(res[0]);
+  const auto column = [](const std::vector<std::string>& head, const std::string& name) {
+    return static_cast<std::size_t>(std::find(head.begin(), head.end(), name) - head.begin());
+  };
+  double sum = 0.0;
+  int n = 0;
+  for (std::size_t row = 1; row < in.size(); ++row) {
+    const std::vector<std::string> a = split(in[row]), b = split(res[row]);
+    if (std::stod(a[0]) < 1.5) continue;
+    for (const char* axis : {"x", "y", "z"}) {
+      const double e = std::stod(b[column(out_head, std::string("a") + axis)]) -
+                       std::stod(a[column(in_head, std::string("true_a") + axis)]);
+      sum += e * e;
+    }
+    ++n;
+  }
+  return std::sqrt(sum / n);
+}
+
+TEST(Replay, TheImuColumnsAreFusedUnlessTheConfigurationSaysOtherwise) {
+  GenerateOptions gen;
+  gen.seconds = 8.0;
+  gen.imu = true;
+  const auto log = temp_path("imu.csv"), out = temp_path("imu_out.csv");
+  generate_log(gen, log);
+  ReplayOptions options;  // the paper's ekf: the IMU takes the eskf
+  const ReplayReport fused = replay(log, out, options);
+  EXPECT_TRUE(fused.imu);
+  EXPECT_TRUE(fused.imu_from_columns);
+  EXPECT_EQ(fused.imu_ignored, 0u);
+  const double a_fused = acceleration_rms(log, out);
+  options.imu_from_columns = false;  // `differentiator.imu.enabled: false`
+  const ReplayReport plain = replay(log, out, options);
+  EXPECT_FALSE(plain.imu);
+  const double a_plain = acceleration_rms(log, out);
+  EXPECT_LT(a_fused, 0.3 * a_plain) << a_fused << " against " << a_plain;
+
+  // Enabled, a log without the columns is refused naming them.
+  const auto bare = temp_file("imu_bare.csv", "t,px,py,pz,qw,qx,qy,qz\n" + pose_row(0.0) + "\n");
+  options.differentiator.imu.enabled = true;
+  options.differentiator.angular.filter = estimation::AngularFilter::kEskf;
+  try {
+    replay(bare, out, options);
+    ADD_FAILURE() << "accepted";
+  } catch (const CsvError& e) {
+    EXPECT_NE(std::string(e.what()).find("differentiator.imu.enabled"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("imu_gx"), std::string::npos) << e.what();
+  }
+  for (const auto& path : {log, out, bare}) std::filesystem::remove(path);
+}
+
 TEST(ReplayContact, WritesEveryContactColumnAndNearZeroContactInFreeMotion) {
   const auto log = contact_log("contact.csv"), out = temp_path("contact_out.csv");
   const ReplayReport report = replay(log, out);  // default options: the paper's cylinder

@@ -376,6 +376,7 @@ int main(int argc, char** argv) {
       const io::Config config = config_from(config_path);
       require_writable("--out", out_path);
       options.differentiator = config.differentiator;
+      options.imu_from_columns = !config.imu_enabled_given;
       options.contact = config.contact;
       options.progress = terminal_progress();
       options.time_scale = unit_scale(time_unit);

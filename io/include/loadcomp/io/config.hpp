@@ -39,6 +39,8 @@ struct Config {
   control::PipelineSupervisionParams pipeline;
   /// Key `drivers`: the robot and F/T sensor of a cell (no default: absent, no hardware).
   DriversConfig drivers;
+  /// The file set differentiator.imu.enabled (replay fuses a log's IMU columns unless it did).
+  bool imu_enabled_given = false;
 
   /// The pipeline of these sections (differentiator, contact, admittance, pipeline); each
   /// value has its one source above.

@@ -80,6 +80,11 @@ struct ReplayOptions {
   double rate_tolerance = 0.1;
   bool adapt_rate = false;
   PlausibilityLimits plausibility;
+  /// A log with the IMU columns imu_gx … imu_az and differentiator.imu not enabled: true fuses
+  /// them with differentiator.imu's settings at the log's rate (by default a BMI088-class IMU
+  /// at the sensor origin in sensor axes), and an ekf orientation filter becomes the eskf;
+  /// false ignores them (the configuration said `differentiator.imu.enabled: false`).
+  bool imu_from_columns = true;
   /// Used when the input has the wrench columns (io::Config::contact); with
   /// contact.offset_mode kTare the sensor was tared at the pose of the first accepted row.
   contact::ContactEstimatorParams contact = default_contact_params();
@@ -128,6 +133,10 @@ struct ReplayReport {
   bool references = false;
   /// Rows whose reference was not used: non-finite, not a unit quaternion, or older than the last.
   std::uint64_t references_ignored = 0;
+  /// The IMU columns were fused; imu_from_columns switched the IMU on for them.
+  bool imu = false, imu_from_columns = false;
+  /// Rows whose IMU sample was not used: partly empty or non-finite, or not after the last.
+  std::uint64_t imu_ignored = 0;
   std::uint64_t rows_before_offset = 0;  ///< written with zero contact outputs
   std::uint64_t rows_saturated = 0;      ///< written with saturated = 1 (human forced to 0)
   bool offset_known = false;      ///< the offset became known (false: the log ended first)
