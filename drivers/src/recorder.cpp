@@ -29,6 +29,7 @@ const char* fault_name(int bit) noexcept {
     case control::kFaultWrenchInvalid: return "reading invalid";
     case control::kFaultSaturated: return "sensor range reached";
     case control::kFaultTime: return "time not increasing";
+    case control::kFaultProgramInvalid: return "programmed motion invalid";
     default: return "unknown";
   }
 }

@@ -35,9 +35,17 @@ MotionEstimate between(const MotionEstimate& a, const MotionEstimate& b, double 
   return m;
 }
 
-/// Faults after which the differentiator's pose is not the robot's current one.
+/// Faults after which robot_as_reference() may not be where the robot is now: the
+/// differentiator's pose is not its current one, or the program in use is not this step's.
 constexpr std::uint32_t kPoseFaults =
-    kFaultPoseMissing | kFaultPoseStale | kFaultPoseInvalid | kFaultTime;
+    kFaultPoseMissing | kFaultPoseStale | kFaultPoseInvalid | kFaultTime | kFaultProgramInvalid;
+
+/// A pose from outside: kNonFinite, kBadQuaternion (|‖q‖ − 1| > kQuaternionNormTolerance) or kOk.
+Status check(const Pose& pose) noexcept {
+  if (!pose.p.allFinite() || !pose.q.coeffs().allFinite()) return Status::kNonFinite;
+  if (std::abs(pose.q.norm() - 1.0) > kQuaternionNormTolerance) return Status::kBadQuaternion;
+  return Status::kOk;
+}
 
 void require_limit(double value, const char* field) {
   require(value > 0.0, field, "must be positive (or +inf for no limit)");
@@ -58,6 +66,7 @@ const char* fault_name(std::uint32_t bit) noexcept {
     case kFaultTrackingPosition: return "tracking_position";
     case kFaultTrackingOrientation: return "tracking_orientation";
     case kFaultNotEnabled: return "not_enabled";
+    case kFaultProgramInvalid: return "program_invalid";
     default: return "";
   }
 }
@@ -91,7 +100,7 @@ void Pipeline::reset() noexcept {
   differentiator_.reset();
   contact_.reset();
   started_ = reference_started_ = running_ = latched_ = held_ = acknowledged_ = false;
-  offset_hold_ = offset_restarted_ = have_pose_ = have_wrench_ = false;
+  offset_hold_ = offset_restarted_ = have_pose_ = have_wrench_ = have_program_ = false;
   previous_faults_ = kFaultNone;
   history_size_ = 0;
   output_ = PipelineOutput{};
@@ -110,6 +119,23 @@ bool Pipeline::request_offset_estimation() noexcept {
   offset_restarted_ = false;
   output_.estimating_offset = true;
   return true;
+}
+
+std::uint32_t Pipeline::feed_program(const ProgramMotion* program) noexcept {
+  output_.program_status = Status::kOk;
+  if (program == nullptr) {
+    have_program_ = false;
+    return kFaultNone;
+  }
+  Status s = check(program->base_flange_start);
+  if (s == Status::kOk) s = check(program->base_flange_now);
+  output_.program_status = s;
+  if (s != Status::kOk) return kFaultProgramInvalid;  // the program in force stays
+  have_program_ = true;
+  program_ = *program;
+  program_.base_flange_start.q.normalize();
+  program_.base_flange_now.q.normalize();
+  return kFaultNone;
 }
 
 std::uint32_t Pipeline::feed_pose(double t, const estimation::FlangePoseSample* pose) noexcept {
@@ -303,20 +329,15 @@ const PipelineOutput& Pipeline::step(double t, const estimation::FlangePoseSampl
                                      const WrenchSample* wrench, bool enabled,
                                      const ProgramMotion* program) noexcept {
   PipelineOutput& out = output_;
-  have_program_ = program != nullptr && program->base_flange_start.p.allFinite() &&
-                  program->base_flange_now.p.allFinite() &&
-                  std::abs(program->base_flange_start.q.norm() - 1.0) < 1e-6 &&
-                  std::abs(program->base_flange_now.q.norm() - 1.0) < 1e-6;
-  if (have_program_) program_ = *program;
-  std::uint32_t faults = kFaultNone;
+  std::uint32_t faults = feed_program(program);
   double dt = params_.differentiator.nominal_dt;  // the stop of a step whose time is unusable
   if (!std::isfinite(t) || (started_ && !(t > t_step_))) {
-    faults = kFaultTime;  // the inputs are not fed: their age cannot be judged
+    faults |= kFaultTime;  // the pose and the reading are not fed: their age cannot be judged
   } else {
     if (started_ && t - t_step_ <= params_.max_input_age) {
       dt = t - t_step_;
     } else if (started_) {
-      faults = kFaultTime;  // a stalled loop
+      faults |= kFaultTime;  // a stalled loop
     }
     started_ = true;
     t_step_ = t;

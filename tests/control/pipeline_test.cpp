@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <functional>
 #include <limits>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -441,6 +442,67 @@ TEST(Pipeline, TheRobotsOwnProgramIsNeitherATrackingErrorNorWhereAHeldReferenceG
   EXPECT_NE(pipeline.step(cell.t, &pose, &wrench, true).faults & kFaultTrackingPosition, 0u);
 }
 
+// A robot that stands 0.1 m along y from its reference, where its own program took it.
+TEST(Pipeline, AnInvalidProgramIsAFaultAndTheProgramInForceStays) {
+  Pipeline pipeline(params());
+  Cell cell;
+  cell.pose.q = Eigen::Quaterniond(Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, 2, 3).normalized()));
+  ProgramMotion program{cell.pose, cell.pose};
+  program.base_flange_now.p.y() += 0.1;
+  const auto step = [&cell](Pipeline& p, const ProgramMotion* given) -> const PipelineOutput& {
+    const auto pose = cell.pose_sample();
+    const auto wrench = cell.wrench_sample();
+    return p.step(cell.t, &pose, &wrench, true, given);
+  };
+  while (cell.t < 1.0) {
+    cell.t += kDt;
+    step(pipeline, &program);
+  }
+  ASSERT_TRUE(pipeline.contact_estimator().estimate().offset_ready);  // running: faults latch
+  ASSERT_EQ(pipeline.output().faults, kFaultNone);
+  ASSERT_LT(pipeline.output().tracking_error_position, 1e-6);
+  cell.t += kDt;
+  const double t = cell.t;
+  Pipeline valid = pipeline;
+  const PipelineOutput& expected = step(valid, &program);
+  EXPECT_EQ(expected.program_status, Status::kOk);
+
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  std::vector<std::pair<ProgramMotion, Status>> rejected(4, {program, Status::kNonFinite});
+  rejected[0].first.base_flange_now.p.x() = nan;
+  rejected[1].first.base_flange_start.q.w() = nan;
+  rejected[2].first.base_flange_start.q.coeffs() *= 1.002;  // 2e-3 off unit
+  rejected[2].second = Status::kBadQuaternion;
+  rejected[3].first.base_flange_now.q.coeffs() *= 0.998;
+  rejected[3].second = Status::kBadQuaternion;
+  for (const auto& [bad, status] : rejected) {
+    Pipeline given = pipeline;
+    const PipelineOutput& out = step(given, &bad);
+    EXPECT_EQ(out.program_status, status);
+    EXPECT_EQ(out.faults, expected.faults | kFaultProgramInvalid);
+    EXPECT_TRUE(out.latched);
+    EXPECT_STREQ(fault_name(kFaultProgramInvalid), "program_invalid");
+    // The program in force is the one accepted before, not none (0.1 m off) nor the bad one.
+    EXPECT_EQ(out.tracking_error_position, expected.tracking_error_position);
+    EXPECT_EQ(out.tracking_error_orientation, expected.tracking_error_orientation);
+    cell.t = t + kDt;
+    EXPECT_EQ(step(given, &program).faults, kFaultNone);
+    EXPECT_EQ(given.output().program_status, Status::kOk);
+    cell.t = t;
+  }
+
+  // Within kQuaternionNormTolerance a quaternion is accepted and normalised.
+  ProgramMotion off = program;
+  off.base_flange_start.q.coeffs() *= 1.0005;
+  off.base_flange_now.q.coeffs() *= 0.9995;
+  Pipeline given = pipeline;
+  const PipelineOutput& out = step(given, &off);
+  EXPECT_EQ(out.program_status, Status::kOk);
+  EXPECT_EQ(out.faults, expected.faults);
+  EXPECT_NEAR(out.tracking_error_position, expected.tracking_error_position, 1e-12);
+  EXPECT_NEAR(out.tracking_error_orientation, expected.tracking_error_orientation, 1e-12);
+}
+
 TEST(Pipeline, TrackingOrientationFault) {
   PipelineParams p = params();
   p.max_tracking_error_orientation = 0.01;
@@ -708,6 +770,9 @@ TEST(Pipeline, StepNeitherAllocatesNorThrows) {
     wrenches[2100].reading_sensor(1) = std::numeric_limits<double>::quiet_NaN();
     wrenches[2200].t += 0.5;                                            // stamped in the future
     poses[2300].q_base_flange.coeffs() *= 2.0;                          // not unit
+    const ProgramMotion still{cell.pose, cell.pose};                    // a program at rest
+    ProgramMotion invalid = still;
+    invalid.base_flange_now.q.coeffs() *= 2.0;
     test::AllocationCounter allocations;
     for (std::size_t k = 0; k < poses.size(); ++k) {
       double t = poses[k].t;
@@ -715,7 +780,8 @@ TEST(Pipeline, StepNeitherAllocatesNorThrows) {
       if (k == 2600) t = poses[k - 1].t;                                // time not advancing
       if (k >= 2700 && k < 2710) t += 0.1;                              // a stall, then back
       const bool enabled = k < 3000 || k > 3100;
-      pipeline.step(t, k > 1000 && k % 500 == 7 ? nullptr : &poses[k], &wrenches[k], enabled);
+      pipeline.step(t, k > 1000 && k % 500 == 7 ? nullptr : &poses[k], &wrenches[k], enabled,
+                    k == 4000 ? &invalid : k > 3500 ? &still : nullptr);
       if (k % 250 == 0) pipeline.acknowledge();
       if (k == 1500 || k == 5000) pipeline.request_offset_estimation();
     }
@@ -726,7 +792,7 @@ TEST(Pipeline, StepNeitherAllocatesNorThrows) {
     // Every branch was taken.
     for (const std::uint32_t bit : {kFaultPoseMissing, kFaultPoseInvalid, kFaultWrenchInvalid,
                                     kFaultSaturated, kFaultTime, kFaultTrackingPosition,
-                                    kFaultNotEnabled})
+                                    kFaultNotEnabled, kFaultProgramInvalid})
       EXPECT_GT(log.events[static_cast<std::size_t>(std::countr_zero(bit))], 0u) << fault_name(bit);
   }
 }

@@ -73,6 +73,9 @@ struct WrenchSample {
 ///   p = ref.p + (now.p − start.p),   q = ref.q · start.q⁻¹ · now.q   (base frame),
 /// so the measured pose {p̂, q̂} stands for the reference {p̂ − (now.p − start.p), q̂ · now.q⁻¹ ·
 /// start.q}: the tracking error and the held reference's moves to the robot use that one.
+/// Both poses are checked like a measured one: finite, |‖q‖ − 1| ≤ kQuaternionNormTolerance
+/// (then q is normalised). A program that fails is kFaultProgramInvalid and is not used: the
+/// last accepted one stays in force.
 struct ProgramMotion {
   Pose base_flange_start;  ///< programmed flange pose when the corrections started (base frame)
   Pose base_flange_now;    ///< programmed flange pose of this step (base frame)
@@ -96,8 +99,12 @@ enum Fault : std::uint32_t {
   kFaultTrackingPosition = 1u << 8,     ///< ‖p_ref − p̂‖ > max_tracking_error_position
   kFaultTrackingOrientation = 1u << 9,  ///< ∠(q_ref, q̂) > max_tracking_error_orientation
   kFaultNotEnabled = 1u << 10,          ///< enabling_input configured and not held
+  /// The step's ProgramMotion was rejected (non-finite, a quaternion not unit): the last
+  /// accepted program stays in use; without it the tracking error and the held reference's
+  /// move to the robot would take the program's motion for the robot's.
+  kFaultProgramInvalid = 1u << 11,
 };
-inline constexpr int kFaultCount = 11;  ///< bits 0 … kFaultCount − 1 are used
+inline constexpr int kFaultCount = 12;  ///< bits 0 … kFaultCount − 1 are used
 
 /// The name of one fault bit ("pose_missing", …; "" for anything else).
 const char* fault_name(std::uint32_t bit) noexcept;
@@ -136,6 +143,9 @@ struct PipelineOutput {
   Status differentiator_status = Status::kNotReady;
   Status contact_status = Status::kNotReady;
   Status admittance_status = Status::kNotReady;
+  /// The step's ProgramMotion: kOk (used, or none given), kNonFinite or kBadQuaternion
+  /// (rejected: kFaultProgramInvalid).
+  Status program_status = Status::kOk;
 };
 
 /// Per step at time t (s), with the newest pose and reading (nullptr when missing):
@@ -203,7 +213,8 @@ class Pipeline {
 
   /// `enabled`: the enabling input is held; used only with params.enabling_input (then a
   /// released input, including the default false, is kFaultNotEnabled). `program`: the robot's
-  /// own programmed motion this step, nullptr when its program stands still (ProgramMotion).
+  /// own programmed motion this step, nullptr when its program stands still (ProgramMotion);
+  /// an invalid one is kFaultProgramInvalid and leaves the program last accepted in use.
   const PipelineOutput& step(double t, const estimation::FlangePoseSample* pose,
                              const WrenchSample* wrench, bool enabled = false,
                              const ProgramMotion* program = nullptr) noexcept;
@@ -225,6 +236,7 @@ class Pipeline {
   const Params& params() const noexcept { return params_; }
 
  private:
+  std::uint32_t feed_program(const ProgramMotion* program) noexcept;
   std::uint32_t feed_pose(double t, const estimation::FlangePoseSample* pose) noexcept;
   std::uint32_t feed_wrench(double t, const WrenchSample* wrench) noexcept;
   std::uint32_t check_tracking() noexcept;
@@ -261,8 +273,10 @@ class Pipeline {
   int history_size_ = 0;
   int history_head_ = 0;
   MotionEstimate reading_motion_;
-  bool have_program_ = false;  ///< this step's ProgramMotion was given
-  ProgramMotion program_;
+  /// A ProgramMotion is in force: this step's, or the last accepted one if this step's was
+  /// rejected (false when the step gave none).
+  bool have_program_ = false;
+  ProgramMotion program_;  ///< ... its quaternions normalised
   PipelineOutput output_;
 };
 
