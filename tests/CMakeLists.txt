@@ -23,6 +23,7 @@ add_library(loadcomp_test_support STATIC support/allocation_counter.cpp)
 target_include_directories(loadcomp_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(loadcomp_test_support PUBLIC loadcomp::loadcomp GTest::gtest)
 loadcomp_add_test(allocation_counter_test support/allocation_counter_test.cpp)
+loadcomp_add_test(types_test core/types_test.cpp)
 
 loadcomp_add_test(quaternion_test math/quaternion_test.cpp LIBS loadcomp::sim)
 loadcomp_add_test(so3_test estimation/so3_test.cpp)

@@ -212,7 +212,7 @@ ServoFitReport fit_servo_log(const std::string& in_path, const ServoFitOptions& 
   const auto sensor = [&](const double* c) {
     const Eigen::Quaterniond q_base_flange = Eigen::Quaterniond(c[3], c[4], c[5], c[6]).normalized();
     const Eigen::Vector3d p_base_flange = options.position_scale * Eigen::Vector3d(c[0], c[1], c[2]);
-    return Pose{p_base_flange + q_base_flange * f2s.p, q_base_flange * f2s.q.normalized()};
+    return compose({p_base_flange, q_base_flange}, {f2s.p, f2s.q.normalized()});
   };
   std::uint64_t unusable = 0;
   while (reader.next(v)) {

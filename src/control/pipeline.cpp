@@ -215,15 +215,15 @@ std::uint32_t Pipeline::feed_wrench(double t, const WrenchSample* wrench) noexce
 
 Pose Pipeline::robot_as_reference() const noexcept {
   const estimation::PoseDerivatives& m = differentiator_.estimate();
-  if (!have_program_) return {m.p_base_sensor, m.q_base_sensor};
+  const Pose base_sensor{m.p_base_sensor, m.q_base_sensor};
+  if (!have_program_) return base_sensor;
   const Pose& flange_to_sensor = params_.differentiator.flange_to_sensor;
   const Pose& start = program_.base_flange_start;
   const Pose& now = program_.base_flange_now;
-  const Eigen::Quaterniond q_flange = m.q_base_sensor * flange_to_sensor.q.conjugate();
-  const Eigen::Vector3d p_flange = m.p_base_sensor - q_flange * flange_to_sensor.p;
-  const Eigen::Quaterniond q_ref = (q_flange * now.q.conjugate() * start.q).normalized();
-  const Eigen::Vector3d p_ref = p_flange - (now.p - start.p);
-  return {p_ref + q_ref * flange_to_sensor.p, (q_ref * flange_to_sensor.q).normalized()};
+  const Pose base_flange = compose(base_sensor, inverse(flange_to_sensor));
+  const Pose base_flange_ref{base_flange.p - (now.p - start.p),
+                             (base_flange.q * now.q.conjugate() * start.q).normalized()};
+  return compose(base_flange_ref, flange_to_sensor);
 }
 
 std::uint32_t Pipeline::check_tracking() noexcept {
@@ -321,8 +321,7 @@ void Pipeline::publish() noexcept {
   const AdmittanceReference& ref = admittance_.reference();
   const Pose& flange_to_sensor = params_.differentiator.flange_to_sensor;
   out.base_sensor_ref = {ref.p_base_ref, ref.q_base_ref};
-  out.base_flange_ref.q = ref.q_base_ref * flange_to_sensor.q.conjugate();
-  out.base_flange_ref.p = ref.p_base_ref - out.base_flange_ref.q * flange_to_sensor.p;
+  out.base_flange_ref = compose(out.base_sensor_ref, inverse(flange_to_sensor));
 }
 
 const PipelineOutput& Pipeline::step(double t, const estimation::FlangePoseSample* pose,

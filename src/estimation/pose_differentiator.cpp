@@ -203,9 +203,7 @@ Status check(const FlangePoseSample& sample) noexcept {
 }
 
 Pose sensor_pose(const FlangePoseSample& sample, const Pose& flange_to_sensor) noexcept {
-  const Eigen::Quaterniond q_base_flange = sample.q_base_flange.normalized();
-  return {sample.p_base_flange + q_base_flange * flange_to_sensor.p,
-          q_base_flange * flange_to_sensor.q};
+  return compose({sample.p_base_flange, sample.q_base_flange.normalized()}, flange_to_sensor);
 }
 
 }  // namespace

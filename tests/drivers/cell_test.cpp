@@ -158,9 +158,7 @@ class EgmWithKnownProgram final : public drivers::Robot {
     const trajectory::Trajectory& program = *emulator_.program;
     const double tau = std::clamp(t - emulator_.program_delay, 0.0, program.duration());
     const trajectory::TrajectoryPoint m = program.at(tau);
-    const Pose& flange_to_sensor = emulator_.world.robot.flange_to_sensor;
-    const Eigen::Quaterniond q = (m.q_base * flange_to_sensor.q.conjugate()).normalized();
-    return {m.p_base - q * flange_to_sensor.p, q};
+    return compose({m.p_base, m.q_base}, inverse(emulator_.world.robot.flange_to_sensor));
   }
 
   drivers::AbbEgmRobot egm_;

@@ -31,18 +31,6 @@ namespace rsi = drivers::rsi;
 constexpr double kDegree = M_PI / 180.0;
 constexpr std::uint32_t kSaturationStatus = netft::kStatusErrorSummary | netft::kStatusSaturation;
 
-/// The flange pose of a sensor pose: P_base_flange = P_base_sensor ⊗ P_flange_sensor⁻¹.
-Pose flange_of(const Pose& sensor, const Pose& flange_to_sensor) {
-  Pose f;
-  f.q = (sensor.q * flange_to_sensor.q.conjugate()).normalized();
-  f.p = sensor.p - f.q * flange_to_sensor.p;
-  return f;
-}
-
-Pose sensor_of(const Pose& flange, const Pose& flange_to_sensor) {
-  return {flange.p + flange.q * flange_to_sensor.p, (flange.q * flange_to_sensor.q).normalized()};
-}
-
 /// q in the hemisphere of `reference`.
 Eigen::Quaterniond near(const Eigen::Quaterniond& q, const Eigen::Quaterniond& reference) {
   return q.dot(reference) < 0.0 ? Eigen::Quaterniond(-q.coeffs()) : q;
@@ -141,7 +129,7 @@ struct CellEmulator::State {
     robot.reset(start);
     payload.reset(robot.motion());
     command_previous = command = start;
-    egm_goal = egm_filtered = egm_start = flange_of(start, p.world.robot.flange_to_sensor);
+    egm_goal = egm_filtered = egm_start = compose(start, inverse(p.world.robot.flange_to_sensor));
   }
 
   Pose program_at(double t) const {
@@ -350,10 +338,10 @@ struct CellEmulator::State {
     }
     const Pose& flange_to_sensor = params.world.robot.flange_to_sensor;
     const Pose programmed = program_at(t);
-    const Pose programmed_flange = flange_of(programmed, flange_to_sensor);
+    const Pose programmed_flange = compose(programmed, inverse(flange_to_sensor));
     const Pose commanded_flange{programmed_flange.p + total_p,
                                 (drivers::from_zyx_angles(total_abc) * programmed_flange.q).normalized()};
-    const Pose commanded_sensor = sensor_of(commanded_flange, flange_to_sensor);
+    const Pose commanded_sensor = compose(commanded_flange, flange_to_sensor);
     const double jump = (commanded_sensor.p - command.p).norm();
     const double turn = angle_between(commanded_sensor.q, command.q);
     if (jump > rp.max_step || turn > rp.max_angle_step) {
@@ -449,7 +437,7 @@ struct CellEmulator::State {
     const bool running = !motors_off && !egm_ending && t >= rp.run_delay;
     if (running && !egm_started) {
       egm_started = true;
-      egm_start = flange_of({robot.motion().p_base, robot.motion().q_base}, flange_to_sensor);
+      egm_start = compose({robot.motion().p_base, robot.motion().q_base}, inverse(flange_to_sensor));
       t_run = t;
     }
     if (running) {
@@ -485,7 +473,7 @@ struct CellEmulator::State {
         egm_ramp_from = egm_filtered;
       }
     } else if (!egm_started) {
-      egm_goal = flange_of(program_at(0.0), flange_to_sensor);
+      egm_goal = compose(program_at(0.0), inverse(flange_to_sensor));
     }
     if (motors_off && !egm_motors_off) {
       egm_motors_off = true;
@@ -502,15 +490,15 @@ struct CellEmulator::State {
     // The pose EGM moves to: loadcomp's target with the program's motion since its start
     // superposed as RSI superposes corrections on a KRL motion (control::ProgramMotion). Real
     // position guidance has no program of its own; this one moves the payload in free motion.
-    const Pose program0 = flange_of(program_at(0.0), flange_to_sensor);
-    const Pose program = flange_of(program_at(t), flange_to_sensor);
+    const Pose program0 = compose(program_at(0.0), inverse(flange_to_sensor));
+    const Pose program = compose(program_at(t), inverse(flange_to_sensor));
     Pose goal{egm_goal.p + (program.p - program0.p),
               (egm_goal.q * program0.q.conjugate() * program.q).normalized()};
     if (egm_ending) {
       const double s_ramp = std::min(1.0, (t - t_ending) / rp.ramp_out_time);
       goal = {egm_ramp_from.p + s_ramp * (egm_start.p - egm_ramp_from.p),
               egm_ramp_from.q.slerp(s_ramp, near(egm_start.q, egm_ramp_from.q))};
-      if (s_ramp >= 1.0 && (robot.motion().p_base - sensor_of(egm_start, flange_to_sensor).p).norm() < 1e-4)
+      if (s_ramp >= 1.0 && (robot.motion().p_base - compose(egm_start, flange_to_sensor).p).norm() < 1e-4)
         return false;
     }
     if (k == 0) egm_filtered = goal;
@@ -529,7 +517,7 @@ struct CellEmulator::State {
                                       : q_f};
       egm_filtered.q.normalize();
       command_previous = command;
-      command = sensor_of(egm_filtered, flange_to_sensor);
+      command = compose(egm_filtered, flange_to_sensor);
     } else {
       command_previous = command = {robot.motion().p_base, robot.motion().q_base};  // brakes
     }
@@ -573,7 +561,7 @@ struct CellEmulator::State {
     t_sent = drivers::monotonic_now() - t0;
     ++report->cycles;
 
-    sample.programmed = sensor_of(program, flange_to_sensor);
+    sample.programmed = compose(program, flange_to_sensor);
     sample.commanded = command;
     sample.actual = {robot.motion().p_base, robot.motion().q_base};
     sample.human_force_base = human.force_base(t);

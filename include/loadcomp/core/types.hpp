@@ -23,4 +23,18 @@ struct Pose {
   Eigen::Quaterniond q = Eigen::Quaterniond::Identity();      ///< unit
 };
 
+/// P_a_c = P_a_b ⊗ P_b_c:  p_a_c = p_a_b + R_a_b·p_b_c,  q_a_c = q_a_b ⊗ q_b_c (normalised, so
+/// that rounding does not build up). The sensor pose of a flange pose is
+/// compose(base_flange, flange_to_sensor). Real-time safe.
+inline Pose compose(const Pose& a_b, const Pose& b_c) noexcept {
+  return {a_b.p + a_b.q * b_c.p, (a_b.q * b_c.q).normalized()};
+}
+
+/// P_b_a = P_a_b⁻¹:  p_b_a = −R_a_b⁻¹·p_a_b,  q_b_a = q_a_b⁻¹ (the conjugate). The flange pose
+/// of a sensor pose is compose(base_sensor, inverse(flange_to_sensor)). Real-time safe.
+inline Pose inverse(const Pose& a_b) noexcept {
+  const Eigen::Quaterniond q_b_a = a_b.q.conjugate();
+  return {-(q_b_a * a_b.p), q_b_a};
+}
+
 }  // namespace loadcomp
