@@ -226,12 +226,11 @@ Pose Pipeline::robot_as_reference() const noexcept {
   return compose(base_flange_ref, flange_to_sensor);
 }
 
-std::uint32_t Pipeline::check_tracking() noexcept {
+std::uint32_t Pipeline::check_tracking(const Pose& measured) noexcept {
   PipelineOutput& out = output_;
   out.tracking_error_position = out.tracking_error_orientation = 0.0;
   if (!reference_started_ || !differentiator_.initialized()) return kFaultNone;
   const AdmittanceReference& ref = admittance_.reference();  // what the robot was last sent
-  const Pose measured = robot_as_reference();
   out.tracking_error_position = (ref.p_base_ref - measured.p).norm();
   out.tracking_error_orientation = ref.q_base_ref.angularDistance(measured.q);
   std::uint32_t faults = kFaultNone;
@@ -263,7 +262,7 @@ void Pipeline::record(std::uint32_t faults, double t) noexcept {
   acknowledged_ = false;
 }
 
-void Pipeline::supervise(std::uint32_t faults, double t) noexcept {
+void Pipeline::supervise(std::uint32_t faults, double t, const Pose& robot) noexcept {
   if (offset_hold_) {
     if (!offset_restarted_ && admittance_.at_rest()) {
       contact_.restart_offset_estimation();
@@ -288,7 +287,7 @@ void Pipeline::supervise(std::uint32_t faults, double t) noexcept {
   if (!at_rest) {
     t_rest_ = t;
   } else if (!settled_ && t - t_rest_ >= params_.resume_delay &&
-             accepted(admittance_.reset(robot_as_reference()))) {
+             accepted(admittance_.reset(robot))) {
     admittance_.stop();
     differentiator_.restart_servo();  // the model followed the references, not the robot
     settled_ = true;
@@ -306,7 +305,7 @@ void Pipeline::supervise(std::uint32_t faults, double t) noexcept {
   // moving (its own program, its lag) would jump by the robot's motion since.
   if (t - t_quiet_ < params_.resume_delay || !settled_) return;
   // Restart at rest from the measured pose: the robot is not sent back to the held reference.
-  if (accepted(admittance_.reset(robot_as_reference()))) held_ = latched_ = acknowledged_ = false;
+  if (accepted(admittance_.reset(robot))) held_ = latched_ = acknowledged_ = false;
 }
 
 void Pipeline::publish() noexcept {
@@ -342,7 +341,10 @@ const PipelineOutput& Pipeline::step(double t, const estimation::FlangePoseSampl
     t_step_ = t;
     faults |= feed_pose(t, pose) | feed_wrench(t, wrench);
   }
-  faults |= check_tracking();
+  // The robot as a reference, from this step's pose and program, for every use below
+  // (restart_servo() leaves the estimated pose where it was, to rounding).
+  const Pose robot = robot_as_reference();
+  faults |= check_tracking(robot);
   if (params_.enabling_input && !enabled) faults |= kFaultNotEnabled;
   out.t = t_step_;
   out.faults = faults;
@@ -352,10 +354,10 @@ const PipelineOutput& Pipeline::step(double t, const estimation::FlangePoseSampl
   running_ = running_ || (reference_started_ && contact.offset_ready);
   record(faults, t_step_);
   if (!reference_started_ && differentiator_.initialized()) {
-    out.admittance_status = admittance_.reset(robot_as_reference());
+    out.admittance_status = admittance_.reset(robot);
     reference_started_ = accepted(out.admittance_status);
   } else if (reference_started_) {
-    supervise(faults, t_step_);
+    supervise(faults, t_step_, robot);
     const Vector6d input =
         held_ || !contact.offset_ready ? Vector6d::Zero().eval() : contact.human;
     out.admittance_status = admittance_.update(input, motion.q_base_sensor, dt);

@@ -239,10 +239,13 @@ class Pipeline {
   std::uint32_t feed_program(const ProgramMotion* program) noexcept;
   std::uint32_t feed_pose(double t, const estimation::FlangePoseSample* pose) noexcept;
   std::uint32_t feed_wrench(double t, const WrenchSample* wrench) noexcept;
-  std::uint32_t check_tracking() noexcept;
+  /// `measured`: this step's robot_as_reference().
+  std::uint32_t check_tracking(const Pose& measured) noexcept;
   void record(std::uint32_t faults, double t) noexcept;
-  void supervise(std::uint32_t faults, double t) noexcept;
-  /// The estimated sensor pose as the reference that puts the robot there (ProgramMotion).
+  /// `robot`: this step's robot_as_reference().
+  void supervise(std::uint32_t faults, double t, const Pose& robot) noexcept;
+  /// The estimated sensor pose as the reference that puts the robot there (ProgramMotion);
+  /// computed once per step, once the inputs are fed.
   Pose robot_as_reference() const noexcept;
   /// The differentiator's estimate at time t (see the class comment).
   void motion_at(double t) noexcept;
