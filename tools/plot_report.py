@@ -55,6 +55,22 @@ def mark_offset_window(g, t_end, label=True):
               label="offset window (outputs held at 0)" if label else None)
 
 
+def twin_axis(g, t, values, label, ylabel, color="darkgreen"):
+    """A right-hand axis on `g` with one curve on its own scale, axis label and ticks in its colour."""
+    z = g.twinx()
+    z.plot(t, values, color=color, lw=1.0, label=label)
+    z.set_ylabel(ylabel, color=color)
+    z.tick_params(axis="y", colors=color)
+    return z
+
+
+def legend_entries(g, twin):
+    """The legend handles and labels of `g` followed by those of its twin axis."""
+    handles, labels = g.get_legend_handles_labels()
+    twin_handles, twin_labels = twin.get_legend_handles_labels()
+    return handles + twin_handles, labels + twin_labels
+
+
 def zoom_window(t, length=2.0):
     """A window of `length` s in the middle of the run."""
     mid = 0.5 * (t[0] + t[-1]) + 1.0
@@ -165,6 +181,7 @@ def identification_fig(d, out):
     t = d["t"]
     offset_end = offset_window_end(t, d["contact_fx"])
     fig, ax = plt.subplots(3, 1, figsize=(12, 7.5), sharex=True)
+    twins = []
     for i, n in enumerate(WRENCH[:3]):
         g = ax[i]
         mark_offset_window(g, offset_end, label=i == 0)
@@ -175,19 +192,14 @@ def identification_fig(d, out):
         g.set_ylabel(f"{n} (N)")
         g.grid(alpha=0.3)
         # The identified parameters' difference is far smaller: on its own scale, in mN.
-        z = g.twinx()
-        z.plot(t, 1e3 * (d["model0_" + n] - d["contact_" + n]), color="darkgreen", lw=1.0,
-               label="identified Φ − true Φ (right axis, mN)")
-        z.set_ylabel("identified − true (mN)", color="darkgreen")
-        z.tick_params(axis="y", colors="darkgreen")
+        z = twin_axis(g, t, 1e3 * (d["model0_" + n] - d["contact_" + n]),
+                      "identified Φ − true Φ (right axis, mN)", "identified − true (mN)")
+        twins.append(z)
         lim = 1.1 * np.max(np.abs(g.get_ylim()))
         g.set_ylim(-lim, lim)
         zlim = 1.1 * np.max(np.abs(z.get_ylim()))
         z.set_ylim(-zlim, zlim)
-    handles, labels = ax[0].get_legend_handles_labels()
-    twin = [a for a in fig.axes if a not in ax]
-    zh, zl = twin[0].get_legend_handles_labels()
-    ax[0].legend(handles + zh, labels + zl, loc="upper right", ncol=4, fontsize=8)
+    ax[0].legend(*legend_entries(ax[0], twins[0]), loc="upper right", ncol=4, fontsize=8)
     ax[2].set_xlabel("time (s)")
     fig.suptitle("Free motion: what each set of load parameters adds to the contact residual of the true ones (raw Eq. 30)")
     fig.tight_layout()
@@ -197,6 +209,7 @@ def identification_fig(d, out):
 def fig7(d, out):
     t = d["t"]
     fig, ax = plt.subplots(6, 1, figsize=(12, 12.5), sharex=True)
+    twins = []
     for i, n in enumerate(WRENCH):
         g = ax[i]
         th, fm, c = d["threshold_" + n], d["fmin_" + n], d["contact_" + n]
@@ -213,15 +226,10 @@ def fig7(d, out):
         lim = 1.15 * max(np.max(th), np.max(np.abs(c)), np.max(fm))
         g.set_ylim(-lim, lim)
         # The band's adaptation is small against its noise floor: F_th on its own scale.
-        z = g.twinx()
-        z.plot(t, th, color="darkgreen", lw=1.0, label="F_th, right axis (zoomed)")
-        z.set_ylabel(f"F_th ({unit})", color="darkgreen")
-        z.tick_params(axis="y", colors="darkgreen")
+        z = twin_axis(g, t, th, "F_th, right axis (zoomed)", f"F_th ({unit})")
         z.ticklabel_format(axis="y", useOffset=False)
-    handles, labels = ax[0].get_legend_handles_labels()
-    twin = [a for a in fig.axes if a not in ax]
-    zh, zl = twin[0].get_legend_handles_labels()
-    fig.legend(handles + zh, labels + zl, loc="upper center", ncol=5, fontsize=8,
+        twins.append(z)
+    fig.legend(*legend_entries(ax[0], twins[0]), loc="upper center", ncol=5, fontsize=8,
                bbox_to_anchor=(0.5, 0.965))
     ax[-1].set_xlabel("time (s)")
     fig.suptitle("Fig. 7 — free motion with 2 % load-parameter errors: raw contact estimate vs thresholds (no contact)")
