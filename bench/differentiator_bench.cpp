@@ -311,6 +311,28 @@ void BM_PoseDifferentiatorServoCycle(benchmark::State& state) {
 }
 BENCHMARK(BM_PoseDifferentiatorServoCycle);
 
+/// With an IMU (eskf; arg 0 the paper's model, 1 constant_jerk): one IMU sample and one pose
+/// update per cycle, both filters corrected by the gyro and the accelerometer.
+void BM_PoseDifferentiatorImuCycle(benchmark::State& state) {
+  PoseDifferentiatorParams params;
+  params.nominal_dt = kDt;
+  if (state.range(0) == 1) params.model = DifferentiatorModel::kConstantJerk;
+  params.angular.filter = AngularFilter::kEskf;
+  params.imu.enabled = true;
+  PoseDifferentiator d(params);
+  d.update(stream()[0]);
+  Cursor cursor;
+  loadcomp::ImuSample imu{0.0, Eigen::Vector3d(0.01, -0.02, 0.03), Eigen::Vector3d(0.1, 0.2, 9.81)};
+  for (auto _ : state) {
+    const auto& sample = cursor.next();
+    imu.t = sample.t - 1e-4;
+    benchmark::DoNotOptimize(d.imu(imu));
+    benchmark::DoNotOptimize(d.update(sample));
+    benchmark::DoNotOptimize(d.estimate());
+  }
+}
+BENCHMARK(BM_PoseDifferentiatorImuCycle)->Arg(0)->Arg(1);
+
 void BM_KdlDifferentiatorUpdate(benchmark::State& state) {
   loadcomp::baseline::KdlDifferentiator d({});
   d.update(stream()[0]);

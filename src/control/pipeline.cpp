@@ -35,9 +35,17 @@ MotionEstimate between(const MotionEstimate& a, const MotionEstimate& b, double 
   return m;
 }
 
-/// Faults after which the differentiator's pose is not the robot's current one.
+/// Faults after which robot_as_reference() may not be where the robot is now: the
+/// differentiator's pose is not its current one, or the program in use is not this step's.
 constexpr std::uint32_t kPoseFaults =
-    kFaultPoseMissing | kFaultPoseStale | kFaultPoseInvalid | kFaultTime;
+    kFaultPoseMissing | kFaultPoseStale | kFaultPoseInvalid | kFaultTime | kFaultProgramInvalid;
+
+/// A pose from outside: kNonFinite, kBadQuaternion (|‖q‖ − 1| > kQuaternionNormTolerance) or kOk.
+Status check(const Pose& pose) noexcept {
+  if (!pose.p.allFinite() || !pose.q.coeffs().allFinite()) return Status::kNonFinite;
+  if (std::abs(pose.q.norm() - 1.0) > kQuaternionNormTolerance) return Status::kBadQuaternion;
+  return Status::kOk;
+}
 
 void require_limit(double value, const char* field) {
   require(value > 0.0, field, "must be positive (or +inf for no limit)");
@@ -58,6 +66,7 @@ const char* fault_name(std::uint32_t bit) noexcept {
     case kFaultTrackingPosition: return "tracking_position";
     case kFaultTrackingOrientation: return "tracking_orientation";
     case kFaultNotEnabled: return "not_enabled";
+    case kFaultProgramInvalid: return "program_invalid";
     case kFaultImu: return "imu";
     default: return "";
   }
@@ -94,7 +103,7 @@ void Pipeline::reset() noexcept {
   differentiator_.reset();
   contact_.reset();
   started_ = reference_started_ = running_ = latched_ = held_ = acknowledged_ = false;
-  offset_hold_ = offset_restarted_ = have_pose_ = have_wrench_ = false;
+  offset_hold_ = offset_restarted_ = have_pose_ = have_wrench_ = have_program_ = false;
   have_imu_ = imu_rejected_ = false;
   previous_faults_ = kFaultNone;
   history_size_ = 0;
@@ -129,6 +138,23 @@ Status Pipeline::imu(const ImuSample& sample) noexcept {
 std::uint32_t Pipeline::check_imu(double t) const noexcept {
   if (!params_.differentiator.imu.enabled || !differentiator_.initialized()) return kFaultNone;
   if (imu_rejected_ || !have_imu_ || t - t_imu_ > params_.max_input_age) return kFaultImu;
+  return kFaultNone;
+}
+
+std::uint32_t Pipeline::feed_program(const ProgramMotion* program) noexcept {
+  output_.program_status = Status::kOk;
+  if (program == nullptr) {
+    have_program_ = false;
+    return kFaultNone;
+  }
+  Status s = check(program->base_flange_start);
+  if (s == Status::kOk) s = check(program->base_flange_now);
+  output_.program_status = s;
+  if (s != Status::kOk) return kFaultProgramInvalid;  // the program in force stays
+  have_program_ = true;
+  program_ = *program;
+  program_.base_flange_start.q.normalize();
+  program_.base_flange_now.q.normalize();
   return kFaultNone;
 }
 
@@ -209,23 +235,22 @@ std::uint32_t Pipeline::feed_wrench(double t, const WrenchSample* wrench) noexce
 
 Pose Pipeline::robot_as_reference() const noexcept {
   const estimation::PoseDerivatives& m = differentiator_.estimate();
-  if (!have_program_) return {m.p_base_sensor, m.q_base_sensor};
+  const Pose base_sensor{m.p_base_sensor, m.q_base_sensor};
+  if (!have_program_) return base_sensor;
   const Pose& flange_to_sensor = params_.differentiator.flange_to_sensor;
   const Pose& start = program_.base_flange_start;
   const Pose& now = program_.base_flange_now;
-  const Eigen::Quaterniond q_flange = m.q_base_sensor * flange_to_sensor.q.conjugate();
-  const Eigen::Vector3d p_flange = m.p_base_sensor - q_flange * flange_to_sensor.p;
-  const Eigen::Quaterniond q_ref = (q_flange * now.q.conjugate() * start.q).normalized();
-  const Eigen::Vector3d p_ref = p_flange - (now.p - start.p);
-  return {p_ref + q_ref * flange_to_sensor.p, (q_ref * flange_to_sensor.q).normalized()};
+  const Pose base_flange = compose(base_sensor, inverse(flange_to_sensor));
+  const Pose base_flange_ref{base_flange.p - (now.p - start.p),
+                             (base_flange.q * now.q.conjugate() * start.q).normalized()};
+  return compose(base_flange_ref, flange_to_sensor);
 }
 
-std::uint32_t Pipeline::check_tracking() noexcept {
+std::uint32_t Pipeline::check_tracking(const Pose& measured) noexcept {
   PipelineOutput& out = output_;
   out.tracking_error_position = out.tracking_error_orientation = 0.0;
   if (!reference_started_ || !differentiator_.initialized()) return kFaultNone;
   const AdmittanceReference& ref = admittance_.reference();  // what the robot was last sent
-  const Pose measured = robot_as_reference();
   out.tracking_error_position = (ref.p_base_ref - measured.p).norm();
   out.tracking_error_orientation = ref.q_base_ref.angularDistance(measured.q);
   std::uint32_t faults = kFaultNone;
@@ -257,7 +282,7 @@ void Pipeline::record(std::uint32_t faults, double t) noexcept {
   acknowledged_ = false;
 }
 
-void Pipeline::supervise(std::uint32_t faults, double t) noexcept {
+void Pipeline::supervise(std::uint32_t faults, double t, const Pose& robot) noexcept {
   if (offset_hold_) {
     if (!offset_restarted_ && admittance_.at_rest()) {
       contact_.restart_offset_estimation();
@@ -282,7 +307,7 @@ void Pipeline::supervise(std::uint32_t faults, double t) noexcept {
   if (!at_rest) {
     t_rest_ = t;
   } else if (!settled_ && t - t_rest_ >= params_.resume_delay &&
-             accepted(admittance_.reset(robot_as_reference()))) {
+             accepted(admittance_.reset(robot))) {
     admittance_.stop();
     differentiator_.restart_servo();  // the model followed the references, not the robot
     settled_ = true;
@@ -300,7 +325,7 @@ void Pipeline::supervise(std::uint32_t faults, double t) noexcept {
   // moving (its own program, its lag) would jump by the robot's motion since.
   if (t - t_quiet_ < params_.resume_delay || !settled_) return;
   // Restart at rest from the measured pose: the robot is not sent back to the held reference.
-  if (accepted(admittance_.reset(robot_as_reference()))) held_ = latched_ = acknowledged_ = false;
+  if (accepted(admittance_.reset(robot))) held_ = latched_ = acknowledged_ = false;
 }
 
 void Pipeline::publish() noexcept {
@@ -315,34 +340,31 @@ void Pipeline::publish() noexcept {
   const AdmittanceReference& ref = admittance_.reference();
   const Pose& flange_to_sensor = params_.differentiator.flange_to_sensor;
   out.base_sensor_ref = {ref.p_base_ref, ref.q_base_ref};
-  out.base_flange_ref.q = ref.q_base_ref * flange_to_sensor.q.conjugate();
-  out.base_flange_ref.p = ref.p_base_ref - out.base_flange_ref.q * flange_to_sensor.p;
+  out.base_flange_ref = compose(out.base_sensor_ref, inverse(flange_to_sensor));
 }
 
 const PipelineOutput& Pipeline::step(double t, const estimation::FlangePoseSample* pose,
                                      const WrenchSample* wrench, bool enabled,
                                      const ProgramMotion* program) noexcept {
   PipelineOutput& out = output_;
-  have_program_ = program != nullptr && program->base_flange_start.p.allFinite() &&
-                  program->base_flange_now.p.allFinite() &&
-                  std::abs(program->base_flange_start.q.norm() - 1.0) < 1e-6 &&
-                  std::abs(program->base_flange_now.q.norm() - 1.0) < 1e-6;
-  if (have_program_) program_ = *program;
-  std::uint32_t faults = kFaultNone;
+  std::uint32_t faults = feed_program(program);
   double dt = params_.differentiator.nominal_dt;  // the stop of a step whose time is unusable
   if (!std::isfinite(t) || (started_ && !(t > t_step_))) {
-    faults = kFaultTime;  // the inputs are not fed: their age cannot be judged
+    faults |= kFaultTime;  // the pose and the reading are not fed: their age cannot be judged
   } else {
     if (started_ && t - t_step_ <= params_.max_input_age) {
       dt = t - t_step_;
     } else if (started_) {
-      faults = kFaultTime;  // a stalled loop
+      faults |= kFaultTime;  // a stalled loop
     }
     started_ = true;
     t_step_ = t;
     faults |= feed_pose(t, pose) | feed_wrench(t, wrench) | check_imu(t);
   }
-  faults |= check_tracking();
+  // The robot as a reference, from this step's pose and program, for every use below
+  // (restart_servo() leaves the estimated pose where it was, to rounding).
+  const Pose robot = robot_as_reference();
+  faults |= check_tracking(robot);
   if (params_.enabling_input && !enabled) faults |= kFaultNotEnabled;
   out.t = t_step_;
   out.faults = faults;
@@ -352,10 +374,10 @@ const PipelineOutput& Pipeline::step(double t, const estimation::FlangePoseSampl
   running_ = running_ || (reference_started_ && contact.offset_ready);
   record(faults, t_step_);
   if (!reference_started_ && differentiator_.initialized()) {
-    out.admittance_status = admittance_.reset(robot_as_reference());
+    out.admittance_status = admittance_.reset(robot);
     reference_started_ = accepted(out.admittance_status);
   } else if (reference_started_) {
-    supervise(faults, t_step_);
+    supervise(faults, t_step_, robot);
     const Vector6d input =
         held_ || !contact.offset_ready ? Vector6d::Zero().eval() : contact.human;
     out.admittance_status = admittance_.update(input, motion.q_base_sensor, dt);
