@@ -67,6 +67,9 @@ control::PipelineParams ClosedLoop::controller_params(const Params& p,
   c.contact.compensation.g_base = p.sensor.g_base;
   c.contact.compensation.reading = p.sensor.reading;
   c.contact.sensor_range = p.sensor.range;
+  c.differentiator.imu.sensor_to_imu = {p.imu.p_sensor_imu, p.imu.q_sensor_imu};
+  c.differentiator.imu.rate = p.imu.rate;
+  c.differentiator.imu.g_base = p.sensor.g_base;
   if (p.mode == LoopMode::kOpen)
     c.max_tracking_error_position = c.max_tracking_error_orientation = control::kNoLimit;
   return c;
@@ -175,8 +178,11 @@ bool ClosedLoop::step() {
   }
   if (active(FaultInjection::kReadingMissing, t)) wrench_in = nullptr;
 
-  if (params_.imu.enabled)
-    imu_.sample_at(t, [this](double t_k) { return period_motion(t_k); });
+  if (params_.imu.enabled && imu_.due(t)) {  // a new sample goes to the pipeline once
+    ImuSample imu = imu_.sample_at(t, [this](double t_k) { return period_motion(t_k); });
+    if (clock_stuck_) imu.t = t_clock;
+    pipeline_.imu(imu);
+  }
 
   // 2. Control.
   const bool enabled = !active(FaultInjection::kEnablingReleased, t);

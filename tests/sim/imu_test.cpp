@@ -1,6 +1,7 @@
 // sim::Imu: gravity at rest, the mount's rotation, the lever arm's centripetal and tangential
 // terms against finite differences of the IMU origin, the noise's σ from its density, the bias
-// walk, the zero-order hold at the IMU's own rate; sim::ClosedLoop's IMU samples.
+// walk, the zero-order hold at the IMU's own rate; sim::ClosedLoop's IMU samples, recorded and
+// fused by the pipeline.
 
 #include "loadcomp/sim/imu.hpp"
 
@@ -353,11 +354,49 @@ TEST(ClosedLoopImu, ASlowerImuIsHeldAndMeasuredAtItsOwnTicks) {
   EXPECT_NEAR(held, static_cast<double>(log.size()) / 5.0, 1.0);
 }
 
+TEST(ClosedLoopImu, ThePipelineFusesTheSamplesWithoutAFault) {
+  // With differentiator.imu.enabled the pipeline needs a sample every period (kFaultImu
+  // otherwise): ClosedLoop hands each new one over before the step.
+  for (const double imu_rate : {1000.0, 400.0, 0.0}) {
+    Scenario sc = builtin_scenario("hand_guiding");
+    sc.loop.duration = 3.0;
+    sc.loop.pipeline.differentiator.imu.enabled = true;
+    sc.loop.pipeline.differentiator.angular.filter = estimation::AngularFilter::kEskf;
+    sc.loop.imu.enabled = imu_rate > 0.0;
+    if (imu_rate > 0.0) sc.loop.imu.rate = imu_rate;
+    sc.loop.imu.p_sensor_imu = Eigen::Vector3d(0.0, 0.04, 0.02);
+    ClosedLoop loop = make_closed_loop(sc);
+    int imu_faults = 0, fused = 0, fresh = 0, ready = 0;
+    double t_last = -1.0;
+    for (const StepRecord& r : loop.run()) {
+      imu_faults += (r.faults & control::kFaultImu) ? 1 : 0;
+      fused += r.estimate.imu ? 1 : 0;
+      fresh += r.has_imu && r.imu.t != t_last ? 1 : 0;  // periods with a new sample
+      t_last = r.imu.t;
+      ready += r.ready ? 1 : 0;
+    }
+    std::printf("IMU at %.0f Hz: %d of %zu periods with the IMU fault, %d with a new sample, %d "
+                "fused, %d ready\n", imu_rate, imu_faults, loop.log().size(), fresh, fused, ready);
+    if (imu_rate > 0.0) {
+      EXPECT_EQ(imu_faults, 0) << imu_rate;
+      EXPECT_EQ(fresh, static_cast<int>(3.0 * std::min(imu_rate, 500.0)) + 1);  // ticks in 3 s
+      EXPECT_GE(fused, fresh - 2) << imu_rate;  // every period with a new sample but the first
+      EXPECT_LE(fused, fresh) << imu_rate;
+      EXPECT_GE(ready, static_cast<int>(loop.log().size()) - 2) << imu_rate;
+    } else {  // no IMU: the fault, every period once the differentiator runs
+      EXPECT_GE(imu_faults, static_cast<int>(loop.log().size()) - 2);
+      EXPECT_EQ(fused, 0);
+    }
+  }
+}
+
 TEST(ClosedLoopImu, StepDoesNotAllocate) {
   Scenario sc = builtin_scenario("hand_guiding");
   sc.loop.duration = 2.0;
   sc.loop.imu.enabled = true;
   sc.loop.imu.rate = 800.0;
+  sc.loop.pipeline.differentiator.imu.enabled = true;  // the samples are fused
+  sc.loop.pipeline.differentiator.angular.filter = estimation::AngularFilter::kEskf;
   ClosedLoop loop = make_closed_loop(sc);
   for (int i = 0; i < 100; ++i) loop.step();
   test::AllocationCounter counter;
@@ -365,6 +404,7 @@ TEST(ClosedLoopImu, StepDoesNotAllocate) {
   }
   EXPECT_EQ(counter.count(), 0u);
   EXPECT_TRUE(loop.log().back().has_imu);
+  EXPECT_TRUE(loop.log().back().estimate.imu);
 }
 
 }  // namespace

@@ -69,13 +69,15 @@ struct ClosedLoopParams {
   std::uint64_t parameter_seed = 5;
   HumanParams human;
   /// An IMU on the sensor (imu.enabled; off by default): it sees the sensor frame's true motion,
-  /// also on a compliant mount; gravity is sensor.g_base.
+  /// also on a compliant mount; gravity is sensor.g_base. Its samples go to the pipeline, which
+  /// fuses them with pipeline.differentiator.imu.enabled.
   ImuParams imu;
   std::vector<FaultInjection> faults;
   /// The controller. ClosedLoop overwrites: differentiator.nominal_dt = 1/rate,
   /// differentiator.flange_to_sensor = robot.flange_to_sensor, contact.low_pass.sample_rate =
   /// rate, contact.compensation.load = perturbed(load), contact.compensation.g_base and
-  /// .reading and contact.sensor_range from sensor; in open loop (the robot does not track the
+  /// .reading and contact.sensor_range from sensor, differentiator.imu.sensor_to_imu and .rate
+  /// from imu and its .g_base from sensor; in open loop (the robot does not track the
   /// reference) the tracking limits are disabled.
   control::PipelineParams pipeline;
 
@@ -107,8 +109,9 @@ struct StepRecord {
 ///      imu.enabled the IMU gives its newest sample (sim::Imu::sample_at at its own rate, from
 ///      the sensor frame's true motion over the last period: the plant's substep states,
 ///      interpolated linearly, slerp for q, at the IMU's tick);
-///   2. control::Pipeline::step(t_k, pose*, reading*, enabled) gives the reference (the
-///      enabling input is held except under kEnablingReleased);
+///   2. a new IMU sample goes to control::Pipeline::imu (stamped with the frozen clock under
+///      kClockStuck), then control::Pipeline::step(t_k, pose*, reading*, enabled) gives the
+///      reference (the enabling input is held except under kEnablingReleased);
 ///   3. the record is appended;
 ///   4. the plant advances to t_{k+1} in `substeps` steps: closed loop, the Robot tracks the
 ///      reference (first-order hold); open loop, it follows the script; the Payload integrates
