@@ -22,8 +22,9 @@ using test::variants;
 /// RMS of the force part of the contact estimate's error (raw, before the low-pass) after
 /// 1.5 s, for a built-in scenario with the load scaled to `mass`, exact Φ, known offset.
 double residual(const std::string& scenario, const PoseDifferentiatorParams& differentiator,
-                double mass, bool compliant) {
+                double mass, bool compliant, bool imu = false) {
   sim::Scenario s = sim::builtin_scenario(scenario);
+  s.loop.imu.enabled = imu;
   s.loop.load = load::InertialParameters::from_vector(s.loop.load.vector() * (mass / s.loop.load.mass()));
   s.loop.parameter_error = 0.0;
   s.loop.mount.enabled = compliant;
@@ -119,6 +120,43 @@ TEST(PoseDifferentiatorInSimulation, TheLoopsOwnCommandLowersTheHandGuidingResid
       EXPECT_LT(worst, 0.25 * jerk_r);
     }
     EXPECT_LE(exact, worst) << mass;
+  }
+}
+
+PoseDifferentiatorParams with_imu(PoseDifferentiatorParams p) {
+  p.imu.enabled = true;
+  if (p.angular.filter == AngularFilter::kEkf) p.angular.filter = AngularFilter::kEskf;
+  return p;
+}
+
+TEST(PoseDifferentiatorInSimulation, AnImuOnTheSensorLowersTheResidual) {
+  // A BMI088-class IMU at the sensor origin (its biases estimated), in the paper's free motion
+  // (open loop) and in hand guiding (closed loop), alone and with the loop's own command. The
+  // accelerometer removes the lag of a; ω̇ still comes mostly from the pose (the gyro's noise
+  // differentiated is no better than 10 µrad poses differentiated twice), so with the servo
+  // model at 25 kg the IMU adds little.
+  const double floor = residual("hand_guiding", with_imu(test::servo_params(15.0)), 1e-3, false, true);
+  for (const char* scenario : {"free_motion", "hand_guiding"}) {
+    const bool closed = std::string(scenario) == "hand_guiding";
+    for (const double mass : {1.042, 25.0}) {
+      const double jerk = residual(scenario, test::constant_jerk_params(), mass, false);
+      const double paper_imu = residual(scenario, with_imu(paper()), mass, false, true);
+      const double jerk_imu = residual(scenario, with_imu(test::constant_jerk_params()), mass, false, true);
+      const double servo_imu =
+          closed ? residual(scenario, with_imu(test::servo_params(10.5)), mass, false, true) : 0.0;
+      std::printf("%s, %.3f kg, force residual RMS: constant_jerk %.3f N; with the IMU: paper "
+                  "%.3f N, constant_jerk %.3f N, servo f_n -30 %% %.3f N (1 g load: %.3f N)\n",
+                  scenario, mass, jerk, paper_imu, jerk_imu, servo_imu, floor);
+      if (mass < 2.0) {  // down to the sensor's own floor
+        EXPECT_LT(jerk_imu, 1.12 * floor) << scenario;
+      } else {            // a third of the pose alone's; even the paper's model beats the jerk's
+        EXPECT_LT(jerk_imu, 0.45 * jerk) << scenario;
+        EXPECT_LT(paper_imu, 0.8 * jerk) << scenario;
+      }
+      if (closed && mass > 2.0) {
+        EXPECT_LT(servo_imu, 0.8);
+      }
+    }
   }
 }
 
