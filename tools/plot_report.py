@@ -139,6 +139,40 @@ def fig4(d, out):
     save(fig, out, "fig4_angular_acceleration.png")
 
 
+def fig5(d, out):
+    """The filter's ω against a simulated gyro on the sensor (recorded, not fused)."""
+    t = d["t"]
+    z0, z1 = zoom_window(t)
+    moving = t >= 1.5
+    fig, ax = plt.subplots(3, 2, figsize=(12, 8), sharex="col", gridspec_kw={"width_ratios": [2.2, 1]})
+    for i, a in enumerate(AXES3):
+        g = ax[i, 0]
+        g.plot(t[moving], d[f"gyro_{a}"][moving], color="tab:orange", lw=0.5, label="gyro, raw")
+        g.plot(t[moving], d[f"omega_{a}"][moving], color="tab:blue", lw=1.2, label="Kalman filter (pose only)")
+        g.plot(t[moving], d[f"true_omega_{a}"][moving], color="black", lw=0.8, ls="--", label="truth")
+        g.axvspan(z0, z1, color="0.9", zorder=0)
+        g.set_ylabel(f"ω{a} (rad/s)")
+        g.grid(alpha=0.3)
+        # The curves overlap at this scale: the right column shows the errors.
+        g = ax[i, 1]
+        m = (t >= z0) & (t <= z1)
+        truth = d[f"true_omega_{a}"][m]
+        g.plot(t[m], d[f"gyro_{a}"][m] - truth, color="tab:orange", lw=0.5, label="gyro − truth")
+        g.plot(t[m], d[f"omega_{a}"][m] - truth, color="tab:blue", lw=1.2, label="filter − truth")
+        g.axhline(0, color="black", lw=0.6)
+        g.set_ylabel(f"ω{a} error (rad/s)")
+        g.grid(alpha=0.3)
+    ax[0, 0].set_title("Estimates and truth (grey: the window on the right)")
+    ax[0, 1].set_title(f"Errors, {z0:.0f}–{z1:.0f} s")
+    ax[0, 0].legend(loc="upper right", ncol=3, fontsize=8)
+    ax[0, 1].legend(loc="upper right", fontsize=8)
+    ax[2, 0].set_xlabel("time (s)")
+    ax[2, 1].set_xlabel("time (s)")
+    fig.suptitle("Fig. 5 — angular velocity of the sensor frame (sensor axes): the filter vs a gyro, free motion")
+    fig.tight_layout()
+    save(fig, out, "fig5_gyro.png")
+
+
 def fig6(d, out):
     t = d["t"]
     fig, ax = plt.subplots(3, 2, figsize=(12, 8.5), sharex=True,
@@ -315,6 +349,7 @@ def main(argv):
         return 2
     fig3(ec, folder)
     fig4(ec, folder)
+    fig5(fm, folder)
     fig6(fm, folder)
     identification_fig(fm, folder)
     fig7(th, folder)

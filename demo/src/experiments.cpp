@@ -233,7 +233,8 @@ Identification run_identification(const ExperimentContext& ctx) {
 
 FreeMotion run_free_motion(const ExperimentContext& ctx,
                            const std::vector<load::InertialParameters>& models) {
-  const sim::Scenario sc = scenario("free_motion", ctx, 14.0);
+  sim::Scenario sc = scenario("free_motion", ctx, 14.0);
+  sc.loop.imu.enabled = true;  // recorded for Fig. 5, not fused (its own random stream)
   sim::ClosedLoop loop = sim::make_closed_loop(sc);
   const auto& log = run_with_progress(loop, ctx);
 
@@ -254,7 +255,11 @@ FreeMotion run_free_motion(const ExperimentContext& ctx,
   append(cols, names("human_", kAxes, 6));
   for (std::size_t i = 0; i < models.size(); ++i)
     append(cols, names("model" + std::to_string(i) + "_", kAxes, 6));
+  append(cols, names("gyro_", kXyz, 3));
+  append(cols, names("omega_", kXyz, 3));
+  append(cols, names("true_omega_", kXyz, 3));
   io::CsvWriter csv(out.csv, cols);
+  RmsPeak<3> filter_omega, gyro_omega, filter_vs_gyro;
 
   const Vector6d offset_truth = sc.loop.sensor.offset;
   bool ready = false;
@@ -271,7 +276,17 @@ FreeMotion run_free_motion(const ExperimentContext& ctx,
     csv.numbers(r.contact.contact);
     csv.numbers(r.contact.human);
     for (const auto& ce : replays) csv.numbers(ce.estimate().contact);
+    // The IMU sits at the sensor origin in sensor axes: its gyro reads ω_sensor + bias + noise.
+    const Eigen::Vector3d& gyro = r.imu.gyro_imu;
+    csv.numbers(gyro);
+    csv.numbers(r.estimate.omega_sensor);
+    csv.numbers(r.truth.omega_body);
     csv.end_row();
+    if (r.t >= 1.5) {  // after the filters' start
+      filter_omega.add(r.estimate.omega_sensor - r.truth.omega_body);
+      gyro_omega.add(gyro - r.truth.omega_body);
+      filter_vs_gyro.add(r.estimate.omega_sensor - gyro);
+    }
     if (!r.contact.offset_ready || r.t < sc.loop.script_delay) continue;
     ++out.rows;
     for (std::size_t i = 0; i < 6; ++i)
@@ -286,6 +301,9 @@ FreeMotion run_free_motion(const ExperimentContext& ctx,
   out.residual = Residual::of(residual);
   for (std::size_t i = 0; i < models.size(); ++i)
     out.model_residuals[i] = Residual::of(model_residuals[i]);
+  out.filter_omega_rms = filter_omega.rms().norm();
+  out.gyro_omega_rms = gyro_omega.rms().norm();
+  out.filter_vs_gyro_rms = filter_vs_gyro.rms().norm();
   return out;
 }
 
@@ -438,6 +456,11 @@ HeavyPayloads run_heavy_payloads(const ExperimentContext& ctx) {
     const char* name;
     const char* key;
     estimation::PoseDifferentiatorParams params;
+    bool imu = false;  ///< a simulated IMU on the sensor, fused
+  };
+  const auto with_imu = [](estimation::PoseDifferentiatorParams p) {
+    p.imu.enabled = true;
+    return p;
   };
   const auto jerk = [](estimation::AngularFilter filter) {
     estimation::PoseDifferentiatorParams p;
@@ -451,7 +474,11 @@ HeavyPayloads run_heavy_payloads(const ExperimentContext& ctx) {
       {"constant_jerk/eskf", "jerk", jerk(estimation::AngularFilter::kEskf)},
       {"constant_jerk/ukf", "jerk_ukf", jerk(estimation::AngularFilter::kUkf)},
       {"servo model", "servo",
-       estimation::PoseDifferentiatorParams::with_servo({true, robot.bandwidth, 1.0, 0.0})}};
+       estimation::PoseDifferentiatorParams::with_servo({true, robot.bandwidth, 1.0, 0.0})},
+      {"constant_jerk/eskf + IMU", "jerk_imu", with_imu(jerk(estimation::AngularFilter::kEskf)), true},
+      {"servo model + IMU", "servo_imu",
+       with_imu(estimation::PoseDifferentiatorParams::with_servo({true, robot.bandwidth, 1.0, 0.0})),
+       true}};
   struct Case {
     scenarios::Payload payload;
     bool compliant;
@@ -473,6 +500,7 @@ HeavyPayloads run_heavy_payloads(const ExperimentContext& ctx) {
       sim::ClosedLoopParams p = scenarios::hand_guiding_params(
           c.payload, contact::ContactEstimatorParams{}, 0, variants[v].params);
       p.mount.enabled = c.compliant;
+      p.imu.enabled = variants[v].imu;
       HeavyPayloadRow row;
       row.payload = c.payload.name;
       row.differentiator = variants[v].name;

@@ -50,8 +50,7 @@ void write_report_md(const ReportResult& result, const ReportOptions& options,
   md << "# loadcomp demo: the paper's experiments in simulation\n\n"
      << "This report reproduces Sec. V of Farsoni et al., *Compensation of Load Dynamics for Admittance "
         "Controlled Interactive Industrial Robots using a Quaternion-based Kalman Filter* (RA-L 2017), "
-        "Fig. 3, 4 and 6–8 (not Fig. 5, an IMU's raw angular velocity against the filter's: loadcomp does not "
-        "fuse an IMU yet), on loadcomp's closed-loop simulator (`sim/`, built-in scenarios `sim/scenarios/*.yaml`): "
+        "Fig. 3–8 (Fig. 5 with a simulated gyro), on loadcomp's closed-loop simulator (`sim/`, built-in scenarios `sim/scenarios/*.yaml`): "
         "a stiff position-controlled robot at 500 Hz with 10 µm / 1e-5 rad pose noise, an ATI Mini45 twin "
         "(noise, 1/16 N quantisation, an untared offset) and the paper's aluminium cylinder (1.042 kg). "
         "Unlike the paper's robot, the simulator knows the truth, so every curve is scored against it. "
@@ -163,6 +162,18 @@ void write_report_md(const ReportResult& result, const ReportOptions& options,
         "oscillations are not reproduced.\n\n";
   merit_table(md, result.merits, "free_motion.");
   figure(md, result, "fig6_free_motion.png", "Fig. 6 — measured forces (offset removed) vs estimated contact forces, free motion");
+  md << "### The filter's angular velocity against a gyro (Fig. 5)\n\n"
+        "The paper checked its EKF's ω against an IMU's gyro on the load. Here a simulated BMI088-class "
+        "IMU sits at the sensor origin in sensor axes (1 kHz, 0.014 °/s/√Hz, a constant bias of about "
+        "0.4 °/s; `sim::Imu`), recorded during the same free motion and not fused. RMS of the error norm "
+        "after 1.5 s: the filter's ω against the truth " << num(fm.filter_omega_rms, 3) << " rad/s, the raw "
+        "gyro against the truth " << num(fm.gyro_omega_rms, 3) << " rad/s, the filter against the gyro "
+     << num(fm.filter_vs_gyro_rms, 3) << " rad/s. **Paper:** the two \"are very close\". **Measured:** they "
+        "agree to the gyro's own noise and bias: with 10 µrad poses the filter's ω is the better of the "
+        "two. Fusing the IMU (`differentiator.imu`) pays off for a, not for ω (docs/estimation.md; the "
+        "IMU rows of section 6).\n\n";
+  merit_table(md, result.merits, "fig5.");
+  figure(md, result, "fig5_gyro.png", "Fig. 5 — angular velocity: the filter's estimate vs a simulated gyro, free motion");
 
   // Fig. 7
   md << "## 4. Adaptive vs fixed thresholds (Fig. 7)\n\n"
@@ -266,7 +277,12 @@ void write_report_md(const ReportResult& result, const ReportOptions& options,
         "where no pose-based estimate sees it: the jerk model amplifies it, and the servo model's "
         "low threshold lets it through as human input after a knock (false positives above). Its "
         "rows are reported, not bounded: on a mount that is not stiff, keep the servo model off "
-        "or raise the threshold (`contact.scale`, `contact.f_min`).\n\n";
+        "or raise the threshold (`contact.scale`, `contact.f_min`).\n\n"
+        "The IMU rows fuse a simulated BMI088-class IMU on the sensor (`differentiator.imu`): the "
+        "accelerometer removes the lag of a, so pushes are detected sooner, and at 25 kg the residual with "
+        "exact parameters falls to a third of the jerk model's. But at 25 kg they show false positives: "
+        "the adaptive threshold (Eq. 31) is not matched to the fused estimate yet, so their false "
+        "positives are reported, not bounded, and the IMU is not a default.\n\n";
   merit_table(md, result.merits, "heavy_payloads.");
 
   // Replay

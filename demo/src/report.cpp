@@ -37,7 +37,7 @@ namespace {
 
 /// The PNGs tools/plot_report.py draws, in report order.
 constexpr const char* kFigures[] = {
-    "fig3_angular_velocity.png", "fig4_angular_acceleration.png", "fig6_free_motion.png",
+    "fig3_angular_velocity.png", "fig4_angular_acceleration.png", "fig5_gyro.png", "fig6_free_motion.png",
     "identification_free_motion.png", "fig7_thresholds.png", "fig8_hand_guiding.png",
     "admittance_trajectory.png"};
 

@@ -327,6 +327,12 @@ void PoseDifferentiator::correct_with_imu(double t, double dt) noexcept {
   std::visit([&](auto& f) { correct_rate(f, z_omega, var_omega); }, angular_);
   publish(t);
   estimate_.imu = true;
+  // The filters take the biases' errors for white noise and average them away; they are not:
+  // a and ω are off by at least the biases' σ.
+  estimate_.a_base_sensor_std =
+      estimate_.a_base_sensor_std.cwiseMax((R2 * imu_.accel_bias_variance()).cwiseSqrt());
+  estimate_.omega_sensor_std =
+      estimate_.omega_sensor_std.cwiseMax(imu_.gyro_bias_variance().cwiseSqrt());
 }
 
 void PoseDifferentiator::publish(double t) noexcept {

@@ -103,12 +103,12 @@ TEST(DemoReport, ReportHasEverySectionAndItsFigures) {
   const std::string md = slurp(kDir / "report.md");
   ASSERT_FALSE(md.empty());
   EXPECT_NE(md.find("**PASSED**"), std::string::npos);
-  for (const char* section : {"Fig. 3", "Fig. 4", "Fig. 6", "Fig. 7", "Fig. 8", "identification",
+  for (const char* section : {"Fig. 3", "Fig. 4", "Fig. 5", "Fig. 6", "Fig. 7", "Fig. 8", "identification",
                               "example_log.csv", "Summary of the figures of merit"})
     EXPECT_NE(md.find(section), std::string::npos) << section;
   const bool drawn = md.find("Figures were skipped") == std::string::npos;
   for (const char* png : {"fig3_angular_velocity.png", "fig4_angular_acceleration.png",
-                          "fig6_free_motion.png", "fig7_thresholds.png", "fig8_hand_guiding.png",
+                          "fig5_gyro.png", "fig6_free_motion.png", "fig7_thresholds.png", "fig8_hand_guiding.png",
                           "admittance_trajectory.png", "identification_free_motion.png"}) {
     EXPECT_NE(md.find(png), std::string::npos) << png;
     if (drawn) {

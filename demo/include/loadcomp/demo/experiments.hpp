@@ -95,7 +95,11 @@ struct FreeMotion {
   std::vector<Residual> model_residuals;
   /// model_residuals[i]'s RMS over the exact Φ's, the worse of force and torque.
   double model_ratio(std::size_t i) const;
-  std::string csv;                         ///< free_motion.csv
+  /// Fig. 5: rad/s, RMS of ‖·‖ after 1.5 s of the filter's ω against the truth, of a
+  /// simulated BMI088-class gyro on the sensor (recorded, not fused) against the truth, and of
+  /// the filter against the gyro (what the paper could measure).
+  double filter_omega_rms = 0.0, gyro_omega_rms = 0.0, filter_vs_gyro_rms = 0.0;
+  std::string csv;                         ///< free_motion.csv (with gyro_*, omega_*, true_omega_*)
 };
 /// models: other load parameters to replay the log with (e.g. the identified ones); their
 /// contact estimates go to free_motion.csv as model<i>_f*.
@@ -164,10 +168,11 @@ HandGuiding run_hand_guiding(const ExperimentContext& ctx);
 // Beyond the paper: heavy payloads (payload_scenarios.hpp)
 
 /// Hand guiding of the 1 kg cylinder and of the 25 kg payload on a large sensor (rigidly and on
-/// the simulator's compliant mount), the default contact chain, with four differentiators: the
+/// the simulator's compliant mount), the default contact chain, with six differentiators: the
 /// paper's (the default), the constant-jerk model with the error-state and with the unscented
-/// orientation filter, and the loop's own command (the servo model, exact for the simulated
-/// robot, with the residual tuning of PoseDifferentiatorParams::with_servo).
+/// orientation filter, the loop's own command (the servo model, exact for the simulated
+/// robot, with the residual tuning of PoseDifferentiatorParams::with_servo), and the jerk model
+/// and the servo model each with a simulated BMI088-class IMU on the sensor, fused.
 struct HeavyPayloadRow {
   std::string payload;         ///< "1 kg", "25 kg", "25 kg, compliant mount"
   std::string differentiator;  ///< "paper/ekf (default)", "constant_jerk/eskf", …, "servo model"
@@ -180,7 +185,8 @@ struct HeavyPayloadRow {
 struct HeavyPayloads {
   std::vector<HeavyPayloadRow> rows;
   /// heavy_payloads.csv: payload_kg, compliant, variant (0 paper/ekf, 1 constant_jerk/eskf,
-  /// 2 constant_jerk/ukf, 3 servo model), then the scores of each row and exact_residual_rms_n
+  /// 2 constant_jerk/ukf, 3 servo model, 4 constant_jerk/eskf + IMU, 5 servo model + IMU), then
+  /// the scores of each row and exact_residual_rms_n
   std::string csv;
 };
 HeavyPayloads run_heavy_payloads(const ExperimentContext& ctx);
