@@ -1,6 +1,7 @@
 #include "loadcomp/estimation/pose_differentiator.hpp"
 
 #include <cmath>
+#include <type_traits>
 
 #include "loadcomp/core/validate.hpp"
 
@@ -292,39 +293,44 @@ void correct_rate(QuaternionEkf&, const Eigen::Vector3d&, const Eigen::Vector3d&
 void PoseDifferentiator::correct_with_imu(double t, double dt) noexcept {
   ImuMeasurement m;
   if (!imu_.take(t, m)) return;
-  PoseDerivatives e;  // the pose's alone: the biases' reference
-  estimate_of(linear_reference_, angular_reference_, t, e);
   const Eigen::Vector3d& g = params_.imu.g_base;
   const Eigen::Vector3d& r = params_.imu.sensor_to_imu.p;
-  const Eigen::Matrix3d R_bs = e.q_base_sensor.toRotationMatrix();
+  const auto lever = [&r](const MotionEstimate& e) -> Eigen::Vector3d {
+    return e.domega_sensor.cross(r) + e.omega_sensor.cross(e.omega_sensor.cross(r));
+  };
+
+  // The biases, against the pose alone.
+  PoseDerivatives pose_only;
+  estimate_of(linear_reference_, angular_reference_, t, pose_only);
+  const Eigen::Matrix3d R_bs = pose_only.q_base_sensor.toRotationMatrix();
   const Eigen::Matrix3d R2 = R_bs.cwiseAbs2();
-  const Eigen::Vector3d lever =
-      e.domega_sensor.cross(r) + e.omega_sensor.cross(e.omega_sensor.cross(r));
-  const Eigen::Vector3d omega = m.omega_sensor + e.domega_sensor * (t - m.t);
-  const Eigen::Vector3d force = m.specific_force_sensor - lever;  // at the sensor origin
+  imu_.update_biases(
+      m.omega_sensor + pose_only.domega_sensor * (t - m.t) - pose_only.omega_sensor,
+      (pose_only.omega_sensor_std.cwiseAbs2().array() + m.omega_variance).matrix(),
+      m.specific_force_sensor - lever(pose_only) - R_bs.transpose() * (pose_only.a_base_sensor - g),
+      (R2.transpose() * pose_only.a_base_sensor_std.cwiseAbs2()).array() + m.force_variance, dt);
 
-  imu_.update_biases(omega - e.omega_sensor,
-                     (e.omega_sensor_std.cwiseAbs2().array() + m.omega_variance).matrix(),
-                     force - R_bs.transpose() * (e.a_base_sensor - g),
-                     (R2.transpose() * e.a_base_sensor_std.cwiseAbs2()).array() + m.force_variance,
-                     dt);
-
-  // The measurements, carried to t with the fused estimate's rates.
-  const PoseDerivatives& f = estimate_;
-  const Eigen::Vector3d lever_fused =
-      f.domega_sensor.cross(r) + f.omega_sensor.cross(f.omega_sensor.cross(r));
-  Eigen::Vector3d z_omega = m.omega_sensor + f.domega_sensor * (t - m.t) - imu_.gyro_bias_sensor();
-  Eigen::Vector3d z_a = R_bs * (m.specific_force_sensor - lever_fused - imu_.accel_bias_sensor()) + g;
+  // The measurements, biases removed, carried to t with the fused estimate's rates.
+  const PoseDerivatives& fused = estimate_;
+  Eigen::Vector3d z_omega =
+      m.omega_sensor + fused.domega_sensor * (t - m.t) - imu_.gyro_bias_sensor();
+  Eigen::Vector3d z_a =
+      R_bs * (m.specific_force_sensor - lever(fused) - imu_.accel_bias_sensor()) + g;
   const Eigen::Vector3d var_omega = imu_.gyro_bias_variance().array() + m.omega_variance;
   const Eigen::Vector3d var_a = (R2 * imu_.accel_bias_variance()).array() + m.force_variance;
-  if (params_.servo.enabled) {
+  if (params_.servo.enabled) {  // the filters hold the motion the model does not predict
     const ServoMotion& sm = servo_.motion();
-    const Eigen::Quaterniond q_model_sensor = std::visit([](const auto& f) { return f.orientation(); }, angular_);
+    const Eigen::Quaterniond q_model_sensor =
+        std::visit([](const auto& filter) { return filter.orientation(); }, angular_);
     z_a -= sm.a_base_sensor;
     z_omega -= q_model_sensor.conjugate() * sm.omega_sensor;
   }
-  std::visit([&](auto& f) { f.correct_derivative(2, z_a, var_a); }, linear_);
-  std::visit([&](auto& f) { correct_rate(f, z_omega, var_omega); }, angular_);
+  std::visit(
+      [&](auto& filter) {
+        filter.correct_derivative(std::decay_t<decltype(filter)>::kAcceleration, z_a, var_a);
+      },
+      linear_);
+  std::visit([&](auto& filter) { correct_rate(filter, z_omega, var_omega); }, angular_);
   publish(t);
   estimate_.imu = true;
   // The filters take the biases' errors for white noise and average them away; they are not:
