@@ -77,41 +77,48 @@ def zoom_window(t, length=2.0):
     return mid, mid + length
 
 
-def fig3(d, out):
+def omega_grid(d, curves, truth, suptitle, scored_from=None):
+    """ω per sensor axis: the curves and the truth over the run from 1.5 s (left), their errors
+    in the zoom window (right), where the curves overlap. curves: (column prefix, colour, line
+    width, label, error label); columns are prefix + axis."""
     t = d["t"]
     z0, z1 = zoom_window(t)
     moving = t >= 1.5  # the script starts at 1 s (its truth jumps there)
-    scored_from = t[np.argmax(d["scored"] > 0)]
     fig, ax = plt.subplots(3, 2, figsize=(12, 8), sharex="col",
                            gridspec_kw={"width_ratios": [2.2, 1]})
+    m = (t >= z0) & (t <= z1)
     for i, a in enumerate(AXES3):
-        g = ax[i, 0]
-        g.plot(t[moving], d[f"diff_w{a}"][moving], color="tab:orange", lw=0.6, label="KDL diff()")
-        g.plot(t[moving], d[f"kf_w{a}"][moving], color="tab:blue", lw=1.2, label="Kalman filter")
-        g.plot(t[moving], d[f"true_w{a}"][moving], color="black", lw=1.0, ls="--", label="truth")
+        g, e = ax[i, 0], ax[i, 1]
+        true_a = d[truth + a]
+        for prefix, color, lw, label, error_label in curves:
+            g.plot(t[moving], d[prefix + a][moving], color=color, lw=lw, label=label)
+            e.plot(t[m], d[prefix + a][m] - true_a[m], color=color, lw=lw, label=error_label)
+        g.plot(t[moving], true_a[moving], color="black", lw=1.0, ls="--", label="truth")
         g.axvspan(z0, z1, color="0.9", zorder=0)
-        if i == 0:
-            g.axvline(scored_from, color="0.4", lw=0.8, ls=":", label="scored from here")
-        else:
-            g.axvline(scored_from, color="0.4", lw=0.8, ls=":")
+        if scored_from is not None:
+            g.axvline(scored_from, color="0.4", lw=0.8, ls=":", label="scored from here" if i == 0 else None)
         g.set_ylabel(f"ω{a} (rad/s)")
-        g.grid(alpha=0.3)
-        # The curves overlap at this scale: the right column shows the errors.
-        g = ax[i, 1]
-        m = (t >= z0) & (t <= z1)
-        g.plot(t[m], d[f"diff_w{a}"][m] - d[f"true_w{a}"][m], color="tab:orange", lw=0.6, label="diff() − truth")
-        g.plot(t[m], d[f"kf_w{a}"][m] - d[f"true_w{a}"][m], color="tab:blue", lw=1.2, label="Kalman filter − truth")
-        g.axhline(0, color="black", lw=0.6)
-        g.set_ylabel(f"ω{a} error (rad/s)")
-        g.grid(alpha=0.3)
+        e.axhline(0, color="black", lw=0.6)
+        e.set_ylabel(f"ω{a} error (rad/s)")
+        for x in (g, e):
+            x.grid(alpha=0.3)
     ax[0, 0].set_title("Estimates and truth (grey: the window on the right)")
     ax[0, 1].set_title(f"Errors, {z0:.0f}–{z1:.0f} s")
     ax[0, 0].legend(loc="upper right", ncol=4, fontsize=8)
     ax[0, 1].legend(loc="upper right", fontsize=8)
     ax[2, 0].set_xlabel("time (s)")
     ax[2, 1].set_xlabel("time (s)")
-    fig.suptitle("Fig. 3 — angular velocity of the sensor frame (sensor axes): Kalman filter vs KDL diff()")
+    fig.suptitle(suptitle)
     fig.tight_layout()
+    return fig
+
+
+def fig3(d, out):
+    scored_from = d["t"][np.argmax(d["scored"] > 0)]
+    fig = omega_grid(d, (("diff_w", "tab:orange", 0.6, "KDL diff()", "diff() − truth"),
+                         ("kf_w", "tab:blue", 1.2, "Kalman filter", "Kalman filter − truth")),
+                     "true_w", "Fig. 3 — angular velocity of the sensor frame (sensor axes): Kalman filter vs KDL diff()",
+                     scored_from)
     save(fig, out, "fig3_angular_velocity.png")
 
 
@@ -141,35 +148,9 @@ def fig4(d, out):
 
 def fig5(d, out):
     """The filter's ω against a simulated gyro on the sensor (recorded, not fused)."""
-    t = d["t"]
-    z0, z1 = zoom_window(t)
-    moving = t >= 1.5
-    fig, ax = plt.subplots(3, 2, figsize=(12, 8), sharex="col", gridspec_kw={"width_ratios": [2.2, 1]})
-    for i, a in enumerate(AXES3):
-        g = ax[i, 0]
-        g.plot(t[moving], d[f"gyro_{a}"][moving], color="tab:orange", lw=0.5, label="gyro, raw")
-        g.plot(t[moving], d[f"omega_{a}"][moving], color="tab:blue", lw=1.2, label="Kalman filter (pose only)")
-        g.plot(t[moving], d[f"true_omega_{a}"][moving], color="black", lw=0.8, ls="--", label="truth")
-        g.axvspan(z0, z1, color="0.9", zorder=0)
-        g.set_ylabel(f"ω{a} (rad/s)")
-        g.grid(alpha=0.3)
-        # The curves overlap at this scale: the right column shows the errors.
-        g = ax[i, 1]
-        m = (t >= z0) & (t <= z1)
-        truth = d[f"true_omega_{a}"][m]
-        g.plot(t[m], d[f"gyro_{a}"][m] - truth, color="tab:orange", lw=0.5, label="gyro − truth")
-        g.plot(t[m], d[f"omega_{a}"][m] - truth, color="tab:blue", lw=1.2, label="filter − truth")
-        g.axhline(0, color="black", lw=0.6)
-        g.set_ylabel(f"ω{a} error (rad/s)")
-        g.grid(alpha=0.3)
-    ax[0, 0].set_title("Estimates and truth (grey: the window on the right)")
-    ax[0, 1].set_title(f"Errors, {z0:.0f}–{z1:.0f} s")
-    ax[0, 0].legend(loc="upper right", ncol=3, fontsize=8)
-    ax[0, 1].legend(loc="upper right", fontsize=8)
-    ax[2, 0].set_xlabel("time (s)")
-    ax[2, 1].set_xlabel("time (s)")
-    fig.suptitle("Fig. 5 — angular velocity of the sensor frame (sensor axes): the filter vs a gyro, free motion")
-    fig.tight_layout()
+    fig = omega_grid(d, (("gyro_", "tab:orange", 0.5, "gyro, raw", "gyro − truth"),
+                         ("omega_", "tab:blue", 1.2, "Kalman filter (pose only)", "filter − truth")),
+                     "true_omega_", "Fig. 5 — angular velocity of the sensor frame (sensor axes): the filter vs a gyro, free motion")
     save(fig, out, "fig5_gyro.png")
 
 
