@@ -227,6 +227,8 @@ TEST(CellEmulator, TheEgmControllerRaises41822WhenNoReplyComes) {
   EXPECT_NE(report.reason.find("41822"), std::string::npos) << report.reason;
   // EGMRunPose at 0.1 s, \CommTimeout 0.2 s later: cycles 0…75.
   EXPECT_EQ(report.cycles, 76u);
+  // Paced in real time: the longest interval is at least about the mean one, 4 ms.
+  EXPECT_GE(report.max_send_interval, 0.5 * 0.004);
   std::array<std::uint8_t, 8192> buffer{};
   drivers::Received r;
   for (std::uint32_t k = 0; k < 76; ++k) {

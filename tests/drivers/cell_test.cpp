@@ -91,6 +91,9 @@ CellSetup setup(double emulator_duration, double runner_duration,
   s.runner.pipeline = config.pipeline_params();
   s.runner.duration = runner_duration;
   s.runner.connect_timeout = 2.0;
+  // A real controller sends every cycle; the emulated one's thread can be starved on a machine
+  // shared with builds, and its silence is not the cell's: the runner waits 0.5 s, not 0.1 s.
+  s.runner.robot_timeout = 0.5;
   s.runner.priority = kPriority;
   s.robot.address = "127.0.0.1";
   s.robot.port = 0;
@@ -246,6 +249,9 @@ Outcome run(CellSetup s) {
   out.cycles = runner.cycles();
   out.sensor = sensor.stats();
   out.robot = robot.stats();
+  // Shown with a failure: whether the emulated controller's thread was starved.
+  std::printf("emulator: %llu cycles, longest interval between two robot datagrams %.1f ms\n",
+              static_cast<unsigned long long>(out.emulator.cycles), out.emulator.max_send_interval * 1e3);
   return out;
 }
 

@@ -370,8 +370,7 @@ struct CellEmulator::State {
     robot_socket.send_to(
         std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(out.data()), n),
         loadcomp);
-    t_sent = drivers::monotonic_now() - t0;
-    ++report->cycles;
+    mark_sent();
 
     sample.programmed = programmed;
     sample.commanded = commanded_sensor;
@@ -386,6 +385,16 @@ struct CellEmulator::State {
     return true;
   }
 
+
+  /// After a robot datagram was handed to the kernel: its time, the cycle count and the longest
+  /// wall-clock interval between two of them.
+  void mark_sent() {
+    const double now = drivers::monotonic_now() - t0;
+    if (report->cycles > 0)
+      report->max_send_interval = std::max(report->max_send_interval, now - t_sent);
+    t_sent = now;
+    ++report->cycles;
+  }
 
   /// EGM: reads the EgmSensor replies; the newest valid one before t_deadline (s after t0) is
   /// this cycle's, a later one waits for the next.
@@ -558,8 +567,7 @@ struct CellEmulator::State {
     if (n <= static_cast<int>(egm_bytes.size()) && m.SerializeToArray(egm_bytes.data(), n))
       robot_socket.send_to(std::span<const std::uint8_t>(egm_bytes.data(), static_cast<std::size_t>(n)),
                            loadcomp);
-    t_sent = drivers::monotonic_now() - t0;
-    ++report->cycles;
+    mark_sent();
 
     sample.programmed = compose(program, flange_to_sensor);
     sample.commanded = command;

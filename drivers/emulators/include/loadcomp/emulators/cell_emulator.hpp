@@ -162,6 +162,9 @@ struct EmulatorReport {
   std::uint64_t records_sent = 0;         ///< RDT records sent (a datagram sent twice counts once)
   std::uint64_t datagrams_dropped = 0, datagrams_duplicated = 0, datagrams_reordered = 0;
   std::uint64_t start_requests = 0, stop_requests = 0, bias_requests = 0;
+  /// s, the longest wall-clock time between two robot datagrams sent (the cycle, unless this
+  /// process was starved).
+  double max_send_interval = 0.0;
   std::vector<EmulatorSample> log;        ///< one per cycle sent
 };
 
