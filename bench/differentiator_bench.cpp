@@ -34,6 +34,7 @@ namespace {
 
 using loadcomp::estimation::AngularFilter;
 using loadcomp::estimation::DifferentiatorModel;
+using loadcomp::estimation::DifferentiatorSigma;
 using loadcomp::estimation::FlangePoseSample;
 using loadcomp::estimation::PoseDifferentiator;
 using loadcomp::estimation::PoseDifferentiatorParams;
@@ -267,11 +268,13 @@ BENCHMARK_CAPTURE(BM_ErrorStateQuaternionFilter4Update, ukf, loadcomp::estimatio
 
 /// The whole differentiator (frame composition, both filters, the σ) in one variant.
 void BM_PoseDifferentiatorUpdate(benchmark::State& state, DifferentiatorModel model,
-                                 AngularFilter filter) {
+                                 AngularFilter filter,
+                                 DifferentiatorSigma sigma = DifferentiatorSigma::kFilter) {
   PoseDifferentiatorParams params;
   params.nominal_dt = kDt;
   params.model = model;
   params.angular.filter = filter;
+  params.sigma = sigma;
   PoseDifferentiator d(params);
   d.update(stream()[0]);
   Cursor cursor;
@@ -291,6 +294,8 @@ BENCHMARK_CAPTURE(BM_PoseDifferentiatorUpdate, constant_jerk/eskf, Differentiato
                   AngularFilter::kEskf);
 BENCHMARK_CAPTURE(BM_PoseDifferentiatorUpdate, constant_jerk/ukf, DifferentiatorModel::kConstantJerk,
                   AngularFilter::kUkf);
+BENCHMARK_CAPTURE(BM_PoseDifferentiatorUpdate, constant_jerk/eskf/sigma_error,
+                  DifferentiatorModel::kConstantJerk, AngularFilter::kEskf, DifferentiatorSigma::kError);
 
 /// With the servo model: command (the reference, here the pose itself) and update per cycle.
 void BM_PoseDifferentiatorServoCycle(benchmark::State& state) {

@@ -28,6 +28,12 @@ differentiator:
   # constant_jerk the jerk model's smaller σ lets the 2 % parameter errors through; docs/estimation.md).
   model: paper
   max_dt: 0.5                        # s, a longer gap between samples restarts the filters; >= 1/rate
+  # What the σ of the estimates (the thresholds' input, Eq. 31) describes:
+  #   filter: √diag(P) of the filters, as in the paper (their fictitious process noise);
+  #   error:  what the estimate is off by: the pose noise's share plus a bound of the lag that
+  #           grows with the estimated jerk (model: constant_jerk only).
+  sigma: filter
+  motion_bandwidth: 5.0              # Hz (sigma: error), highest frequency of the motion whose lag σ bounds; > 0, < rate/2
 
   # Position filter on p_base_sensor, state [p, v, a (, j)] per base axis [x, y, z].
   linear:
@@ -127,6 +133,10 @@ load:
     relative: 0.02            # 1, the paper's 2 % of nominal; >= 0
     # kg, kg·m ×3, kg·m² ×6, in Φ's order; >= 0. For entries whose nominal value is 0.
     absolute: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
+    # How the ten entries' errors add in the threshold: linear (their magnitudes, the bound for
+    # a load that is off by ΔΦ in every entry, whatever the signs) or quadrature (Eq. 31, for
+    # independent random errors).
+    propagation: linear
 
 # The 6-axis F/T sensor. Wrenches are [fx, fy, fz, tx, ty, tz] (N, N·m) at the sensor origin in
 # sensor axes.
@@ -205,7 +215,8 @@ contact:
   # tared (it is part of the offset there), plus the estimated offset's own error; false: Eq. 31
   # as the paper has it.
   relative_to_offset: true
-  # How the estimates' errors add within ΔF_nc: quadrature (Eq. 31, independent errors) or
+  # How the estimates' errors add within their terms of ΔF_nc (the load's:
+  # load.uncertainty.propagation): quadrature (Eq. 31, independent errors) or
   # linear (their magnitudes: the bound for errors that move together, as a differentiator's
   # lag does across a, ω and ω̇ — choose it once its σ includes the lag).
   propagation: quadrature

@@ -2,6 +2,9 @@
 # estimate through a 4th-order 2.5 Hz Butterworth low-pass alone, and Eq. 31–32 as printed
 # (2 % load uncertainty, F_min = [0.4, 0.4, 0.4, 0.1, 0.1, 0.1], 2σ of the Kalman filters) without
 # the terms the paper leaves out. Every other key keeps config/default.yaml's value.
+load:
+  uncertainty:
+    propagation: quadrature
 sensor:
   noise_std: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
 contact:

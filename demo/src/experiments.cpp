@@ -468,10 +468,15 @@ HeavyPayloads run_heavy_payloads(const ExperimentContext& ctx) {
     p.angular.filter = filter;
     return p;
   };
+  const auto error_sigma = [](estimation::PoseDifferentiatorParams p) {
+    p.sigma = estimation::DifferentiatorSigma::kError;
+    return p;
+  };
   sim::RobotParams robot;  // the simulated robot's position loop: critically damped, no delay
   const std::vector<Variant> variants = {
       {"paper/ekf (default)", "paper", estimation::PoseDifferentiatorParams{}},
       {"constant_jerk/eskf", "jerk", jerk(estimation::AngularFilter::kEskf)},
+      {"constant_jerk/eskf, sigma error", "jerk_error", error_sigma(jerk(estimation::AngularFilter::kEskf))},
       {"constant_jerk/ukf", "jerk_ukf", jerk(estimation::AngularFilter::kUkf)},
       {"servo model", "servo",
        estimation::PoseDifferentiatorParams::with_servo({true, robot.bandwidth, 1.0, 0.0})},

@@ -253,7 +253,8 @@ void write_report_md(const ReportResult& result, const ReportOptions& options,
         "(±2500 N, σ 0.2 N; pushes 10–30 N), rigidly and on a compliant mount, knocked twice with 40 N "
         "for 15 ms, 2 % parameter error (demo/include/loadcomp/demo/payload_scenarios.hpp). The "
         "differentiators: the paper's (the default), the constant-jerk model with the error-state and "
-        "the unscented orientation filter, and the loop's own command — the servo model of the "
+        "the unscented orientation filter, the same with `sigma: error` (its σ is what the estimate is "
+        "off by, the lag included: docs/estimation.md), and the loop's own command — the servo model of the "
         "robot's position loop fed the pipeline's references (`differentiator.servo`, exact for the "
         "simulated robot; `loadcomp identify-servo` fits it on a real one). Detection: share of push "
         "samples whose human output points along the push; delay: push start to the first such sample; "
@@ -274,15 +275,14 @@ void write_report_md(const ReportResult& result, const ReportOptions& options,
         "predict: at 25 kg every push is followed, the 10 N one included, where the paper's "
         "differentiator misses two; docs/estimation.md has the model 30 % off and late. The "
         "compliant mount (the simulator's 20 Hz / 30 Hz mount between flange and sensor) rings "
-        "where no pose-based estimate sees it: the jerk model amplifies it, and the servo model's "
-        "low threshold lets it through as human input after a knock (false positives above). Its "
-        "rows are reported, not bounded: on a mount that is not stiff, keep the servo model off "
-        "or raise the threshold (`contact.scale`, `contact.f_min`).\n\n"
+        "where no pose-based estimate sees it: the jerk model amplifies it, and the lower thresholds of "
+        "the servo model and the IMU let more of a knock through as human output. The error σ grows "
+        "with the ringing's jerk instead: fewer push samples are detected there, and no knock gets "
+        "through. These rows are reported, not bounded: on a mount that is not stiff, keep the servo "
+        "model off or raise the threshold (`contact.scale`, `contact.f_min`).\n\n"
         "The IMU rows fuse a simulated BMI088-class IMU on the sensor (`differentiator.imu`): the "
         "accelerometer removes the lag of a, so pushes are detected sooner, and at 25 kg the residual with "
-        "exact parameters falls to a third of the jerk model's. But at 25 kg they show false positives: "
-        "the adaptive threshold (Eq. 31) is not matched to the fused estimate yet, so their false "
-        "positives are reported, not bounded, and the IMU is not a default.\n\n";
+        "exact parameters falls to a fraction of the jerk model's.\n\n";
   merit_table(md, result.merits, "heavy_payloads.");
 
   // Replay

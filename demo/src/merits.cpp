@@ -119,15 +119,13 @@ std::vector<FigureOfMerit> figures_of_merit(const Experiments& experiments) {
   merit.add("hand_guiding.peak_speed", "peak reference speed", hg.peak_speed, "m/s", kAtMost, 0.25 + 1e-9,
             "≤ 0.25 m/s (ISO/TS 15066)");
 
-  // Heavy payloads: on the rigid mount no row without an IMU may have a false positive and the
-  // servo rows meet the floors; the compliant mount's rows and the IMU rows' false positives
-  // (the threshold is not matched to the fused estimate yet) are reported.
+  // Heavy payloads: on the rigid mount no row may have a false positive and the servo rows meet
+  // the floors; the compliant mount's rows are reported.
   for (const HeavyPayloadRow& row : experiments.heavy_payloads.rows) {
     const scenarios::Scores& s = row.scores;
     const bool rigid = !row.key.starts_with("heavy_compliant.");
     const bool servo = rigid && (row.key.ends_with(".servo") || row.key.ends_with(".servo_imu"));
     const bool heavy = row.key.starts_with("heavy");
-    const bool imu = row.key.ends_with("_imu");
     const std::string what = row.payload + ", " + row.differentiator + ": ";
     const auto bound = [&](FigureOfMerit::Bound b) { return servo ? b : kNone; };
     merit.add("heavy_payloads." + row.key + ".detection", what + "push detection share",
@@ -136,7 +134,7 @@ std::vector<FigureOfMerit> figures_of_merit(const Experiments& experiments) {
               s.delay_mean < 0 ? NAN : 1e3 * s.delay_mean, "ms", bound(kAtMost), 140.0);
     merit.add("heavy_payloads." + row.key + ".false_positives",
               what + "human output outside the pushes and their guards",
-              static_cast<double>(s.hand_guiding_false), "rows", rigid && !imu ? kAtMost : kNone, 0.0);
+              static_cast<double>(s.hand_guiding_false), "rows", rigid ? kAtMost : kNone, 0.0);
     merit.add("heavy_payloads." + row.key + ".residual",
               what + "raw contact force error RMS (worst axis), exact parameters", row.exact_residual,
               "N", bound(kAtMost), heavy ? 0.8 : 0.065);

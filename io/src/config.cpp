@@ -335,6 +335,10 @@ constexpr std::array<std::pair<std::string_view, estimation::DifferentiatorModel
     {"constant_acceleration", estimation::DifferentiatorModel::kConstantAcceleration},
     {"constant_jerk", estimation::DifferentiatorModel::kConstantJerk},
 }};
+constexpr std::array<std::pair<std::string_view, estimation::DifferentiatorSigma>, 2> kSigmas = {{
+    {"filter", estimation::DifferentiatorSigma::kFilter},
+    {"error", estimation::DifferentiatorSigma::kError},
+}};
 constexpr std::array<std::pair<std::string_view, estimation::AngularFilter>, 3> kAngularFilters = {{
     {"ekf", estimation::AngularFilter::kEkf},
     {"eskf", estimation::AngularFilter::kEskf},
@@ -361,6 +365,11 @@ void read_differentiator(Section& section, estimation::PoseDifferentiatorParams&
                          bool& imu_enabled_given) {
   section.read("model", params.model, kModels);
   section.read("max_dt", params.max_dt, Bound::kPositive);
+  if (section.read("sigma", params.sigma, kSigmas) &&
+      params.sigma == estimation::DifferentiatorSigma::kError &&
+      params.model != estimation::DifferentiatorModel::kConstantJerk)
+    section.fail("sigma", "error needs model: constant_jerk (its lag bound uses the estimated jerk)");
+  section.read("motion_bandwidth", params.motion_bandwidth, Bound::kPositive);
   section.section("linear", [&p = params.linear](Section& linear) {
     linear.read("measurement_noise", p.measurement_noise, Bound::kPositive);
     linear.read("initial_velocity_std", p.initial_velocity_std, Bound::kPositive);
@@ -446,6 +455,12 @@ bool read_inertia(Section& parent, std::string_view key, Eigen::Matrix3d& inerti
   return present;
 }
 
+constexpr std::array<std::pair<std::string_view, contact::UncertaintyThresholdParams::Propagation>, 2>
+    kPropagations = {{
+        {"quadrature", contact::UncertaintyThresholdParams::Propagation::kQuadrature},
+        {"linear", contact::UncertaintyThresholdParams::Propagation::kLinear},
+    }};
+
 void read_load(Section& section, contact::ContactEstimatorParams& params) {
   const load::InertialParameters previous = params.compensation.load;
   double mass = previous.mass();
@@ -460,6 +475,7 @@ void read_load(Section& section, contact::ContactEstimatorParams& params) {
   section.section("uncertainty", [&p = params.threshold](Section& s) {
     s.read("relative", p.load_relative, Bound::kNonNegative);
     s.read("absolute", p.load_absolute, Bound::kNonNegative);
+    s.read("propagation", p.load_propagation, kPropagations);
   });
   if (!has_mass && !has_com && !about_com && !about_sensor) return;
   const char* blamed = about_sensor ? "inertia_sensor"
@@ -481,12 +497,6 @@ void read_sensor(Section& section, contact::ContactEstimatorParams& params) {
   section.read("range", params.sensor_range, Bound::kPositive);
   section.read("noise_std", params.threshold.sensor_noise_std, Bound::kNonNegative);
 }
-
-constexpr std::array<std::pair<std::string_view, contact::UncertaintyThresholdParams::Propagation>, 2>
-    kPropagations = {{
-        {"quadrature", contact::UncertaintyThresholdParams::Propagation::kQuadrature},
-        {"linear", contact::UncertaintyThresholdParams::Propagation::kLinear},
-    }};
 
 constexpr std::array<std::pair<std::string_view, contact::LowPassParams::Type>, 2> kLowPassTypes = {{
     {"butterworth", contact::LowPassParams::Type::kButterworth},

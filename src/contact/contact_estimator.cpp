@@ -26,6 +26,7 @@ ContactEstimatorParams ContactEstimatorParams::with_paper_chain() const {
   p.threshold.orientation_std = paper.orientation_std;
   p.threshold.relative_to_offset = paper.relative_to_offset;
   p.threshold.propagation = paper.propagation;
+  p.threshold.load_propagation = paper.load_propagation;
   p.threshold.scale = paper.scale;
   p.threshold_hold = false;
   return p;

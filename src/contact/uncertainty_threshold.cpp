@@ -16,6 +16,7 @@ UncertaintyThresholdParams UncertaintyThresholdParams::paper() {
   p.sensor_noise_std.setZero();
   p.orientation_std = 0.0;
   p.relative_to_offset = false;
+  p.load_propagation = Propagation::kQuadrature;
   return p;
 }
 
@@ -73,7 +74,6 @@ ThresholdTerms UncertaintyThreshold::terms(const load::SensorMotion& motion,
                     J_w.cwiseAbs() * omega_sensor_std.cwiseAbs() +
                     J_dw.cwiseAbs() * domega_sensor_std.cwiseAbs());
     t.orientation = k * params_.orientation_std * J_theta.cwiseAbs().rowwise().sum();
-    t.load = V.cwiseAbs() * delta_phi_;
   } else {
     // Σ_a = Rᵀ diag(σ_a²) R, propagated whole: Σ_l (J_a Rᵀ)_il² σ_a,l².
     const Vector6d var_motion = J_a_base.cwiseAbs2() * a_base_sensor_std.cwiseAbs2() +
@@ -81,8 +81,10 @@ ThresholdTerms UncertaintyThreshold::terms(const load::SensorMotion& motion,
                                 J_dw.cwiseAbs2() * domega_sensor_std.cwiseAbs2();
     t.motion = k * var_motion.cwiseSqrt();
     t.orientation = k * params_.orientation_std * J_theta.rowwise().norm();
-    t.load = (V.cwiseAbs2() * delta_phi_.cwiseAbs2()).cwiseSqrt();
   }
+  t.load_is_bias = params_.load_propagation == UncertaintyThresholdParams::Propagation::kLinear;
+  t.load = t.load_is_bias ? Vector6d(V.cwiseAbs() * delta_phi_)
+                          : Vector6d((V.cwiseAbs2() * delta_phi_.cwiseAbs2()).cwiseSqrt());
 
   if (params_.relative_to_offset) t.offset = k * offset_std_.cwiseAbs();
   t.sensor = k * params_.sensor_noise_std;

@@ -4,6 +4,7 @@
 #include <type_traits>
 
 #include "loadcomp/core/validate.hpp"
+#include "loadcomp/estimation/steady_state.hpp"
 
 namespace loadcomp::estimation {
 
@@ -21,6 +22,14 @@ std::string_view to_string(AngularFilter filter) noexcept {
     case AngularFilter::kEkf: return "ekf";
     case AngularFilter::kEskf: return "eskf";
     case AngularFilter::kUkf: return "ukf";
+  }
+  return "unknown";
+}
+
+std::string_view to_string(DifferentiatorSigma sigma) noexcept {
+  switch (sigma) {
+    case DifferentiatorSigma::kFilter: return "filter";
+    case DifferentiatorSigma::kError: return "error";
   }
   return "unknown";
 }
@@ -72,6 +81,12 @@ void PoseDifferentiatorParams::validate() const {
   imu.validate();
   require(!imu.enabled || angular.filter != AngularFilter::kEkf, "angular.filter",
           "ekf takes no rate measurement; an IMU (imu.enabled) needs eskf or ukf");
+  require(sigma != DifferentiatorSigma::kError || model == DifferentiatorModel::kConstantJerk,
+          "sigma", "error needs model constant_jerk (its lag bound uses the estimated jerk)");
+  if (sigma == DifferentiatorSigma::kError) {
+    require_positive(motion_bandwidth, "motion_bandwidth");
+    require(motion_bandwidth < 0.5 / nominal_dt, "motion_bandwidth", "must be below half the rate");
+  }
 }
 
 namespace {
@@ -185,6 +200,24 @@ Eigen::Vector3d variance_of(const ErrorStateQuaternionFilter<N>& f, int d) noexc
   return f.variance(d);
 }
 
+template <int N>
+ErrorSigmaModel error_sigma_model(const std::array<ChainNoise<N>, 3>& noise,
+                                  const Eigen::Vector3d& measurement_variance, double dt,
+                                  double bandwidth) {
+  ErrorSigmaModel m;
+  for (int axis = 0; axis < 3; ++axis) {
+    const ChainSteadyState<N> s = chain_steady_state<N>(noise[static_cast<std::size_t>(axis)],
+                                                        measurement_variance(axis), dt);
+    for (int d = 1; d <= 2; ++d) {
+      const std::size_t i = static_cast<std::size_t>(d - 1);
+      m.steady_variance[i](axis) = s.covariance(d, d);
+      m.noise_variance[i](axis) = s.noise_covariance(d, d);
+      m.lag[i](axis) = s.lag_coefficient(d, 3, bandwidth);
+    }
+  }
+  return m;
+}
+
 }  // namespace
 
 PoseDifferentiator::PoseDifferentiator(const Params& params)
@@ -196,6 +229,12 @@ PoseDifferentiator::PoseDifferentiator(const Params& params)
       servo_(params.servo),
       imu_(params.imu) {
   params_.flange_to_sensor.q.normalize();
+  if (params_.sigma == DifferentiatorSigma::kError) {
+    linear_sigma_ = error_sigma_model<4>(linear_noise<4>(params_), params_.linear.measurement_noise,
+                                         params_.nominal_dt, params_.motion_bandwidth);
+    angular_sigma_ = error_sigma_model<4>(angular_noise<4>(params_), params_.angular.rotation_noise,
+                                          params_.nominal_dt, params_.motion_bandwidth);
+  }
 }
 
 namespace {
@@ -301,7 +340,8 @@ void PoseDifferentiator::correct_with_imu(double t, double dt) noexcept {
 
   // The biases, against the pose alone.
   PoseDerivatives pose_only;
-  estimate_of(linear_reference_, angular_reference_, t, pose_only);
+  estimate_of(linear_reference_, angular_reference_, t,
+              params_.sigma == DifferentiatorSigma::kError, pose_only);
   const Eigen::Matrix3d R_bs = pose_only.q_base_sensor.toRotationMatrix();
   const Eigen::Matrix3d R2 = R_bs.cwiseAbs2();
   imu_.update_biases(
@@ -342,12 +382,34 @@ void PoseDifferentiator::correct_with_imu(double t, double dt) noexcept {
 }
 
 void PoseDifferentiator::publish(double t) noexcept {
-  estimate_of(linear_, angular_, t, estimate_);
+  estimate_of(linear_, angular_, t,
+              params_.sigma == DifferentiatorSigma::kError && !params_.imu.enabled, estimate_);
 }
+
+namespace {
+
+/// The jerk (ω̈) of a constant-jerk filter; sigma error has no other.
+template <typename Filter>
+Eigen::Vector3d third_derivative(const Filter& f) noexcept {
+  if constexpr (requires { Filter::kOrder; }) {
+    if constexpr (Filter::kOrder == 4) return f.derivative(3);
+  }
+  return Eigen::Vector3d::Zero();
+}
+
+/// The published σ of derivatives 1 and 2: the filter's, or sigma error's (model not null).
+void publish_std(const ErrorSigmaModel* model, const Eigen::Vector3d& variance_1,
+                 const Eigen::Vector3d& variance_2, const Eigen::Vector3d& third,
+                 Eigen::Vector3d& std_1, Eigen::Vector3d& std_2) noexcept {
+  std_1 = (model != nullptr ? model->variance(1, variance_1, third) : variance_1).cwiseSqrt();
+  std_2 = (model != nullptr ? model->variance(2, variance_2, third) : variance_2).cwiseSqrt();
+}
+
+}  // namespace
 
 void PoseDifferentiator::estimate_of(const LinearFilterVariant& linear,
                                      const AngularFilterVariant& angular, double t,
-                                     PoseDerivatives& e) const noexcept {
+                                     bool error_sigma, PoseDerivatives& e) const noexcept {
   e.imu = false;
   e.t = t;
   std::visit(
@@ -355,8 +417,8 @@ void PoseDifferentiator::estimate_of(const LinearFilterVariant& linear,
         e.p_base_sensor = f.position();
         e.v_base_sensor = f.velocity();
         e.a_base_sensor = f.acceleration();
-        e.v_base_sensor_std = f.variance(1).cwiseSqrt();
-        e.a_base_sensor_std = f.variance(2).cwiseSqrt();
+        publish_std(error_sigma ? &linear_sigma_ : nullptr, f.variance(1), f.variance(2),
+                    third_derivative(f), e.v_base_sensor_std, e.a_base_sensor_std);
       },
       linear);
   std::visit(
@@ -364,8 +426,8 @@ void PoseDifferentiator::estimate_of(const LinearFilterVariant& linear,
         e.q_base_sensor = f.orientation();
         e.omega_sensor = rate_of(f, 1);
         e.domega_sensor = rate_of(f, 2);
-        e.omega_sensor_std = variance_of(f, 1).cwiseSqrt();
-        e.domega_sensor_std = variance_of(f, 2).cwiseSqrt();
+        publish_std(error_sigma ? &angular_sigma_ : nullptr, variance_of(f, 1), variance_of(f, 2),
+                    third_derivative(f), e.omega_sensor_std, e.domega_sensor_std);
       },
       angular);
   if (params_.servo.enabled) compose_servo(e);

@@ -183,11 +183,11 @@ int false_positives_with_honest_sigma(const std::vector<sim::StepRecord>& log,
   return false_positives;
 }
 
-TEST(DetectionChain, WithASigmaThatDescribesTheErrorTheHeavyFreeMotionNeedsLinearPropagation) {
+TEST(DetectionChain, WithASigmaThatDescribesTheErrorTheHeavyFreeMotionHasNoFalsePositive) {
   // The thresholds follow whatever σ the differentiator gives. With a σ that describes its real
-  // error (noise and lag; here from the truth), the threshold held over the filter's memory and
-  // the errors added by magnitude (they move together: the lag of â, ω̂ and ω̂̇ has one cause)
-  // cover the 25 kg free motion completely; added in quadrature (Eq. 31) they do not.
+  // error (noise and lag; here from the truth), the threshold held over the filter's memory
+  // covers the 25 kg free motion completely, with the errors of â, ω̂ and ω̂̇ added by magnitude
+  // or in quadrature (Eq. 31): the load's bias adds to their root.
   for (const scenarios::Payload& payload : {scenarios::light(), scenarios::heavy()}) {
     sim::ClosedLoop fm = scenarios::free_motion(payload, ContactEstimatorParams{});
     const std::vector<sim::StepRecord>& log = fm.run();
@@ -199,6 +199,36 @@ TEST(DetectionChain, WithASigmaThatDescribesTheErrorTheHeavyFreeMotionNeedsLinea
     std::printf("%s free motion, σ from the true error: false positives %d (quadrature), %d (linear)\n",
                 payload.name.c_str(), fp_quadrature, fp_linear);
     EXPECT_EQ(fp_linear, 0) << payload.name;
+    EXPECT_EQ(fp_quadrature, 0) << payload.name;
+  }
+}
+
+TEST(DetectionChain, TheDifferentiatorsErrorSigmaKeepsTheHeavyFreeMotionFreeOfFalsePositives) {
+  // The paper's free motion with 2 % parameter errors, the default chain and threshold (the
+  // load's bias added to the noise's root). With the constant-jerk differentiator publishing
+  // what its estimate is off by (sigma error), neither load gives a false positive; with the
+  // same filters' own σ (√P, which leaves out their lag) the 25 kg load does.
+  for (const scenarios::Payload& payload : {scenarios::light(), scenarios::heavy()}) {
+    int false_positives[2] = {0, 0};
+    for (const estimation::DifferentiatorSigma sigma :
+         {estimation::DifferentiatorSigma::kFilter, estimation::DifferentiatorSigma::kError}) {
+      sim::ClosedLoopParams p = scenarios::loop_params(payload, ContactEstimatorParams{}, 0);
+      p.mode = sim::LoopMode::kOpen;
+      p.duration = 100.0;
+      p.script_delay = 1.0;
+      p.pipeline.differentiator = test::constant_jerk_params();
+      p.pipeline.differentiator.sigma = sigma;
+      sim::ClosedLoop loop(p, std::make_shared<trajectory::MinimumJerkTrajectory>(
+                                  trajectory::MinimumJerkTrajectory::standard()));
+      int& n = false_positives[sigma == estimation::DifferentiatorSigma::kError ? 1 : 0];
+      for (const sim::StepRecord& r : loop.run()) n += r.contact.human.cwiseAbs().maxCoeff() > 0.0;
+    }
+    std::printf("%s free motion, constant_jerk: false positives %d (sigma filter), %d (sigma error)\n",
+                payload.name.c_str(), false_positives[0], false_positives[1]);
+    EXPECT_EQ(false_positives[1], 0) << payload.name;
+    if (payload.load.mass() > 10.0) {
+      EXPECT_GT(false_positives[0], 0);
+    }
   }
 }
 

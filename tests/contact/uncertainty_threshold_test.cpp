@@ -158,8 +158,8 @@ TEST(UncertaintyThreshold, LoadErrorCountsFromTheOffsetPose) {
   const load::Regressor dV = load::regressor(m) - load::regressor(at_ref_motion);
   const Vector10d dPhi = 0.02 * L.vector().cwiseAbs();
   const ThresholdTerms t = th.terms(m, Eigen::Matrix3d::Identity(), kZero, kZero, kZero);
-  for (int i = 0; i < 6; ++i)
-    EXPECT_NEAR(t.load(i), std::sqrt((dV.row(i).transpose().cwiseProduct(dPhi)).squaredNorm()), 1e-9) << i;
+  for (int i = 0; i < 6; ++i)  // the default adds the entries' magnitudes
+    EXPECT_NEAR(t.load(i), dV.row(i).cwiseAbs().dot(dPhi), 1e-9) << i;
 
   // A perturbed Φ̂: the contact error of the compensated reading is that difference exactly.
   Vector10d phi_model = L.vector();
@@ -177,19 +177,29 @@ TEST(UncertaintyThreshold, LoadErrorCountsFromTheOffsetPose) {
 }
 
 TEST(UncertaintyThreshold, TermsAddInQuadratureThenScaleAndMargin) {
+  // The load's bias adds to the random terms' root (the default); in Eq. 31 all share one root.
   UncertaintyThresholdParams p;
   p.scale << 0.5, 1.0, 2.0, 1.0, 0.7, 3.0;
-  UncertaintyThreshold th(p, cylinder());
+  UncertaintyThresholdParams q = p;
+  q.load_propagation = UncertaintyThresholdParams::Propagation::kQuadrature;
+  UncertaintyThreshold th(p, cylinder()), th_q(q, cylinder());
   th.set_reference(Eigen::Vector3d(0, 0, -9.81), Vector6d::Constant(0.005));
+  th_q.set_reference(Eigen::Vector3d(0, 0, -9.81), Vector6d::Constant(0.005));
   const load::SensorMotion m = moving();
   const Eigen::Vector3d sa(0.1, 0.2, 0.3), sw(1e-3, 2e-3, 3e-3), sdw(0.1, 0.2, 0.3);
   const Eigen::Matrix3d R = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitY()).toRotationMatrix();
   const ThresholdTerms t = th.terms(m, R, sa, sw, sdw);
+  const ThresholdTerms t_q = th_q.terms(m, R, sa, sw, sdw);
+  EXPECT_TRUE(t.load_is_bias);
+  EXPECT_FALSE(t_q.load_is_bias);
   EXPECT_NEAR((t.sensor - 2.0 * p.sensor_noise_std).norm(), 0.0, 1e-15);
-  const Vector6d total = (t.motion.cwiseAbs2() + t.orientation.cwiseAbs2() + t.load.cwiseAbs2() +
-                          t.offset.cwiseAbs2() + t.sensor.cwiseAbs2()).cwiseSqrt();
+  const Vector6d random = t.motion.cwiseAbs2() + t.orientation.cwiseAbs2() +
+                          t.offset.cwiseAbs2() + t.sensor.cwiseAbs2();
   const Vector6d dF = th.uncertainty(m, R, sa, sw, sdw);
-  EXPECT_NEAR((dF - total).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((dF - (t.load + random.cwiseSqrt())).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((th_q.uncertainty(m, R, sa, sw, sdw) - (random + t_q.load.cwiseAbs2()).cwiseSqrt()).norm(),
+              0.0, 1e-12);
+  EXPECT_NEAR((t_q.motion - t.motion).norm(), 0.0, 1e-15);  // the random terms are the same
   EXPECT_NEAR((th.threshold(dF) - (p.scale.cwiseProduct(dF) + p.f_min)).norm(), 0.0, 1e-15);
   // The motion term is the paper's Eq. 31 over its first nine variables.
   UncertaintyThresholdParams only_motion = UncertaintyThresholdParams::paper();
@@ -201,8 +211,10 @@ TEST(UncertaintyThreshold, TermsAddInQuadratureThenScaleAndMargin) {
 TEST(UncertaintyThreshold, LinearPropagationAddsMagnitudes) {
   UncertaintyThresholdParams q;
   q.orientation_std = 1e-3;
+  q.load_propagation = UncertaintyThresholdParams::Propagation::kQuadrature;
   UncertaintyThresholdParams l = q;
   l.propagation = UncertaintyThresholdParams::Propagation::kLinear;
+  l.load_propagation = UncertaintyThresholdParams::Propagation::kLinear;
   const load::InertialParameters L = heavy();
   UncertaintyThreshold quadrature(q, L), linear(l, L);
   const Eigen::Vector3d g_ref(0, 0, -9.81);
@@ -299,6 +311,43 @@ TEST(UncertaintyThreshold, ValidatesAndDoesNotAllocate) {
   th.clear_reference();
   EXPECT_EQ(c.count(), 0u);
   EXPECT_TRUE(out.allFinite());
+}
+
+TEST(UncertaintyThreshold, TheLoadTermBoundsALoadOffByItsUncertaintyInEveryEntry) {
+  // A load off by ±ΔΦ_j in every entry (every sign pattern, 2¹⁰ of them) on a heavy payload in
+  // motion, 40° from the offset's pose: the default load term covers each pattern's error and is
+  // reached by one; Eq. 31's quadrature is exceeded by some of them.
+  const load::InertialParameters L = heavy();
+  UncertaintyThresholdParams p;
+  UncertaintyThresholdParams q = p;
+  q.load_propagation = UncertaintyThresholdParams::Propagation::kQuadrature;
+  UncertaintyThreshold linear(p, L), quadrature(q, L);
+  const Eigen::Vector3d g_ref(0, 0, -9.81);
+  linear.set_reference(g_ref, Vector6d::Zero());
+  quadrature.set_reference(g_ref, Vector6d::Zero());
+  load::SensorMotion m = moving();
+  m.g_sensor = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 1, 0).normalized()).toRotationMatrix().transpose() * g_ref;
+  const Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  const Vector6d bound = linear.terms(m, R, kZero, kZero, kZero).load;
+  const Vector6d eq31 = quadrature.terms(m, R, kZero, kZero, kZero).load;
+  load::SensorMotion rel = m;
+  rel.g_sensor -= g_ref;
+  const load::Regressor V = load::regressor(rel);
+  Vector6d worst = Vector6d::Zero();
+  for (unsigned signs = 0; signs < 1024; ++signs) {
+    Vector10d error;
+    for (int j = 0; j < 10; ++j) error(j) = ((signs >> j) & 1u ? 1.0 : -1.0) * linear.load_uncertainty()(j);
+    worst = worst.cwiseMax((V * error).cwiseAbs());
+  }
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_LE(worst(i), bound(i) * (1 + 1e-12)) << i;
+    EXPECT_NEAR(worst(i), bound(i), 1e-9 * (1 + bound(i))) << i;  // the bound is reached
+  }
+  const Vector6d missed = worst - eq31;
+  EXPECT_GT(missed.head<3>().maxCoeff(), 0.1);   // N
+  EXPECT_GT(missed.tail<3>().maxCoeff(), 0.01);  // N·m
+  std::printf("25 kg, 40° from the offset's pose: the worst sign pattern exceeds Eq. 31's load term "
+              "by %.3f N and %.3f N·m\n", missed.head<3>().maxCoeff(), missed.tail<3>().maxCoeff());
 }
 
 }  // namespace

@@ -189,6 +189,59 @@ void rest_checks(const PoseDifferentiatorParams& params, Row& row) {
   row.noise_domega = std::sqrt(e2.row(1).mean() / n);
 }
 
+/// Share of the samples after 1.5 s of a built-in scenario in which |estimate − truth| ≤ 2σ,
+/// per axis, for a, ω and ω̇; and the RMS of the published σ_a.
+struct Coverage {
+  double a = 0.0, omega = 0.0, domega = 0.0, sigma_a = 0.0;
+};
+Coverage coverage(const std::string& scenario, const PoseDifferentiatorParams& differentiator) {
+  sim::Scenario s = sim::builtin_scenario(scenario);
+  s.loop.pipeline.differentiator = differentiator;
+  sim::ClosedLoop loop = sim::make_closed_loop(s);
+  Coverage c;
+  int n = 0;
+  for (const sim::StepRecord& r : loop.run()) {
+    if (r.t < 1.5) continue;
+    const PoseDerivatives& e = r.estimate;
+    const auto within = [](const Eigen::Vector3d& error, const Eigen::Vector3d& sigma) {
+      return static_cast<double>((error.cwiseAbs().array() <= 2.0 * sigma.array()).count());
+    };
+    c.a += within(e.a_base_sensor - r.truth.a_base, e.a_base_sensor_std);
+    c.omega += within(e.omega_sensor - r.truth.omega_body, e.omega_sensor_std);
+    c.domega += within(e.domega_sensor - r.truth.domega_body, e.domega_sensor_std);
+    c.sigma_a += e.a_base_sensor_std.squaredNorm();
+    n += 3;
+  }
+  return {c.a / n, c.omega / n, c.domega / n, std::sqrt(c.sigma_a / n)};
+}
+
+TEST(PoseDifferentiatorInSimulation, TheErrorSigmaCoversTheErrorInMotionAndAtRest) {
+  // The paper's free-motion moves (open loop, minimum jerk, rotations up to 90°). Eq. 31 takes
+  // 2σ as the 95 % bound of each estimate's error. The constant-jerk filters' own σ (√P) is
+  // exceeded by more than 5 % of the samples (their lag is not in it); sigma error covers
+  // 95 % with a σ_a far below the paper's.
+  PoseDifferentiatorParams error = test::constant_jerk_params();
+  error.sigma = DifferentiatorSigma::kError;
+  const Coverage p = coverage("free_motion", paper());
+  const Coverage f = coverage("free_motion", test::constant_jerk_params());
+  const Coverage e = coverage("free_motion", error);
+  error.motion_bandwidth = 2.0;  // below the moves' content
+  const Coverage e2 = coverage("free_motion", error);
+  for (const auto& [name, c] : {std::pair{"paper/ekf", p}, std::pair{"constant_jerk, sigma filter", f},
+                                std::pair{"constant_jerk, sigma error", e},
+                                std::pair{"the same, bandwidth 2 Hz", e2}})
+    std::printf("%-28s 2σ covers a %.3f, ω %.3f, ω̇ %.3f of the samples; RMS σ_a %.3f m/s²\n", name,
+                c.a, c.omega, c.domega, c.sigma_a);
+  EXPECT_GE(e.a, 0.95);
+  EXPECT_GE(e.omega, 0.95);
+  EXPECT_GE(e.domega, 0.95);
+  EXPECT_LT(f.a, 0.95);
+  EXPECT_LT(f.domega, 0.95);
+  EXPECT_LT(p.domega, 0.95);  // the paper's ω̇ lags 18 ms beyond its σ
+  EXPECT_LT(e.sigma_a, 0.5 * p.sigma_a);
+  EXPECT_LT(e2.a, 0.95);
+}
+
 TEST(PoseDifferentiatorInSimulation, VariantTable) {
   // Every variant side by side (docs/estimation.md). The constant-jerk error-state filter has the
   // smallest heavy-payload residual.

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "estimation/variants.hpp"
+#include "loadcomp/estimation/steady_state.hpp"
 #include "loadcomp/math/quaternion.hpp"
 #include "loadcomp/sim/random.hpp"
 #include "support/allocation_counter.hpp"
@@ -391,7 +392,10 @@ TEST(PoseDifferentiator, UpdateNeitherAllocatesNorThrows) {
   }
   samples[500].q_base_flange.coeffs() *= 2.0;  // a rejected sample on the way
   samples[900].t += 0.0003;                    // a step of another length
-  for (const Variant& v : variants()) {
+  std::vector<Variant> all = variants();
+  all.push_back({"constant_jerk/eskf, sigma error", test::constant_jerk_params()});
+  all.back().params.sigma = DifferentiatorSigma::kError;
+  for (const Variant& v : all) {
     PoseDifferentiator diff(v.params);
     test::AllocationCounter allocations;
     int accepted_count = 0;
@@ -404,7 +408,8 @@ TEST(PoseDifferentiator, UpdateNeitherAllocatesNorThrows) {
 }
 
 TEST(PoseDifferentiator, PublishedSigmaIsTheFiltersOwn) {
-  // The *_std members are √diag(P) of the selected filters (Eq. 31's input, as in the paper).
+  // With sigma filter (the default) the *_std members are √diag(P) of the selected filters
+  // (Eq. 31's input, as in the paper).
   sim::PoseNoise noise(10e-6, 1e-5, 8);
   for (const Variant& v : variants()) {
     PoseDifferentiator diff(v.params);
@@ -434,6 +439,64 @@ TEST(PoseDifferentiator, PublishedSigmaIsTheFiltersOwn) {
   }
 }
 
+TEST(PoseDifferentiator, ErrorSigmaIsTheNoiseShareTheLagBoundAndTheTransient) {
+  // sigma error: σ_d² = max(P_dd − P∞_dd, 0) + P_n,dd + (τ_d·x̂⁽³⁾)² per axis, with the steady
+  // state of each axis' chain; at rest it settles on the pose noise's share of P∞.
+  PoseDifferentiatorParams p = test::constant_jerk_params();
+  p.sigma = DifferentiatorSigma::kError;
+  PoseDifferentiator diff(p), twin(test::constant_jerk_params());
+  ChainNoise<4> linear_noise, angular_noise;
+  linear_noise.psd(3) = p.linear.constant_jerk.snap_psd(0);
+  angular_noise.psd(3) = p.angular.constant_jerk.snap_psd(0);
+  const ChainSteadyState<4> sl = chain_steady_state<4>(linear_noise, p.linear.measurement_noise(0), p.nominal_dt);
+  const ChainSteadyState<4> sa = chain_steady_state<4>(angular_noise, p.angular.rotation_noise(0), p.nominal_dt);
+  const auto expected = [&](const ChainSteadyState<4>& s, int d, double variance, double third) {
+    return std::sqrt(std::max(variance - s.covariance(d, d), 0.0) + s.noise_covariance(d, d) +
+                     std::pow(s.lag_coefficient(d, 3, p.motion_bandwidth) * third, 2));
+  };
+  sim::PoseNoise noise(10e-6, 1e-5, 8);
+  double worst = 0.0, rest_var_a = 0.0, rest_var_a_filter = 0.0;
+  int rest = 0;
+  for (int k = 0; k * 0.002 <= 8.0; ++k) {
+    const double t = k * 0.002;
+    const trajectory::TrajectoryPoint m = kMinJerk.at(std::min(t, kMinJerk.duration()));
+    const FlangePoseSample sample{t, noise.position(m.p_base), noise.orientation(m.q_base)};
+    diff.update(sample);
+    twin.update(sample);
+    const PoseDerivatives& e = diff.estimate();
+    EXPECT_EQ(e.a_base_sensor, twin.estimate().a_base_sensor);  // the estimate is the same
+    const auto& lf = std::get<LinearKalmanFilter<4>>(diff.linear_filter());
+    const auto& af = std::get<ErrorStateQuaternionFilter<4>>(diff.angular_filter());
+    const Eigen::Vector3d var_v = lf.variance(1), var_a = lf.variance(2);
+    const Eigen::Vector3d var_w = af.variance(1), var_dw = af.variance(2);
+    for (int i = 0; i < 3 && k % 50 == 0; ++i) {  // every 0.1 s (lag_coefficient takes 0.1 ms)
+      worst = std::max({worst,
+                        std::abs(e.v_base_sensor_std(i) - expected(sl, 1, var_v(i), lf.derivative(3)(i))),
+                        std::abs(e.a_base_sensor_std(i) - expected(sl, 2, var_a(i), lf.derivative(3)(i))),
+                        std::abs(e.omega_sensor_std(i) - expected(sa, 1, var_w(i), af.derivative(3)(i))),
+                        std::abs(e.domega_sensor_std(i) - expected(sa, 2, var_dw(i), af.derivative(3)(i)))});
+    }
+    if (k == 1) {  // the transient: the prior's excess over the steady state is in σ
+      EXPECT_GT(e.a_base_sensor_std(0), 1.0);
+    }
+    if (t > kMinJerk.duration() + 1.0) {  // at rest, settled
+      rest_var_a += e.a_base_sensor_std.squaredNorm() / 3.0;
+      rest_var_a_filter += twin.estimate().a_base_sensor_std.squaredNorm() / 3.0;
+      ++rest;
+    }
+  }
+  EXPECT_LT(worst, 1e-12);
+  // At rest: the pose noise's share of a, and τ_a² times that of the jerk (ĵ is noise there).
+  ASSERT_GT(rest, 400);
+  const double tau_a = sl.lag_coefficient(2, 3, p.motion_bandwidth);
+  const double at_rest = std::sqrt(sl.noise_covariance(2, 2) + tau_a * tau_a * sl.noise_covariance(3, 3));
+  const double sigma_a = std::sqrt(rest_var_a / rest);
+  std::printf("at rest: σ_a %.4f (expected %.4f; filter %.4f)\n", sigma_a, at_rest,
+              std::sqrt(rest_var_a_filter / rest));
+  EXPECT_NEAR(sigma_a, at_rest, 0.1 * at_rest);
+  EXPECT_LT(sigma_a, 0.75 * std::sqrt(rest_var_a_filter / rest));
+}
+
 TEST(PoseDifferentiatorParams, RejectsInvalidValuesNamingTheField) {
   auto message = [](const PoseDifferentiatorParams& p) {
     try {
@@ -454,6 +517,16 @@ TEST(PoseDifferentiatorParams, RejectsInvalidValuesNamingTheField) {
   p.model = DifferentiatorModel::kConstantJerk;  // the additive EKF is the paper's model only
   EXPECT_NE(message(p).find("angular.filter"), std::string::npos);
   p.angular.filter = AngularFilter::kEskf;
+  EXPECT_EQ(message(p), "");
+  p = {};
+  p.sigma = DifferentiatorSigma::kError;  // the lag bound needs the estimated jerk
+  EXPECT_NE(message(p).find("sigma"), std::string::npos);
+  p = test::constant_jerk_params();
+  p.sigma = DifferentiatorSigma::kError;
+  EXPECT_EQ(message(p), "");
+  p.motion_bandwidth = 250.0;  // half the rate
+  EXPECT_NE(message(p).find("motion_bandwidth"), std::string::npos);
+  p.sigma = DifferentiatorSigma::kFilter;  // unused then
   EXPECT_EQ(message(p), "");
   p = {};
   p.angular.paper.process_noise(5) = -1.0;

@@ -26,6 +26,8 @@ void expect_same(const Config& actual, const Config& expected) {
   EXPECT_EQ(a.flange_to_sensor.p, e.flange_to_sensor.p);
   EXPECT_EQ(a.flange_to_sensor.q.coeffs(), e.flange_to_sensor.q.coeffs());
   EXPECT_EQ(a.model, e.model);
+  EXPECT_EQ(a.sigma, e.sigma);
+  EXPECT_EQ(a.motion_bandwidth, e.motion_bandwidth);
   EXPECT_EQ(a.linear.measurement_noise, e.linear.measurement_noise);
   EXPECT_EQ(a.linear.initial_velocity_std, e.linear.initial_velocity_std);
   EXPECT_EQ(a.linear.initial_acceleration_std, e.linear.initial_acceleration_std);
@@ -59,6 +61,7 @@ void expect_same(const Config& actual, const Config& expected) {
   EXPECT_EQ(c.threshold.relative_to_offset, d.threshold.relative_to_offset);
   EXPECT_EQ(c.threshold.scale, d.threshold.scale);
   EXPECT_EQ(c.threshold.propagation, d.threshold.propagation);
+  EXPECT_EQ(c.threshold.load_propagation, d.threshold.load_propagation);
   EXPECT_EQ(c.threshold_hold, d.threshold_hold);
   EXPECT_EQ(c.filter.median_window, d.filter.median_window);
   EXPECT_EQ(c.filter.rate_limit, d.filter.rate_limit);
@@ -210,6 +213,12 @@ TEST(Config, ReadsEveryModelAndFilter) {
   EXPECT_EQ(servo.damping_ratio, 0.7);
   EXPECT_EQ(servo.delay, 0.012);
   EXPECT_FALSE(parse_config("").differentiator.servo.enabled);
+  const estimation::PoseDifferentiatorParams error =
+      parse_config("differentiator: {model: constant_jerk, sigma: error, motion_bandwidth: 3.5}")
+          .differentiator;
+  EXPECT_EQ(error.sigma, estimation::DifferentiatorSigma::kError);
+  EXPECT_EQ(error.motion_bandwidth, 3.5);
+  EXPECT_EQ(parse_config("").differentiator.sigma, estimation::DifferentiatorSigma::kFilter);
 }
 
 TEST(Config, ReadsTheImuAndMakesItsFilterTheErrorStateOne) {
@@ -264,7 +273,7 @@ load:
   mass: 2.0
   com: [0.01, 0.0, 0.05]
   inertia_sensor: {xx: 0.01, xy: -0.0001, yy: 0.012, zz: 0.004}
-  uncertainty: {relative: 0.05, absolute: [0.01, 0, 0, 0, 0, 0, 0, 0, 0, 0]}
+  uncertainty: {relative: 0.05, absolute: [0.01, 0, 0, 0, 0, 0, 0, 0, 0, 0], propagation: quadrature}
 sensor:
   reading: load_on_sensor
   range: [100, 100, 200, 4, 4, 4]
@@ -295,6 +304,7 @@ contact:
   EXPECT_EQ(phi(load::InertialParameters::kIzz), 0.004);
   EXPECT_EQ(c.threshold.load_relative, 0.05);
   EXPECT_EQ(c.threshold.load_absolute(0), 0.01);
+  EXPECT_EQ(c.threshold.load_propagation, contact::UncertaintyThresholdParams::Propagation::kQuadrature);
   EXPECT_EQ(c.compensation.reading, load::ReadingConvention::kLoadOnSensor);
   EXPECT_EQ(c.compensation.g_base, Eigen::Vector3d(0, 0, -9.8));
   EXPECT_EQ(c.sensor_range(2), 200.0);
@@ -347,6 +357,8 @@ TEST(Config, PaperYamlIsThePapersChainAndThreshold) {
   EXPECT_TRUE((paper.contact.filter.rate_limit.array() == INFINITY).all());
   EXPECT_EQ(paper.contact.threshold.sensor_noise_std.norm(), 0.0);
   EXPECT_FALSE(paper.contact.threshold.relative_to_offset);
+  EXPECT_EQ(paper.contact.threshold.load_propagation,
+            contact::UncertaintyThresholdParams::Propagation::kQuadrature);
 }
 
 TEST(Config, ReadsTheAdmittanceAndPipelineKeys) {
@@ -603,6 +615,12 @@ INSTANTIATE_TEST_SUITE_P(
         Rejection{"load:\n  inertia_com: {xx: 1e-3, yy: 1e-3, zz: 1e-3, yx: 0}\n",
                   "cfg.yaml:2: load.inertia_com.yx: unknown key (expected one of: xx, xy, xz"},
         Rejection{"load:\n  com: [0, 0]\n", "cfg.yaml:2: load.com: expected 3 values, got 2"},
+        Rejection{"differentiator:\n  sigma: error\n",
+                  "cfg.yaml:2: differentiator.sigma: error needs model: constant_jerk"},
+        Rejection{"differentiator:\n  model: constant_jerk\n  sigma: honest\n",
+                  "cfg.yaml:3: differentiator.sigma:"},
+        Rejection{"differentiator:\n  motion_bandwidth: 0\n",
+                  "cfg.yaml:2: differentiator.motion_bandwidth:"},
         Rejection{"load:\n  uncertainty:\n    relative: -0.02\n",
                   "cfg.yaml:3: load.uncertainty.relative: must be non-negative"},
         Rejection{"load:\n  uncertainty:\n    absolute: [0, 0, 0]\n",

@@ -33,9 +33,16 @@ struct UncertaintyThresholdParams {
   bool relative_to_offset = true;
   /// How the variables of one term add up: kQuadrature is Eq. 31 (independent errors);
   /// kLinear adds their magnitudes, the bound for errors that move together, as the lag of a
-  /// pose differentiator does across â, ω̂ and ω̂̇ (and across Φ for an identified load).
+  /// pose differentiator does across â, ω̂ and ω̂̇.
   enum class Propagation { kQuadrature, kLinear };
-  Propagation propagation = Propagation::kQuadrature;
+  Propagation propagation = Propagation::kQuadrature;  ///< the motion and orientation terms
+  /// How the load term adds up. ΔΦ bounds a fixed error of each entry (an identified or
+  /// weighed load is off by the same amount every sample), so kLinear, the default, takes it as
+  /// the bias it is: the term is its bound whatever the signs, Σ_j |V_ij|·ΔΦ_j, and adds to the
+  /// random terms' quadrature (a bias and a noise add). kQuadrature is Eq. 31's, for independent
+  /// random errors: it covers a load off by ΔΦ_j in every entry only when the entries'
+  /// contributions cancel, and lets the load's bias and the noise share one root.
+  Propagation load_propagation = Propagation::kLinear;
   /// Per component, the factor on ΔF_nc (ThresholdCalibration fits it to a log without contact).
   Vector6d scale = Vector6d::Ones();
 
@@ -53,21 +60,27 @@ struct ThresholdTerms {
   Vector6d load = Vector6d::Zero();         ///< Φ (Eq. 31's last 10), relative to the reference
   Vector6d offset = Vector6d::Zero();       ///< the estimated F_o's own error
   Vector6d sensor = Vector6d::Zero();       ///< the sensor's noise
+  /// The load term is a bias bound (load_propagation kLinear): it adds to the others' root.
+  bool load_is_bias = false;
 
-  /// ΔF_nc = √(Σ terms²), per component.
+  /// ΔF_nc per component: load + √(Σ other terms²) when load_is_bias, else √(Σ terms²).
   Vector6d total() const noexcept {
-    return (motion.cwiseAbs2() + orientation.cwiseAbs2() + load.cwiseAbs2() +
-            offset.cwiseAbs2() + sensor.cwiseAbs2())
-        .cwiseSqrt();
+    const Vector6d random = motion.cwiseAbs2() + orientation.cwiseAbs2() + offset.cwiseAbs2() +
+                            sensor.cwiseAbs2();
+    if (load_is_bias) return load + random.cwiseSqrt();
+    return (random + load.cwiseAbs2()).cwiseSqrt();
   }
 };
 
 /// F_th = scale ⊙ ΔF_nc + F_min (Eq. 32) with, per component i and k = confidence,
-///   ΔF_nc^i = √( motion_i² + orientation_i² + load_i² + offset_i² + sensor_i² ),
+///   ΔF_nc^i = load_i + √( motion_i² + orientation_i² + offset_i² + sensor_i² )
+///   (load_propagation kLinear: the load's bias plus the noise; kQuadrature, Eq. 31:
+///   ΔF_nc^i = √( motion_i² + orientation_i² + load_i² + offset_i² + sensor_i² )),
 ///   motion_i²      = k²·[J_a Σ_a J_aᵀ]_ii + k²·Σ_j (J_ω,ij σ_ω,j)² + k²·Σ_j (J_ω̇,ij σ_ω̇,j)²
 ///                    (Eq. 31 over â_s, ω̂, ω̂̇; σ from the MotionEstimate, whatever made it),
 ///   orientation_i² = k²·σ_θ²·‖(J_a [â_s − ĝ_s]×)_i‖²,
-///   load_i²        = Σ_j (V_s(â_s, ω̂, ω̂̇, ĝ_s − g_ref)_ij · ΔΦ_j)²,
+///   load_i         = Σ_j |V_s(â_s, ω̂, ω̂̇, ĝ_s − g_ref)_ij|·ΔΦ_j  (load_propagation kLinear;
+///                    kQuadrature, Eq. 31: load_i² = Σ_j (V_s,ij·ΔΦ_j)²),
 ///   offset_i²      = k²·σ_o,i²,    sensor_i² = k²·σ_s,i²,
 /// with J = ∂F_nc/∂Θ from load::non_contact_jacobian() (analytic).
 ///
@@ -83,10 +96,10 @@ struct ThresholdTerms {
 /// rotation from it. Without a reference (an offset given as a number), or with
 /// relative_to_offset false, g_ref = 0 and σ_o = 0: Eq. 31.
 /// With propagation kLinear each term is a sum of magnitudes instead (motion_i = k·(Σ_l
-/// |(J_a Rᵀ)_il| σ_a,l + Σ_j |J_ω,ij| σ_ω,j + Σ_j |J_ω̇,ij| σ_ω̇,j), and so on); the terms still
-/// add in quadrature with each other (they are independent).
-/// The paper's Eq. 31–32: scale = 1, σ_θ = σ_s = 0, relative_to_offset false, kQuadrature (F_min,
-/// k and ΔΦ at their defaults, which are the paper's).
+/// |(J_a Rᵀ)_il| σ_a,l + Σ_j |J_ω,ij| σ_ω,j + Σ_j |J_ω̇,ij| σ_ω̇,j), and the orientation term
+/// likewise); the random terms still add in quadrature with each other (they are independent).
+/// The paper's Eq. 31–32: scale = 1, σ_θ = σ_s = 0, relative_to_offset false, kQuadrature for
+/// every term (F_min, k and ΔΦ at their defaults, which are the paper's).
 ///
 /// State: the reference (set_reference / clear_reference). terms() and threshold() are
 /// real-time safe, as are the setters.

@@ -39,8 +39,19 @@ enum class AngularFilter {
   kUkf,   ///< unscented filter on SO(3) (ErrorStateQuaternionFilter, unscented)
 };
 
+/// What the published σ (`*_std`, Eq. 31's input) describes (`differentiator.sigma`).
+enum class DifferentiatorSigma {
+  /// √diag(P) of the filters, as in the paper: what the filter expects from its own
+  /// fictitious process noise, not what the estimate is off by.
+  kFilter,
+  /// What the estimate is off by (model constant_jerk): the pose noise's share of the steady
+  /// state, a bound of the lag that grows with the estimated jerk, and a transient's excess.
+  kError,
+};
+
 std::string_view to_string(DifferentiatorModel model) noexcept;
 std::string_view to_string(AngularFilter filter) noexcept;
+std::string_view to_string(DifferentiatorSigma sigma) noexcept;
 
 /// Tuning of the position filter (`differentiator.linear`), base axes [x, y, z].
 struct LinearModelParams {
@@ -121,6 +132,11 @@ struct PoseDifferentiatorParams {
   ServoModelParams servo;
   /// An IMU on the sensor or the load: with `enabled`, its samples give a, ω, ω̇.
   ImuFusionParams imu;
+  /// What the published σ describes; kError needs model constant_jerk.
+  DifferentiatorSigma sigma = DifferentiatorSigma::kFilter;
+  /// Hz (sigma error): the highest frequency of the motion whose lag the σ bounds; > 0, below
+  /// half the nominal rate.
+  double motion_bandwidth = 5.0;
 
   /// This servo model, enabled, with the residual filters tuned for what a fitted model leaves:
   /// constant_acceleration/eskf, white jerk 0.02 m²/s⁵ and 0.3 rad²/s⁵ (docs/estimation.md).
@@ -145,6 +161,22 @@ struct PoseDerivatives : MotionEstimate {
   Eigen::Vector3d v_base_sensor_std = Eigen::Vector3d::Zero();  ///< m/s
   /// The update used IMU samples (PoseDifferentiator: imu.enabled).
   bool imu = false;
+};
+
+/// The steady state of one filter's three axes (chain_steady_state at nominal_dt) that
+/// PoseDifferentiatorParams::sigma error needs, per derivative d = 1, 2 (index d − 1).
+struct ErrorSigmaModel {
+  std::array<Eigen::Vector3d, 2> steady_variance{};  ///< P∞_dd
+  std::array<Eigen::Vector3d, 2> noise_variance{};   ///< P_n,dd: what the pose noise causes
+  std::array<Eigen::Vector3d, 2> lag{};              ///< τ_d = lag_coefficient(d, 3, bandwidth), s^(3−d)
+
+  /// σ_d² = max(P_dd − P∞_dd, 0) + P_n,dd + (τ_d·x⁽³⁾)², per axis.
+  Eigen::Vector3d variance(int d, const Eigen::Vector3d& filter_variance,
+                           const Eigen::Vector3d& third) const noexcept {
+    const std::size_t i = static_cast<std::size_t>(d - 1);
+    return (filter_variance - steady_variance[i]).cwiseMax(0.0) + noise_variance[i] +
+           lag[i].cwiseProduct(third).cwiseAbs2();
+  }
 };
 
 /// The position filter of each model, and the orientation filter of each (model, filter).
@@ -172,8 +204,18 @@ using AngularFilterVariant =
 /// quaternion whose norm is off by more than the tolerance, or a time not after the previous
 /// sample's is rejected with a status and leaves the state untouched.
 ///
-/// The published σ (`*_std`, the input of Eq. 31) is √diag(P) of the filters, as in the paper;
-/// for the ekf, the ω and ω̇ blocks of its covariance.
+/// The published σ (`*_std`, the input of Eq. 31). sigma filter: √diag(P) of the filters, as in
+/// the paper; for the ekf, the ω and ω̇ blocks of its covariance. It counts the filter's
+/// fictitious process noise, which is no error of the estimate, and not the lag, which is.
+/// sigma error (constant_jerk): per axis and derivative d = 1, 2 (v, a; ω, ω̇), from the steady
+/// state of the axis' chain at nominal_dt (steady_state.hpp),
+///   σ_d² = max(P_dd − P∞_dd, 0) + P_n,dd + (τ_d·x̂⁽³⁾)²,   τ_d = lag_coefficient(d, 3, f_b),
+/// a transient's excess of P over its steady state, the share P_n of P∞ that the pose's noise
+/// causes (the whole error at rest), and a bound of the lag: for a motion up to f_b =
+/// motion_bandwidth the error of derivative d is at most τ_d times the jerk (ω̈), here the
+/// estimated one x̂⁽³⁾. With the servo model these are the residual motion's. With an IMU they
+/// are the σ of the pose-only reference (its biases' measurement); the fused estimate keeps
+/// its filters' σ with the biases' floor.
 ///
 /// The references sent to the robot (servo.enabled). command() hands each flange reference to
 /// a ServoModel of the robot's position loop, which predicts the motion they cause: p_m, v_m,
@@ -239,9 +281,10 @@ class PoseDifferentiator {
  private:
   void publish(double t) noexcept;
   void correct_with_imu(double t, double dt) noexcept;
-  /// The estimate at t of one pair of filters (composed with the servo model's motion).
+  /// The estimate at t of one pair of filters (composed with the servo model's motion), with
+  /// sigma error's σ when error_sigma.
   void estimate_of(const LinearFilterVariant& linear, const AngularFilterVariant& angular,
-                   double t, PoseDerivatives& e) const noexcept;
+                   double t, bool error_sigma, PoseDerivatives& e) const noexcept;
   /// fn(linear, angular) on the filters, and on the pose-only reference pair with an IMU.
   template <typename Fn>
   void for_each_filter_pair(Fn&& fn) {
@@ -258,6 +301,7 @@ class PoseDifferentiator {
   AngularFilterVariant angular_reference_;
   ServoModel servo_;
   ImuFusion imu_;
+  ErrorSigmaModel linear_sigma_, angular_sigma_;  ///< sigma error
   bool initialized_ = false;
   double t_last_ = 0.0;
   PoseDerivatives estimate_;
