@@ -133,9 +133,9 @@ load:
     relative: 0.02            # 1, the paper's 2 % of nominal; >= 0
     # kg, kg·m ×3, kg·m² ×6, in Φ's order; >= 0. For entries whose nominal value is 0.
     absolute: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
-    # How the ten entries' errors add in the threshold: linear (their magnitudes, the bound for
-    # a load that is off by ΔΦ in every entry, whatever the signs) or quadrature (Eq. 31, for
-    # independent random errors).
+    # How the load's error enters the threshold: linear (a bias: the magnitudes of the ten
+    # entries' parts, the bound for a load off by ΔΦ in every entry whatever the signs, added to
+    # the noise's root) or quadrature (Eq. 31: independent random errors, one root with the noise).
     propagation: linear
 
 # The 6-axis F/T sensor. Wrenches are [fx, fy, fz, tx, ty, tz] (N, N·m) at the sensor origin in
@@ -203,8 +203,8 @@ contact:
     order: 2                        # 1 … 16
     cutoff: 15.0                    # Hz, −3 dB; > 0 and < rate / 2
   # The threshold F_th = scale ⊙ ΔF_nc + F_min (Eq. 31–32); ΔF_nc adds in quadrature the
-  # differentiator's σ (× confidence) through the load model, load.uncertainty, the tilt below,
-  # sensor.noise_std and the estimated offset's own error.
+  # differentiator's σ (× confidence) through the load model, the tilt below, sensor.noise_std
+  # and the estimated offset's own error, and to that the load's bias from load.uncertainty.
   # N ×3, N·m ×3: F_min of Eq. 32, the constant margin (the paper's); >= 0.
   f_min: [0.4, 0.4, 0.4, 0.1, 0.1, 0.1]
   # ΔΘ = confidence·σ for every estimate in Eq. 31 (2 → 95 %, the paper's); > 0.
@@ -218,7 +218,7 @@ contact:
   # How the estimates' errors add within their terms of ΔF_nc (the load's:
   # load.uncertainty.propagation): quadrature (Eq. 31, independent errors) or
   # linear (their magnitudes: the bound for errors that move together, as a differentiator's
-  # lag does across a, ω and ω̇ — choose it once its σ includes the lag).
+  # lag does across a, ω and ω̇).
   propagation: quadrature
   # Per component, the factor on ΔF_nc; contact::ThresholdCalibration fits it to a log
   # without contact. > 0.
