@@ -491,8 +491,10 @@ TEST(PoseDifferentiator, ErrorSigmaIsTheNoiseShareTheLagBoundAndTheTransient) {
   const double tau_a = sl.lag_coefficient(2, 3, p.motion_bandwidth);
   const double at_rest = std::sqrt(sl.noise_covariance(2, 2) + tau_a * tau_a * sl.noise_covariance(3, 3));
   const double sigma_a = std::sqrt(rest_var_a / rest);
-  std::printf("at rest: σ_a %.4f (expected %.4f; filter %.4f)\n", sigma_a, at_rest,
-              std::sqrt(rest_var_a_filter / rest));
+  std::printf("lag coefficients at %.0f Hz: τ_a %.1f ms, τ_ω̇ %.1f ms; at rest: σ_a %.4f (expected %.4f, "
+              "noise share %.4f; filter %.4f)\n", p.motion_bandwidth, 1e3 * tau_a,
+              1e3 * sa.lag_coefficient(2, 3, p.motion_bandwidth), sigma_a, at_rest,
+              std::sqrt(sl.noise_covariance(2, 2)), std::sqrt(rest_var_a_filter / rest));
   EXPECT_NEAR(sigma_a, at_rest, 0.1 * at_rest);
   EXPECT_LT(sigma_a, 0.75 * std::sqrt(rest_var_a_filter / rest));
 }
