@@ -59,8 +59,10 @@ sim::ClosedLoopParams loop_params(const Payload& payload, const contact::Contact
 }
 
 sim::ClosedLoop free_motion(const Payload& payload, const contact::ContactEstimatorParams& chain,
-                            std::uint64_t seed) {
+                            std::uint64_t seed,
+                            const estimation::PoseDifferentiatorParams& differentiator) {
   sim::ClosedLoopParams p = loop_params(payload, chain, seed);
+  p.pipeline.differentiator = differentiator;
   p.mode = sim::LoopMode::kOpen;
   p.duration = 100.0;
   p.script_delay = 1.0;

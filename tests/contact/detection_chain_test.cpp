@@ -212,14 +212,9 @@ TEST(DetectionChain, TheDifferentiatorsErrorSigmaKeepsTheHeavyFreeMotionFreeOfFa
     int false_positives[2] = {0, 0};
     for (const estimation::DifferentiatorSigma sigma :
          {estimation::DifferentiatorSigma::kFilter, estimation::DifferentiatorSigma::kError}) {
-      sim::ClosedLoopParams p = scenarios::loop_params(payload, ContactEstimatorParams{}, 0);
-      p.mode = sim::LoopMode::kOpen;
-      p.duration = 100.0;
-      p.script_delay = 1.0;
-      p.pipeline.differentiator = test::constant_jerk_params();
-      p.pipeline.differentiator.sigma = sigma;
-      sim::ClosedLoop loop(p, std::make_shared<trajectory::MinimumJerkTrajectory>(
-                                  trajectory::MinimumJerkTrajectory::standard()));
+      estimation::PoseDifferentiatorParams differentiator = test::constant_jerk_params();
+      differentiator.sigma = sigma;
+      sim::ClosedLoop loop = scenarios::free_motion(payload, ContactEstimatorParams{}, 0, differentiator);
       int& n = false_positives[sigma == estimation::DifferentiatorSigma::kError ? 1 : 0];
       for (const sim::StepRecord& r : loop.run()) n += r.contact.human.cwiseAbs().maxCoeff() > 0.0;
     }

@@ -40,9 +40,10 @@ sim::ClosedLoopParams loop_params(const Payload& payload, const contact::Contact
                                   std::uint64_t seed);
 
 /// The paper's free-motion test: open loop along MinimumJerkTrajectory::standard() (1 m/s,
-/// 3 m/s², rotations up to 90°) after 1 s at rest, no contact.
+/// 3 m/s², rotations up to 90°) after 1 s at rest, no contact, with this differentiator.
 sim::ClosedLoop free_motion(const Payload& payload, const contact::ContactEstimatorParams& chain,
-                            std::uint64_t seed = 0);
+                            std::uint64_t seed = 0,
+                            const estimation::PoseDifferentiatorParams& differentiator = {});
 
 /// Hand guiding in closed loop: the payload's pushes and impacts, with this differentiator.
 sim::ClosedLoopParams hand_guiding_params(const Payload& payload,
