@@ -303,6 +303,7 @@ void BM_PoseDifferentiatorServoCycle(benchmark::State& state) {
   params.nominal_dt = kDt;
   params.model = DifferentiatorModel::kConstantAcceleration;
   params.angular.filter = AngularFilter::kEskf;
+  params.sigma = DifferentiatorSigma::kFilter;
   params.servo.enabled = true;
   PoseDifferentiator d(params);
   d.update(stream()[0]);
@@ -316,13 +317,15 @@ void BM_PoseDifferentiatorServoCycle(benchmark::State& state) {
 }
 BENCHMARK(BM_PoseDifferentiatorServoCycle);
 
-/// With an IMU (eskf; arg 0 the paper's model, 1 constant_jerk): one IMU sample and one pose
-/// update per cycle, both filters corrected by the gyro and the accelerometer.
+/// With an IMU (eskf, σ of the filters; arg 0 the paper's model, 1 constant_jerk): one IMU
+/// sample and one pose update per cycle, both filters corrected by the gyro and the
+/// accelerometer.
 void BM_PoseDifferentiatorImuCycle(benchmark::State& state) {
   PoseDifferentiatorParams params;
   params.nominal_dt = kDt;
-  if (state.range(0) == 1) params.model = DifferentiatorModel::kConstantJerk;
+  params.model = state.range(0) == 1 ? DifferentiatorModel::kConstantJerk : DifferentiatorModel::kPaper;
   params.angular.filter = AngularFilter::kEskf;
+  params.sigma = DifferentiatorSigma::kFilter;
   params.imu.enabled = true;
   PoseDifferentiator d(params);
   d.update(stream()[0]);

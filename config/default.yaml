@@ -1,4 +1,5 @@
-# loadcomp configuration: every key with its default (the paper's Sec. V values).
+# loadcomp configuration: every key with its default. config/paper.yaml selects the paper's filters,
+# contact chain and threshold (Sec. III–V).
 # Every key is optional; a key left out keeps the default shown here.
 # Reference: docs/configuration.md. Units are SI; frames are named per key.
 
@@ -24,15 +25,15 @@ differentiator:
   #                          with angular.filter: ekf it reproduces the paper at 500 Hz
   #   constant_acceleration: constant acceleration driven by white jerk (exactly discretised)
   #   constant_jerk:         [p, v, a, j] and [q, ω, ω̇, ω̈] driven by white snap (exactly discretised)
-  # The default is the paper's: the contact thresholds below are tuned to its σ (with
-  # constant_jerk the jerk model's smaller σ lets the 2 % parameter errors through; docs/estimation.md).
-  model: paper
+  # The default is the most accurate (docs/estimation.md); config/paper.yaml selects the paper's.
+  model: constant_jerk
   max_dt: 0.5                        # s, a longer gap between samples restarts the filters; >= 1/rate
   # What the σ of the estimates (the thresholds' input, Eq. 31) describes:
   #   filter: √diag(P) of the filters, as in the paper (their fictitious process noise);
   #   error:  what the estimate is off by: the pose noise's share plus a bound of the lag that
   #           grows with the estimated jerk (model: constant_jerk only).
-  sigma: filter
+  # Default: error with model constant_jerk, filter with the others.
+  sigma: error
   motion_bandwidth: 5.0              # Hz (sigma: error), highest frequency of the motion whose lag σ bounds; > 0, < rate/2
 
   # Position filter on p_base_sensor, state [p, v, a (, j)] per base axis [x, y, z].
@@ -59,8 +60,8 @@ differentiator:
     # ekf:  the paper's additive-quaternion EKF (Eq. 23-27), model paper only;
     # eskf: error-state EKF on SO(3) (nominal quaternion + rotation error);
     # ukf:  unscented filter on SO(3) (sigma points through exp/log).
-    # Default: ekf with model paper; eskf when model is another and filter is not given.
-    filter: ekf
+    # Default: eskf; ekf when model is paper (and no IMU is enabled).
+    filter: eskf
     # ekf: diag(R_a), variance of each measured quaternion coefficient (w, x, y, z); > 0.
     measurement_noise: [1.0e-10, 1.0e-10, 1.0e-10, 1.0e-10]
     # eskf, ukf: variance of the reported orientation's rotation-vector error per sensor axis
@@ -168,7 +169,7 @@ contact:
     window: 0.5                     # s, length of the rest window; > 0 (mode: estimate)
     # "At rest" during the window (mode: estimate); each > 0. The differentiator's estimates:
     max_speed: 0.01                 # m/s, ‖v‖
-    max_acceleration: 0.6           # m/s², ‖a‖ (its noise at rest reaches 0.36 with the paper's pose noise)
+    max_acceleration: 0.6           # m/s², ‖a‖ (the paper's filters' noise at rest reaches 0.36 at its pose noise)
     max_angular_speed: 0.03         # rad/s, ‖ω‖
     max_angular_acceleration: 1.0   # rad/s², ‖ω̇‖
     # The residual is the reading minus the load's gravity at the estimated orientation: the
@@ -194,8 +195,9 @@ contact:
     # whole, 24 ms more delay). 0 = off; >= 0.
     median_window: 0.0
     # N/s ×3, N·m/s ×3, fastest change that passes: a push of F in a ramp of T s changes at
-    # most at π·F/(2T) (30 N in 0.3 s: 157 N/s). > 0, .inf = off.
-    rate_limit: [150.0, 150.0, 150.0, 30.0, 30.0, 30.0]
+    # most at π·F/(2T) (30 N in 0.3 s: 157 N/s, slowed here; F/T up to 64 N/s passes
+    # unchanged), a 40 N knock of 15 ms at 8400 N/s. > 0, .inf = off.
+    rate_limit: [100.0, 100.0, 100.0, 20.0, 20.0, 20.0]
   # The low-pass, run at `rate`: critically_damped (order equal real poles, no overshoot) or
   # butterworth (the paper's: order 4, cutoff 2.5 Hz, 170 ms of delay).
   low_pass:

@@ -56,8 +56,17 @@ const std::vector<sim::StepRecord>& run_with_progress(sim::ClosedLoop& loop,
   return loop.log();
 }
 
+/// A built-in scenario with the paper's settings (Sec. V), those of config/paper.yaml: its
+/// filters (PoseDifferentiatorParams::paper()) and its contact chain and threshold
+/// (ContactEstimatorParams::with_paper_chain()).
 sim::Scenario scenario(const std::string& name, const ExperimentContext& ctx, double quick_duration) {
   sim::Scenario s = sim::builtin_scenario(name);
+  control::PipelineParams& pipeline = s.loop.pipeline;
+  const estimation::PoseDifferentiatorParams paper = estimation::PoseDifferentiatorParams::paper();
+  pipeline.differentiator.model = paper.model;
+  pipeline.differentiator.angular.filter = paper.angular.filter;
+  pipeline.differentiator.sigma = paper.sigma;
+  pipeline.contact = pipeline.contact.with_paper_chain();
   if (ctx.quick) s.loop.duration = std::min(s.loop.duration, quick_duration);
   if (ctx.progress) *ctx.progress << "      scenario " << s.name << ": " << s.description << "\n";
   return s;
@@ -464,19 +473,15 @@ HeavyPayloads run_heavy_payloads(const ExperimentContext& ctx) {
   };
   const auto jerk = [](estimation::AngularFilter filter) {
     estimation::PoseDifferentiatorParams p;
-    p.model = estimation::DifferentiatorModel::kConstantJerk;
     p.angular.filter = filter;
-    return p;
-  };
-  const auto error_sigma = [](estimation::PoseDifferentiatorParams p) {
-    p.sigma = estimation::DifferentiatorSigma::kError;
+    p.sigma = estimation::DifferentiatorSigma::kFilter;
     return p;
   };
   sim::RobotParams robot;  // the simulated robot's position loop: critically damped, no delay
   const std::vector<Variant> variants = {
-      {"paper/ekf (default)", "paper", estimation::PoseDifferentiatorParams{}},
-      {"constant_jerk/eskf", "jerk", jerk(estimation::AngularFilter::kEskf)},
-      {"constant_jerk/eskf, sigma error", "jerk_error", error_sigma(jerk(estimation::AngularFilter::kEskf))},
+      {"paper/ekf", "paper", estimation::PoseDifferentiatorParams::paper()},
+      {"constant_jerk/eskf, sigma filter", "jerk", jerk(estimation::AngularFilter::kEskf)},
+      {"constant_jerk/eskf, sigma error (default)", "jerk_error", estimation::PoseDifferentiatorParams{}},
       {"constant_jerk/ukf", "jerk_ukf", jerk(estimation::AngularFilter::kUkf)},
       {"servo model", "servo",
        estimation::PoseDifferentiatorParams::with_servo({true, robot.bandwidth, 1.0, 0.0})},

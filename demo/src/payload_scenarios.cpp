@@ -162,12 +162,13 @@ bool refused(const std::vector<sim::StepRecord>& log) {
   return true;
 }
 
-Scores evaluate(const Payload& payload, const contact::ContactEstimatorParams& chain) {
+Scores evaluate(const Payload& payload, const contact::ContactEstimatorParams& chain,
+                const estimation::PoseDifferentiatorParams& differentiator) {
   Scores s;
-  sim::ClosedLoop fm = free_motion(payload, chain);
+  sim::ClosedLoop fm = free_motion(payload, chain, 0, differentiator);
   const std::vector<sim::StepRecord>& fm_log = fm.run();
   score_free_motion(fm_log, s);
-  sim::ClosedLoop hg = hand_guiding(payload, chain);
+  sim::ClosedLoop hg = hand_guiding(payload, chain, 0, differentiator);
   const std::vector<sim::StepRecord>& hg_log = hg.run();
   score_hand_guiding(hg_log, payload, s);
   s.offset_refused = refused(fm_log) || refused(hg_log);

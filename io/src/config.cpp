@@ -363,12 +363,18 @@ void read_model_noise(Section& section, ModelParams& p) {
 
 void read_differentiator(Section& section, estimation::PoseDifferentiatorParams& params,
                          bool& imu_enabled_given) {
-  section.read("model", params.model, kModels);
+  const bool model_given = section.read("model", params.model, kModels);
   section.read("max_dt", params.max_dt, Bound::kPositive);
-  if (section.read("sigma", params.sigma, kSigmas) &&
-      params.sigma == estimation::DifferentiatorSigma::kError &&
-      params.model != estimation::DifferentiatorModel::kConstantJerk)
-    section.fail("sigma", "error needs model: constant_jerk (its lag bound uses the estimated jerk)");
+  if (section.read("sigma", params.sigma, kSigmas)) {
+    if (params.sigma == estimation::DifferentiatorSigma::kError &&
+        params.model != estimation::DifferentiatorModel::kConstantJerk)
+      section.fail("sigma", "error needs model: constant_jerk (its lag bound uses the estimated jerk)");
+  } else if (model_given) {
+    // The error σ exists for the jerk model only; the other models publish their filters' σ.
+    params.sigma = params.model == estimation::DifferentiatorModel::kConstantJerk
+                       ? estimation::DifferentiatorSigma::kError
+                       : estimation::DifferentiatorSigma::kFilter;
+  }
   section.read("motion_bandwidth", params.motion_bandwidth, Bound::kPositive);
   section.section("linear", [&p = params.linear](Section& linear) {
     linear.read("measurement_noise", p.measurement_noise, Bound::kPositive);
@@ -411,10 +417,12 @@ void read_differentiator(Section& section, estimation::PoseDifferentiatorParams&
     imu.section("gyro", [&](Section& c) { channel(c, p.gyro); });
     imu.section("accel", [&](Section& c) { channel(c, p.accel); });
   });
-  // The ekf exists for the paper's model only, and takes no IMU: these take the error-state filter.
-  if (!filter_given &&
-      (params.model != estimation::DifferentiatorModel::kPaper || params.imu.enabled))
-    params.angular.filter = estimation::AngularFilter::kEskf;
+  // The paper's model takes the paper's EKF; the ekf exists for it alone and takes no IMU.
+  if (!filter_given)
+    params.angular.filter =
+        params.model == estimation::DifferentiatorModel::kPaper && !params.imu.enabled
+            ? estimation::AngularFilter::kEkf
+            : estimation::AngularFilter::kEskf;
 }
 
 constexpr std::array<std::pair<std::string_view, load::ReadingConvention>, 2> kReadings = {{

@@ -593,7 +593,7 @@ void print_summary(const ReplayReport& report, std::ostream& out) {
         << (report.imu_from_columns ? " (differentiator.imu not enabled: its settings at the log's rate, filter eskf)" : "")
         << "; " << report.imu_ignored << " rows with a sample not used (non-finite or going back)\n";
   out
-      << "  sign flips       " << report.sign_flips << " (q and -q: absorbed by the EKF)\n"
+      << "  sign flips       " << report.sign_flips << " (q and -q: absorbed by the orientation filter)\n"
       << std::fixed << std::setprecision(2) << "  step time        "
       << report.step_time_mean * 1e6 << " us mean, " << report.step_time_max * 1e6
       << " us max\n"

@@ -57,10 +57,19 @@ void AngularModelParams::validate() const {
   require_non_negative(constant_jerk.jerk_psd, "angular.constant_jerk.jerk_psd");
 }
 
+PoseDifferentiatorParams PoseDifferentiatorParams::paper() {
+  PoseDifferentiatorParams p;
+  p.model = DifferentiatorModel::kPaper;
+  p.angular.filter = AngularFilter::kEkf;
+  p.sigma = DifferentiatorSigma::kFilter;
+  return p;
+}
+
 PoseDifferentiatorParams PoseDifferentiatorParams::with_servo(const ServoModelParams& servo) {
   PoseDifferentiatorParams p;
   p.model = DifferentiatorModel::kConstantAcceleration;
   p.angular.filter = AngularFilter::kEskf;
+  p.sigma = DifferentiatorSigma::kFilter;
   p.linear.constant_acceleration.jerk_psd.setConstant(0.02);
   p.angular.constant_acceleration.jerk_psd.setConstant(0.3);
   p.servo = servo;

@@ -65,10 +65,10 @@ PushAndKnock push_and_knock(const ContactFilterParams& p) {
 }
 
 TEST(ContactFilter, DefaultCutsAKnockToARampAndFollowsAPushWithoutOvershoot) {
-  // The rate limit lets at most 150 N/s × 15 ms = 2.25 N of the knock through; the push (52 N/s
+  // The rate limit lets at most 100 N/s × 15 ms = 1.5 N of the knock through; the push (52 N/s
   // at most) passes unchanged and the low-pass never overshoots it.
   const PushAndKnock d = push_and_knock(ContactFilterParams{});
-  EXPECT_LE(d.peak, 10.0 + 150.0 * 0.015);
+  EXPECT_LE(d.peak, 10.0 + 100.0 * 0.015);
   EXPECT_GT(d.peak, 10.5);
   EXPECT_GE(d.below, 0.0);
   EXPECT_NEAR(d.reached, 0.3 + 0.012, 0.02);  // the low-pass's 12 ms late

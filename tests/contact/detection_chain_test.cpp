@@ -23,12 +23,14 @@ namespace scenarios = demo::scenarios;
 struct Chain {
   std::string name;
   ContactEstimatorParams params;
+  estimation::PoseDifferentiatorParams differentiator;  ///< the default but for the paper's row
 };
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-/// The paper's chain and threshold (config/paper.yaml).
+/// The paper's chain and threshold (config/paper.yaml), run with the paper's filters.
 ContactEstimatorParams paper() { return ContactEstimatorParams{}.with_paper_chain(); }
+const estimation::PoseDifferentiatorParams kPaperFilters = estimation::PoseDifferentiatorParams::paper();
 
 /// The default with a 50 ms running median in front.
 ContactEstimatorParams median_chain() {
@@ -39,20 +41,21 @@ ContactEstimatorParams median_chain() {
 
 std::vector<Chain> chains() {
   std::vector<Chain> c;
-  c.push_back({"paper: Butterworth 4 / 2.5 Hz, Eq. 31-32", paper()});
+  c.push_back({"paper: its filters, Butterworth 4 / 2.5 Hz, Eq. 31-32", paper(), kPaperFilters});
+  c.push_back({"Butterworth 4 / 2.5 Hz, Eq. 31-32", paper(), {}});
   ContactEstimatorParams p;
   p.filter = ContactFilterParams::paper();
   p.low_pass = LowPassParams::paper();
-  c.push_back({"Butterworth 4 / 2.5 Hz, default threshold", p});
+  c.push_back({"Butterworth 4 / 2.5 Hz, default threshold", p, {}});
   p = ContactEstimatorParams{};
   p.filter = ContactFilterParams::paper();
-  c.push_back({"critically damped 2 / 15 Hz alone", p});
+  c.push_back({"critically damped 2 / 15 Hz alone", p, {}});
   p = ContactEstimatorParams{};
   p.filter.median_window = 0.05;
   p.filter.rate_limit.setConstant(kInf);
-  c.push_back({"median 50 ms + CD 2 / 15 Hz", p});
-  c.push_back({"median 50 ms + rate limit + CD 2 / 15 Hz", median_chain()});
-  c.push_back({"default: rate limit 150 N/s + CD 2 / 15 Hz", ContactEstimatorParams{}});
+  c.push_back({"median 50 ms + CD 2 / 15 Hz", p, {}});
+  c.push_back({"median 50 ms + rate limit + CD 2 / 15 Hz", median_chain(), {}});
+  c.push_back({"default: rate limit 100 N/s + CD 2 / 15 Hz", ContactEstimatorParams{}, {}});
   return c;
 }
 
@@ -72,7 +75,7 @@ TEST(DetectionChain, TableAndFloors) {
   scenarios::print_header();
   for (std::size_t j = 0; j < payloads.size(); ++j) {
     for (const Chain& chain : all) {
-      scores[j].push_back(scenarios::evaluate(payloads[j], chain.params));
+      scores[j].push_back(scenarios::evaluate(payloads[j], chain.params, chain.differentiator));
       scenarios::print_row(chain.name, payloads[j], scores[j].back());
     }
   }
@@ -134,7 +137,7 @@ TEST(DetectionChain, DefaultLeaksNoMoreThanThePapersForAnyKnock) {
     p.impacts = {{2.0, duration, {0, 40, 0}, {0, -0.0575, 0.038}}};
     p.duration = 3.0;
     scenarios::Scores paper_scores, default_scores, median_scores;
-    sim::ClosedLoop a = scenarios::hand_guiding(p, paper());
+    sim::ClosedLoop a = scenarios::hand_guiding(p, paper(), 0, kPaperFilters);
     scenarios::score_hand_guiding(a.run(), p, paper_scores);
     sim::ClosedLoop b = scenarios::hand_guiding(p, ContactEstimatorParams{});
     scenarios::score_hand_guiding(b.run(), p, default_scores);

@@ -1,10 +1,11 @@
 // The paper's free-motion test (Sec. V-B, V-C) on synthetic data: the 1.042 kg aluminium
 // cylinder on an ATI Mini45-like sensor, moved along MinimumJerkTrajectory::standard() (1 m/s,
 // 3 m/s², rotations up to 90°) at 500 Hz; the robot reports the pose with σ = 10 µm / 1e-5 rad
-// noise, a real PoseDifferentiator (default, the paper's tuning) differentiates it, and the
-// ContactEstimator starts from an untared sensor whose offset it estimates at the initial rest.
-// The chain and threshold are the paper's (config/paper.yaml: 4th-order 2.5 Hz Butterworth,
-// Eq. 31–32 as printed); tests/contact/detection_chain_test.cpp measures the default chain.
+// noise, a real PoseDifferentiator with the paper's filters (PoseDifferentiatorParams::paper())
+// differentiates it, and the ContactEstimator starts from an untared sensor whose offset it
+// estimates at the initial rest. The chain and threshold are the paper's (config/paper.yaml:
+// 4th-order 2.5 Hz Butterworth, Eq. 31–32 as printed); tests/contact/detection_chain_test.cpp
+// measures the defaults.
 
 #include <algorithm>
 #include <cmath>
@@ -56,7 +57,7 @@ std::vector<Sample> run(const load::InertialParameters& model, const ContactFn& 
                         Vector6d* offset_estimate = nullptr) {
   const trajectory::MinimumJerkTrajectory traj = trajectory::MinimumJerkTrajectory::standard();
   sim::PoseNoise noise(1e-5, 1e-5, 42);
-  estimation::PoseDifferentiator diff(estimation::PoseDifferentiatorParams{});
+  estimation::PoseDifferentiator diff(estimation::PoseDifferentiatorParams::paper());
   sim::FtSensorParams sp;
   sp.offset = kTrueOffset;
   sp.seed = 7;

@@ -85,14 +85,15 @@ TEST(ThresholdCalibration, ValidatesAndDoesNotAllocate) {
 }
 
 // The calibration path on the simulator: the 25 kg payload's free-motion log (the paper's test,
-// 3 m/s², rotations to 90°) with the default chain. The current differentiator's σ leaves out
-// its lag, so scale 1 lets the free motion through the dead-zone; the scale fitted on one run
-// (margin 1.5) keeps runs with other noise and other parameter errors at zero, and hand
-// guiding free of false positives.
+// 3 m/s², rotations to 90°) with the default chain and the paper's differentiator, whose σ
+// (√diag P) leaves out its lag, so scale 1 lets the free motion through the dead-zone; the
+// scale fitted on one run (margin 1.5) keeps runs with other noise and other parameter errors
+// at zero, and hand guiding free of false positives.
 TEST(ThresholdCalibration, FittedOnOneFreeMotionLogKeepsOthersFreeOfFalsePositives) {
   const scenarios::Payload heavy = scenarios::heavy();
+  const estimation::PoseDifferentiatorParams paper = estimation::PoseDifferentiatorParams::paper();
   ContactEstimatorParams chain;
-  sim::ClosedLoop fitting = scenarios::free_motion(heavy, chain);
+  sim::ClosedLoop fitting = scenarios::free_motion(heavy, chain, 0, paper);
   std::vector<ContactEstimate> log;
   for (const sim::StepRecord& r : fitting.run()) log.push_back(r.contact);
   const Vector6d scale = fit_threshold_scale(log, chain.threshold.f_min);
@@ -105,12 +106,12 @@ TEST(ThresholdCalibration, FittedOnOneFreeMotionLogKeepsOthersFreeOfFalsePositiv
   chain.threshold.scale = scale;
   for (std::uint64_t seed : {101u, 202u, 303u}) {
     scenarios::Scores s;
-    sim::ClosedLoop other = scenarios::free_motion(heavy, chain, seed);
+    sim::ClosedLoop other = scenarios::free_motion(heavy, chain, seed, paper);
     scenarios::score_free_motion(other.run(), s);
     EXPECT_EQ(s.free_motion_false, 0) << seed;
   }
   scenarios::Scores guided;
-  sim::ClosedLoop hg = scenarios::hand_guiding(heavy, chain);
+  sim::ClosedLoop hg = scenarios::hand_guiding(heavy, chain, 0, paper);
   scenarios::score_hand_guiding(hg.run(), heavy, guided);
   EXPECT_EQ(guided.hand_guiding_false, 0);
   std::printf("hand guiding with the fitted scale: detection %.3f, delay %.0f ms\n",

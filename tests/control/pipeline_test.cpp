@@ -352,8 +352,13 @@ TEST(Pipeline, TrackingErrorFaultsAndTheHeldReferenceMovesToTheRobot) {
   EXPECT_GT(error, 0.025);
   EXPECT_LT(error, 0.025 + 0.25 * kDt + 1e-9);
   EXPECT_EQ(pipeline.output().fault_log.first, kFaultTrackingPosition);
-  // It decelerates within the limit, ahead of the robot, and stops.
-  double v_prev = speed(pipeline), lead = 0.0;
+  // It decelerates at the limit, ahead of the robot, and stops: the lead grows by v²/2a. (The
+  // default differentiator's error σ raises the threshold at the blocked robot's stop, which is
+  // a deceleration the filters see; the push's output fades and the speed at the fault is lower
+  // than the limit.)
+  const double v_fault = speed(pipeline);
+  const double lead_fault = (pipeline.output().base_flange_ref.p - blocked).norm();
+  double v_prev = v_fault, lead = 0.0;
   for (int j = 0; j < 300; ++j) {  // the stop (0.25 s), then resume_delay at rest
     tick(pipeline, cell);
     ASSERT_LE(v_prev - speed(pipeline), 1.0 * kDt + 1e-12);
@@ -361,25 +366,26 @@ TEST(Pipeline, TrackingErrorFaultsAndTheHeldReferenceMovesToTheRobot) {
     lead = std::max(lead, (pipeline.output().base_flange_ref.p - blocked).norm());
   }
   EXPECT_EQ(v_prev, 0.0);
-  EXPECT_GT(lead, 0.05);  // 25 mm + v²/2a = 31 mm of stopping distance
-  // Both at rest for resume_delay, the held reference has moved to the robot: it does not press
-  // on, and its tracking fault has cleared; the push keeps the latch.
+  EXPECT_NEAR(lead, lead_fault + v_fault * v_fault / (2.0 * 1.0), v_fault * kDt);
+  // Both at rest for resume_delay, the held reference has moved to the robot as estimated (the
+  // filtered pose, which converges on the blocked robot's: 2.1e-9 m measured): it does not
+  // press on, and its tracking fault has cleared; the push keeps the latch.
   EXPECT_TRUE(pipeline.output().latched);
   EXPECT_EQ(pipeline.output().faults, kFaultNone);
-  EXPECT_LT((pipeline.output().base_flange_ref.p - blocked).norm(), 1e-9);
+  EXPECT_LT((pipeline.output().base_flange_ref.p - blocked).norm(), 1e-7);
   // The robot can move again: it stays where it is; the human lets go; motion resumes there.
   cell.held = false;
   run(pipeline, cell, 0.5);
   EXPECT_TRUE(pipeline.output().latched);
-  EXPECT_LT((cell.pose.p - blocked).norm(), 1e-9);
+  EXPECT_LT((cell.pose.p - blocked).norm(), 1e-7);
   cell.push.setZero();
   k = 0;
   while (pipeline.output().latched && k++ < 2000) tick(pipeline, cell);
   ASSERT_FALSE(pipeline.output().latched);
-  EXPECT_LT((cell.pose.p - blocked).norm(), 1e-9);
-  std::printf("tracking fault at %.4f m; the reference led the blocked robot by up to %.4f m, "
+  EXPECT_LT((cell.pose.p - blocked).norm(), 1e-7);
+  std::printf("tracking fault at %.4f m at %.4f m/s; the reference led the blocked robot by up to %.4f m, "
               "then moved to it: %.3g m\n",
-              error, lead, (pipeline.output().base_flange_ref.p - blocked).norm());
+              error, v_fault, lead, (pipeline.output().base_flange_ref.p - blocked).norm());
   run(pipeline, cell, 1.0);
   EXPECT_EQ(pipeline.output().faults, kFaultNone);
   EXPECT_FALSE(pipeline.output().latched);

@@ -126,7 +126,7 @@ TEST(ImuFusion, ValidatesItsParametersByName) {
   PoseDifferentiatorParams d;
   d.imu.accel.noise_density = std::nan("");
   EXPECT_THROW(PoseDifferentiator{d}, std::invalid_argument);
-  d = {};
+  d = PoseDifferentiatorParams::paper();
   d.imu.enabled = true;  // with the paper's ekf
   try {
     PoseDifferentiator diff(d);
@@ -137,7 +137,7 @@ TEST(ImuFusion, ValidatesItsParametersByName) {
 }
 
 TEST(ImuFusion, RejectsBadSamplesAndLeavesTheStateUntouched) {
-  PoseDifferentiator diff(with_imu({}));
+  PoseDifferentiator diff(with_imu(PoseDifferentiatorParams::paper()));
   ImuTwin twin;
   trajectory::TrajectoryPoint rest;
   EXPECT_EQ(diff.imu(twin.read(rest)), Status::kNotReady);  // no pose yet
@@ -166,7 +166,7 @@ TEST(ImuFusion, RejectsBadSamplesAndLeavesTheStateUntouched) {
   EXPECT_TRUE(diff.estimate().imu);
 
   // Disabled, samples are ignored.
-  PoseDifferentiator plain({});
+  PoseDifferentiator plain(PoseDifferentiatorParams::paper());
   EXPECT_EQ(plain.imu(bad), Status::kOk);
   rest.t = 0.0;
   ASSERT_TRUE(accepted(plain.update(pose_sample(rest, exact))));
@@ -204,7 +204,7 @@ TEST(ImuFusion, TakesTheMeanOfAnIntervalWithItsVariance) {
 }
 
 TEST(ImuFusion, AtRestTheBiasesConvergeToThePosesAccuracy) {
-  const PoseDifferentiatorParams p = with_imu({});
+  const PoseDifferentiatorParams p = with_imu(PoseDifferentiatorParams::paper());
   PoseDifferentiator diff(p);
   ImuTwin twin = bmi088_twin(p.imu);
   trajectory::MinimumJerkTrajectory::Params rest;
@@ -226,7 +226,7 @@ TEST(ImuFusion, AtRestTheBiasesConvergeToThePosesAccuracy) {
 /// Exact readings (no bias, almost no noise) of an IMU mounted at `mount`, fused along the
 /// standard sinusoid; the filter assumes the IMU at `assumed`.
 FusedRun exact_imu_run(const Pose& mount, const Pose& assumed) {
-  PoseDifferentiatorParams p = with_imu({}, assumed);
+  PoseDifferentiatorParams p = with_imu(PoseDifferentiatorParams::paper(), assumed);
   p.imu.gyro.noise_density = p.imu.accel.noise_density = 1e-6;
   PoseDifferentiator diff(p);
   ImuTwin twin{mount};
@@ -261,7 +261,7 @@ TEST(ImuFusion, BeatsThePoseAloneOnTheMinimumJerkMoves) {
   // BMI088-class noise and biases, the paper's pose noise; the IMU at 1 kHz, poses at 500 Hz.
   const trajectory::MinimumJerkTrajectory traj = trajectory::MinimumJerkTrajectory::standard();
   for (const PoseDifferentiatorParams& base :
-       {PoseDifferentiatorParams{}, test::constant_jerk_params()}) {
+       {PoseDifferentiatorParams::paper(), test::constant_jerk_params()}) {
     PoseDifferentiatorParams p = with_imu(base);
     p.imu.rate = 1000.0;
     PoseDifferentiator diff(p);
@@ -284,7 +284,7 @@ TEST(ImuFusion, BeatsThePoseAloneOnTheMinimumJerkMoves) {
 }
 
 TEST(ImuFusion, ASlowerImuIsCarriedBetweenItsSamples) {
-  PoseDifferentiatorParams p = with_imu({});
+  PoseDifferentiatorParams p = with_imu(PoseDifferentiatorParams::paper());
   p.imu.rate = 400.0;
   PoseDifferentiator diff(p);
   ImuTwin twin = bmi088_twin(p.imu);
@@ -295,7 +295,7 @@ TEST(ImuFusion, ASlowerImuIsCarriedBetweenItsSamples) {
 }
 
 TEST(ImuFusion, AnUpdateWithoutARecentSampleIsThePosesAlone) {
-  PoseDifferentiator diff(with_imu({}));
+  PoseDifferentiator diff(with_imu(PoseDifferentiatorParams::paper()));
   ImuTwin twin;
   sim::PoseNoise exact(0.0, 0.0, 1);
   trajectory::TrajectoryPoint m;
@@ -310,7 +310,7 @@ TEST(ImuFusion, AnUpdateWithoutARecentSampleIsThePosesAlone) {
 }
 
 TEST(ImuFusion, UpdatesWithoutAllocating) {
-  for (const PoseDifferentiatorParams& base : {PoseDifferentiatorParams{}, test::constant_jerk_params()}) {
+  for (const PoseDifferentiatorParams& base : {PoseDifferentiatorParams::paper(), test::constant_jerk_params()}) {
   const PoseDifferentiatorParams p = with_imu(base);
   PoseDifferentiator diff(p);
   ImuTwin twin = bmi088_twin(p.imu);

@@ -35,10 +35,20 @@ TrackingErrors noisy(PoseDifferentiator& diff, const trajectory::Trajectory& tra
                       .rotation_noise = 1e-5});
 }
 
-TEST(PoseDifferentiator, DefaultIsThePapersFilterPair) {
+TEST(PoseDifferentiator, DefaultIsTheJerkModelWithItsErrorSigma) {
   const PoseDifferentiator diff{PoseDifferentiatorParams{}};
+  EXPECT_EQ(diff.params().model, DifferentiatorModel::kConstantJerk);
+  EXPECT_EQ(diff.params().angular.filter, AngularFilter::kEskf);
+  EXPECT_EQ(diff.params().sigma, DifferentiatorSigma::kError);
+  EXPECT_TRUE(std::holds_alternative<LinearKalmanFilter<4>>(diff.linear_filter()));
+  EXPECT_TRUE(std::holds_alternative<ErrorStateQuaternionFilter<4>>(diff.angular_filter()));
+}
+
+TEST(PoseDifferentiator, PaperIsThePapersFilterPair) {
+  const PoseDifferentiator diff{PoseDifferentiatorParams::paper()};
   EXPECT_EQ(diff.params().model, DifferentiatorModel::kPaper);
   EXPECT_EQ(diff.params().angular.filter, AngularFilter::kEkf);
+  EXPECT_EQ(diff.params().sigma, DifferentiatorSigma::kFilter);
   EXPECT_TRUE(std::holds_alternative<LinearKalmanFilter<3>>(diff.linear_filter()));
   EXPECT_TRUE(std::holds_alternative<QuaternionEkf>(diff.angular_filter()));
 }
@@ -95,9 +105,7 @@ TEST(PoseDifferentiator, EveryVariantTracksBothTrajectories) {
 }
 
 TEST(PoseDifferentiator, ConstantJerkHasLittleLagAndBeatsThePapersTuning) {
-  PoseDifferentiatorParams paper;
-  paper.model = DifferentiatorModel::kPaper;
-  paper.angular.filter = AngularFilter::kEkf;
+  const PoseDifferentiatorParams paper = PoseDifferentiatorParams::paper();
   for (const trajectory::Trajectory* trajectory :
        {static_cast<const trajectory::Trajectory*>(&kSinusoid),
         static_cast<const trajectory::Trajectory*>(&kMinJerk)}) {
@@ -118,10 +126,7 @@ TEST(PoseDifferentiator, PaperModelAt500HzIsThePapersFilter) {
   // Q per second × 2 ms = Sec. V's per-step Q: the paper model at 500 Hz reproduces the filters
   // of Eq. 14–27 with Q_l, Q_a per step (the additive EKF with its per-step Q, and the linear
   // filter of Eq. 15–19 written out).
-  PoseDifferentiatorParams params;
-  params.model = DifferentiatorModel::kPaper;
-  params.angular.filter = AngularFilter::kEkf;
-  PoseDifferentiator diff(params);
+  PoseDifferentiator diff(PoseDifferentiatorParams::paper());
   QuaternionEkf ekf(QuaternionEkfParams{}, 0.002);  // the paper's Q_a per 2 ms step
   Eigen::Matrix3d A;
   A << 1, 0.002, 0.5 * 0.002 * 0.002, 0, 1, 0.002, 0, 0, 1;
@@ -366,7 +371,7 @@ TEST(PoseDifferentiator, RejectsBadInputAndLeavesTheStateUntouched) {
 }
 
 TEST(PoseDifferentiator, FirstSampleGapAndResetInitialize) {
-  PoseDifferentiator diff{PoseDifferentiatorParams{}};
+  PoseDifferentiator diff{test::constant_jerk_params()};
   EXPECT_FALSE(diff.initialized());
   const trajectory::TrajectoryPoint s = kSinusoid.at(1.0);
   EXPECT_EQ(diff.update({1.0, s.p_base, s.q_base}), Status::kInitialized);
@@ -408,7 +413,7 @@ TEST(PoseDifferentiator, UpdateNeitherAllocatesNorThrows) {
 }
 
 TEST(PoseDifferentiator, PublishedSigmaIsTheFiltersOwn) {
-  // With sigma filter (the default) the *_std members are √diag(P) of the selected filters
+  // With sigma filter the *_std members are √diag(P) of the selected filters
   // (Eq. 31's input, as in the paper).
   sim::PoseNoise noise(10e-6, 1e-5, 8);
   for (const Variant& v : variants()) {
@@ -516,16 +521,15 @@ TEST(PoseDifferentiatorParams, RejectsInvalidValuesNamingTheField) {
   p.flange_to_sensor.q = Eigen::Quaterniond(0.9, 0, 0, 0);
   EXPECT_NE(message(p).find("flange_to_sensor.rotation"), std::string::npos);
   p = {};
-  p.model = DifferentiatorModel::kConstantJerk;  // the additive EKF is the paper's model only
+  p.angular.filter = AngularFilter::kEkf;  // the additive EKF is the paper's model only
   EXPECT_NE(message(p).find("angular.filter"), std::string::npos);
-  p.angular.filter = AngularFilter::kEskf;
+  EXPECT_EQ(message(PoseDifferentiatorParams::paper()), "");
+  p = {};
+  p.model = DifferentiatorModel::kConstantAcceleration;  // the lag bound needs the estimated jerk
+  EXPECT_NE(message(p).find("sigma"), std::string::npos);
+  p.sigma = DifferentiatorSigma::kFilter;
   EXPECT_EQ(message(p), "");
   p = {};
-  p.sigma = DifferentiatorSigma::kError;  // the lag bound needs the estimated jerk
-  EXPECT_NE(message(p).find("sigma"), std::string::npos);
-  p = test::constant_jerk_params();
-  p.sigma = DifferentiatorSigma::kError;
-  EXPECT_EQ(message(p), "");
   p.motion_bandwidth = 250.0;  // half the rate
   EXPECT_NE(message(p).find("motion_bandwidth"), std::string::npos);
   p.sigma = DifferentiatorSigma::kFilter;  // unused then

@@ -1,6 +1,7 @@
 #pragma once
 /// @file The differentiator variants the estimation tests run side by side: every
-/// (model, orientation filter) pair the configuration accepts, with its default tuning.
+/// (model, orientation filter) pair the configuration accepts, with its default tuning and the
+/// filters' own σ (sigma filter).
 
 #include <string>
 #include <vector>
@@ -19,10 +20,11 @@ inline estimation::PoseDifferentiatorParams variant_params(estimation::Different
   estimation::PoseDifferentiatorParams p;
   p.model = model;
   p.angular.filter = filter;
+  p.sigma = estimation::DifferentiatorSigma::kFilter;
   return p;
 }
 
-/// The constant-jerk model with the error-state filter, default tuning.
+/// The constant-jerk model with the error-state filter, default tuning, the filters' own σ.
 inline estimation::PoseDifferentiatorParams constant_jerk_params() {
   return variant_params(estimation::DifferentiatorModel::kConstantJerk,
                         estimation::AngularFilter::kEskf);

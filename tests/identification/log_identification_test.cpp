@@ -76,13 +76,19 @@ TEST(Identify, RecoversTheLoadFromASimulatedExcitationLog) {
   EXPECT_EQ(r.rows_used, 12500u);
   const load::InertialParameters truth = io::default_load();
   const load::InertialParameters& est = r.result.load;
-  // Measured (seed 5): mass 0.0090 %, com 0.0031 mm, I_c 0.77 % (Frobenius), offset within
-  // 0.64 mN / 1.0e-5 N·m, cond 4.4. Bounds ≈ 2.5× measured.
-  EXPECT_LT(std::abs(est.mass() - truth.mass()) / truth.mass(), 2.5e-4);
-  EXPECT_LT((est.com() - truth.com()).norm(), 8e-6);
-  EXPECT_LT((est.inertia_com() - truth.inertia_com()).norm() / truth.inertia_com().norm(), 0.02);
   const Vector6d offset = GenerateOptions{}.ft_offset;
-  EXPECT_LT((r.result.offset - offset).head<3>().cwiseAbs().maxCoeff(), 1.6e-3);
+  std::printf("errors: mass %.2g %%, com %.2g mm, I_c %.2g %%, offset %.2g N / %.2g N·m\n",
+              100.0 * std::abs(est.mass() - truth.mass()) / truth.mass(),
+              1e3 * (est.com() - truth.com()).norm(),
+              100.0 * (est.inertia_com() - truth.inertia_com()).norm() / truth.inertia_com().norm(),
+              (r.result.offset - offset).head<3>().cwiseAbs().maxCoeff(),
+              (r.result.offset - offset).tail<3>().cwiseAbs().maxCoeff());
+  // Measured (seed 5, the default differentiator's smoother): mass 0.0051 %, com 0.0020 mm, I_c
+  // 0.36 % (Frobenius), offset within 0.40 mN / 9.8e-6 N·m, cond 4.4. Bounds ≈ 2.5× measured.
+  EXPECT_LT(std::abs(est.mass() - truth.mass()) / truth.mass(), 1.3e-4);
+  EXPECT_LT((est.com() - truth.com()).norm(), 5e-6);
+  EXPECT_LT((est.inertia_com() - truth.inertia_com()).norm() / truth.inertia_com().norm(), 0.009);
+  EXPECT_LT((r.result.offset - offset).head<3>().cwiseAbs().maxCoeff(), 1.0e-3);
   EXPECT_LT((r.result.offset - offset).tail<3>().cwiseAbs().maxCoeff(), 2.5e-5);
   EXPECT_TRUE(r.result.data_consistent);
   EXPECT_LT(r.result.condition_number, 10.0);

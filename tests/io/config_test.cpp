@@ -218,7 +218,15 @@ TEST(Config, ReadsEveryModelAndFilter) {
           .differentiator;
   EXPECT_EQ(error.sigma, estimation::DifferentiatorSigma::kError);
   EXPECT_EQ(error.motion_bandwidth, 3.5);
-  EXPECT_EQ(parse_config("").differentiator.sigma, estimation::DifferentiatorSigma::kFilter);
+  // The default is the jerk model's error σ; the other models, given without `sigma`, publish
+  // their filters' σ.
+  EXPECT_EQ(parse_config("").differentiator.sigma, estimation::DifferentiatorSigma::kError);
+  EXPECT_EQ(parse_config("differentiator: {model: paper}").differentiator.sigma,
+            estimation::DifferentiatorSigma::kFilter);
+  EXPECT_EQ(parse_config("differentiator: {model: constant_acceleration}").differentiator.sigma,
+            estimation::DifferentiatorSigma::kFilter);
+  EXPECT_EQ(parse_config("differentiator: {model: constant_jerk, sigma: filter}").differentiator.sigma,
+            estimation::DifferentiatorSigma::kFilter);
 }
 
 TEST(Config, ReadsTheImuAndMakesItsFilterTheErrorStateOne) {
@@ -343,10 +351,15 @@ contact:
 }
 
 TEST(Config, PaperYamlIsThePapersChainAndThreshold) {
-  // config/paper.yaml: everything default except the contact chain and threshold, which are
-  // ContactEstimatorParams::with_paper_chain().
+  // config/paper.yaml: everything default except the differentiator's model, filter and σ,
+  // which are PoseDifferentiatorParams::paper()'s, and the contact chain and threshold, which
+  // are ContactEstimatorParams::with_paper_chain().
   const Config paper = load_config(LOADCOMP_SOURCE_DIR "/config/paper.yaml");
   Config expected;
+  const estimation::PoseDifferentiatorParams filters = estimation::PoseDifferentiatorParams::paper();
+  expected.differentiator.model = filters.model;
+  expected.differentiator.angular.filter = filters.angular.filter;
+  expected.differentiator.sigma = filters.sigma;
   expected.contact = expected.contact.with_paper_chain();
   expect_same(paper, expected);
   EXPECT_EQ(paper.contact.threshold.f_min, contact::UncertaintyThresholdParams::paper().f_min);
@@ -489,8 +502,10 @@ INSTANTIATE_TEST_SUITE_P(
                   "cfg.yaml:3: differentiator.servo.natural_frequency: must be positive"},
         Rejection{"differentiator:\n  imu:\n    accel:\n      bias_walk: 0\n",
                   "cfg.yaml:4: differentiator.imu.accel.bias_walk: must be positive"},
-        Rejection{"differentiator:\n  angular:\n    filter: ekf\n  imu:\n    enabled: true\n",
-                  "cfg.yaml:5: differentiator.imu.enabled: an IMU needs"},
+        Rejection{"differentiator:\n  model: paper\n  angular:\n    filter: ekf\n  imu:\n    enabled: true\n",
+                  "cfg.yaml:6: differentiator.imu.enabled: an IMU needs"},
+        Rejection{"differentiator:\n  angular:\n    filter: ekf\n",
+                  "cfg.yaml:3: differentiator.angular.filter: ekf (the paper's additive-quaternion EKF) needs model: paper"},
         Rejection{"differentiator:\n  servo: {delay: 0.5}\n",
                   "differentiator.servo.delay: must be within [0, 0.1] s"},
         Rejection{"differentiator:\n  model: constant_snap\n",
@@ -615,8 +630,8 @@ INSTANTIATE_TEST_SUITE_P(
         Rejection{"load:\n  inertia_com: {xx: 1e-3, yy: 1e-3, zz: 1e-3, yx: 0}\n",
                   "cfg.yaml:2: load.inertia_com.yx: unknown key (expected one of: xx, xy, xz"},
         Rejection{"load:\n  com: [0, 0]\n", "cfg.yaml:2: load.com: expected 3 values, got 2"},
-        Rejection{"differentiator:\n  sigma: error\n",
-                  "cfg.yaml:2: differentiator.sigma: error needs model: constant_jerk"},
+        Rejection{"differentiator:\n  model: paper\n  sigma: error\n",
+                  "cfg.yaml:3: differentiator.sigma: error needs model: constant_jerk"},
         Rejection{"differentiator:\n  model: constant_jerk\n  sigma: honest\n",
                   "cfg.yaml:3: differentiator.sigma:"},
         Rejection{"differentiator:\n  motion_bandwidth: 0\n",
@@ -759,8 +774,9 @@ INSTANTIATE_TEST_SUITE_P(
                   "cfg.yaml: pipeline.max_input_age: must exceed the loop period "
                   "differentiator.nominal_dt"},
         // What the blocks' validate() rejects, wrapped with the source.
-        Rejection{"rate: 4\ndifferentiator:\n  max_dt: 1\n",
+        Rejection{"rate: 4\ndifferentiator:\n  max_dt: 1\n  motion_bandwidth: 1\n",
                   "cfg.yaml: contact.low_pass.cutoff: must be below half the sample rate"},
+        Rejection{"rate: 8\n", "cfg.yaml: differentiator.motion_bandwidth: must be below half the rate"},
         Rejection{"rate: 1\n", "cfg.yaml: differentiator.max_dt: must be at least nominal_dt"},
         // drivers.
         Rejection{"rate: 250\ndrivers:\n  robot:\n    port: 59152\n",

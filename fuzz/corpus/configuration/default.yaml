@@ -1,4 +1,5 @@
-# loadcomp configuration: every key with its default (the paper's Sec. V values).
+# loadcomp configuration: every key with its default. config/paper.yaml selects the paper's filters,
+# contact chain and threshold (Sec. III–V).
 # Every key is optional; a key left out keeps the default shown here.
 # Reference: docs/configuration.md. Units are SI; frames are named per key.
 
@@ -24,10 +25,16 @@ differentiator:
   #                          with angular.filter: ekf it reproduces the paper at 500 Hz
   #   constant_acceleration: constant acceleration driven by white jerk (exactly discretised)
   #   constant_jerk:         [p, v, a, j] and [q, ω, ω̇, ω̈] driven by white snap (exactly discretised)
-  # The default is the paper's: the contact thresholds below are tuned to its σ (with
-  # constant_jerk the jerk model's smaller σ lets the 2 % parameter errors through; docs/estimation.md).
-  model: paper
+  # The default is the most accurate (docs/estimation.md); config/paper.yaml selects the paper's.
+  model: constant_jerk
   max_dt: 0.5                        # s, a longer gap between samples restarts the filters; >= 1/rate
+  # What the σ of the estimates (the thresholds' input, Eq. 31) describes:
+  #   filter: √diag(P) of the filters, as in the paper (their fictitious process noise);
+  #   error:  what the estimate is off by: the pose noise's share plus a bound of the lag that
+  #           grows with the estimated jerk (model: constant_jerk only).
+  # Default: error with model constant_jerk, filter with the others.
+  sigma: error
+  motion_bandwidth: 5.0              # Hz (sigma: error), highest frequency of the motion whose lag σ bounds; > 0, < rate/2
 
   # Position filter on p_base_sensor, state [p, v, a (, j)] per base axis [x, y, z].
   linear:
@@ -53,8 +60,8 @@ differentiator:
     # ekf:  the paper's additive-quaternion EKF (Eq. 23-27), model paper only;
     # eskf: error-state EKF on SO(3) (nominal quaternion + rotation error);
     # ukf:  unscented filter on SO(3) (sigma points through exp/log).
-    # Default: ekf with model paper; eskf when model is another and filter is not given.
-    filter: ekf
+    # Default: eskf; ekf when model is paper (and no IMU is enabled).
+    filter: eskf
     # ekf: diag(R_a), variance of each measured quaternion coefficient (w, x, y, z); > 0.
     measurement_noise: [1.0e-10, 1.0e-10, 1.0e-10, 1.0e-10]
     # eskf, ukf: variance of the reported orientation's rotation-vector error per sensor axis
@@ -87,6 +94,27 @@ differentiator:
     damping_ratio: 1.0               # ζ; > 0
     delay: 0.0                       # s, τ, from sending a reference to the move toward it; [0, 0.1]
 
+  # An IMU rigidly on the sensor or the load: with enabled, its gyro and accelerometer samples
+  # (the pipeline's imu(); replay's columns imu_gx … imu_az, IMU axes) are two more measurements
+  # of the filters (ω and a), their biases estimated against the pose (docs/estimation.md).
+  # Needs angular.filter eskf or ukf (the default when enabled and filter is not given).
+  # Defaults: a BMI088-class MEMS IMU at the sensor origin in sensor axes.
+  imu:
+    enabled: false
+    sensor_to_imu:                   # the IMU frame in the sensor frame (from the drawing)
+      translation: [0.0, 0.0, 0.0]   # m, p_sensor_imu, sensor axes: the lever arm
+      rotation: [1.0, 0.0, 0.0, 0.0] # q_sensor_imu, (w, x, y, z), unit (|norm - 1| <= 1e-3)
+    rate: 1000.0                     # Hz, the IMU's output rate (noise bandwidth rate/2); > 0
+    max_age: 0.01                    # s, older samples are not used by a pose update; > 0
+    gyro:
+      noise_density: 2.4e-4          # rad/s/√Hz (0.014 °/s/√Hz); > 0
+      bias_std: 0.0175               # rad/s, prior σ of the bias (±1 °/s); > 0
+      bias_walk: 1.0e-5              # rad/s/√s, random walk of the bias; > 0
+    accel:
+      noise_density: 1.9e-3          # m/s²/√Hz (190 µg/√Hz); > 0
+      bias_std: 0.2                  # m/s², prior σ of the bias (±20 mg); > 0
+      bias_walk: 1.0e-4              # m/s²/√s, random walk of the bias; > 0
+
 # The load carried by the F/T sensor (paper Eq. 29), in the sensor frame. Default: the paper's
 # aluminium cylinder, 1.042 kg, 11.5 cm diameter, 3.6 cm high, its axis along the sensor's z and
 # its centre of mass 3.8 cm along z (a 2 cm adapter plus half the height: the offset used by
@@ -106,6 +134,10 @@ load:
     relative: 0.02            # 1, the paper's 2 % of nominal; >= 0
     # kg, kg·m ×3, kg·m² ×6, in Φ's order; >= 0. For entries whose nominal value is 0.
     absolute: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
+    # How the load's error enters the threshold: linear (a bias: the magnitudes of the ten
+    # entries' parts, the bound for a load off by ΔΦ in every entry whatever the signs, added to
+    # the noise's root) or quadrature (Eq. 31: independent random errors, one root with the noise).
+    propagation: linear
 
 # The 6-axis F/T sensor. Wrenches are [fx, fy, fz, tx, ty, tz] (N, N·m) at the sensor origin in
 # sensor axes.
@@ -137,7 +169,7 @@ contact:
     window: 0.5                     # s, length of the rest window; > 0 (mode: estimate)
     # "At rest" during the window (mode: estimate); each > 0. The differentiator's estimates:
     max_speed: 0.01                 # m/s, ‖v‖
-    max_acceleration: 0.6           # m/s², ‖a‖ (its noise at rest reaches 0.36 with the paper's pose noise)
+    max_acceleration: 0.6           # m/s², ‖a‖ (the paper's filters' noise at rest reaches 0.36 at its pose noise)
     max_angular_speed: 0.03         # rad/s, ‖ω‖
     max_angular_acceleration: 1.0   # rad/s², ‖ω̇‖
     # The residual is the reading minus the load's gravity at the estimated orientation: the
@@ -163,8 +195,9 @@ contact:
     # whole, 24 ms more delay). 0 = off; >= 0.
     median_window: 0.0
     # N/s ×3, N·m/s ×3, fastest change that passes: a push of F in a ramp of T s changes at
-    # most at π·F/(2T) (30 N in 0.3 s: 157 N/s). > 0, .inf = off.
-    rate_limit: [150.0, 150.0, 150.0, 30.0, 30.0, 30.0]
+    # most at π·F/(2T) (30 N in 0.3 s: 157 N/s, slowed here; F/T up to 64 N/s passes
+    # unchanged), a 40 N knock of 15 ms at 8400 N/s. > 0, .inf = off.
+    rate_limit: [100.0, 100.0, 100.0, 20.0, 20.0, 20.0]
   # The low-pass, run at `rate`: critically_damped (order equal real poles, no overshoot) or
   # butterworth (the paper's: order 4, cutoff 2.5 Hz, 170 ms of delay).
   low_pass:
@@ -172,8 +205,8 @@ contact:
     order: 2                        # 1 … 16
     cutoff: 15.0                    # Hz, −3 dB; > 0 and < rate / 2
   # The threshold F_th = scale ⊙ ΔF_nc + F_min (Eq. 31–32); ΔF_nc adds in quadrature the
-  # differentiator's σ (× confidence) through the load model, load.uncertainty, the tilt below,
-  # sensor.noise_std and the estimated offset's own error.
+  # differentiator's σ (× confidence) through the load model, the tilt below, sensor.noise_std
+  # and the estimated offset's own error, and to that the load's bias from load.uncertainty.
   # N ×3, N·m ×3: F_min of Eq. 32, the constant margin (the paper's); >= 0.
   f_min: [0.4, 0.4, 0.4, 0.1, 0.1, 0.1]
   # ΔΘ = confidence·σ for every estimate in Eq. 31 (2 → 95 %, the paper's); > 0.
@@ -184,9 +217,10 @@ contact:
   # tared (it is part of the offset there), plus the estimated offset's own error; false: Eq. 31
   # as the paper has it.
   relative_to_offset: true
-  # How the estimates' errors add within ΔF_nc: quadrature (Eq. 31, independent errors) or
+  # How the estimates' errors add within their terms of ΔF_nc (the load's:
+  # load.uncertainty.propagation): quadrature (Eq. 31, independent errors) or
   # linear (their magnitudes: the bound for errors that move together, as a differentiator's
-  # lag does across a, ω and ω̇ — choose it once its σ includes the lag).
+  # lag does across a, ω and ω̇).
   propagation: quadrature
   # Per component, the factor on ΔF_nc; contact::ThresholdCalibration fits it to a log
   # without contact. > 0.

@@ -25,9 +25,10 @@ struct ContactFilterParams {
   /// N/s ×3, N·m/s ×3, the fastest change of the contact estimate that passes; +∞ switches a
   /// component off. A hand pushing F within a raised-cosine ramp of T seconds changes at most
   /// at π·F/(2T) (30 N in 0.3 s: 157 N/s), an impact of 40 N in 15 ms at 8400 N/s. Default:
-  /// 150 N/s and 30 N·m/s (the same push 0.2 m from the sensor): what outlasts the median
-  /// is cut to a ramp.
-  Vector6d rate_limit = (Vector6d() << 150.0, 150.0, 150.0, 30.0, 30.0, 30.0).finished();
+  /// 100 N/s and 20 N·m/s (the same push 0.2 m from the sensor): a push with F/T up to 64 N/s
+  /// passes unchanged, a faster one is slowed in the middle of its ramp (30 N in 0.3 s falls
+  /// up to 6.3 N behind), what outlasts the median is cut to a ramp.
+  Vector6d rate_limit = (Vector6d() << 100.0, 100.0, 100.0, 20.0, 20.0, 20.0).finished();
 
   /// No median, no rate limit: the paper's chain.
   static ContactFilterParams paper();

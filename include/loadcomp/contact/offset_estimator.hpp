@@ -24,8 +24,8 @@ namespace loadcomp::contact {
 struct OffsetEstimatorParams {
   double duration = 0.5;                  ///< s, length of the rest window
   double max_speed = 0.01;                ///< m/s, ‖v̂‖ above this is motion
-  double max_acceleration = 0.6;          ///< m/s², ‖â‖ above this is motion (the filter's
-                                          ///< noise at rest reaches 0.36 m/s² with the paper's pose noise)
+  double max_acceleration = 0.6;          ///< m/s², ‖â‖ above this is motion (the paper's
+                                          ///< filters' noise at rest reaches 0.36 m/s² at its pose noise)
   double max_angular_speed = 0.03;        ///< rad/s, ‖ω̂‖
   double max_angular_acceleration = 1.0;  ///< rad/s², ‖ω̂̇‖
   /// N ×3, N·m ×3: standard deviation of the residual over the window above this is a sensor

@@ -85,9 +85,9 @@ struct LinearModelParams {
 
 /// Tuning of the orientation filter (`differentiator.angular`), sensor axes [x, y, z].
 struct AngularModelParams {
-  /// The default is the paper's; io::parse_config makes it eskf when `model` is not paper and
-  /// `filter` is not given.
-  AngularFilter filter = AngularFilter::kEkf;
+  /// io::parse_config makes it ekf when `model` is paper and `filter` is not given (eskf with an
+  /// IMU).
+  AngularFilter filter = AngularFilter::kEskf;
   /// ekf: diag(R_a), variance of each measured quaternion coefficient (w, x, y, z) (Eq. 27).
   Eigen::Vector4d measurement_noise = Eigen::Vector4d::Constant(1e-10);
   /// eskf, ukf: rad², variance of the reported orientation's rotation-vector error per sensor
@@ -120,8 +120,8 @@ struct AngularModelParams {
 };
 
 struct PoseDifferentiatorParams {
-  /// The paper's by default: the contact thresholds (Eq. 31) are tuned to its σ.
-  DifferentiatorModel model = DifferentiatorModel::kPaper;
+  /// The most accurate by default (docs/estimation.md); paper() gives the paper's filters.
+  DifferentiatorModel model = DifferentiatorModel::kConstantJerk;
   LinearModelParams linear;    ///< position filter
   AngularModelParams angular;  ///< orientation filter
   /// s, the loop's nominal step (1/rate). Every process noise is per second and ignores it.
@@ -133,10 +133,13 @@ struct PoseDifferentiatorParams {
   /// An IMU on the sensor or the load: with `enabled`, its samples give a, ω, ω̇.
   ImuFusionParams imu;
   /// What the published σ describes; kError needs model constant_jerk.
-  DifferentiatorSigma sigma = DifferentiatorSigma::kFilter;
+  DifferentiatorSigma sigma = DifferentiatorSigma::kError;
   /// Hz (sigma error): the highest frequency of the motion whose lag the σ bounds; > 0, below
   /// half the nominal rate.
   double motion_bandwidth = 5.0;
+
+  /// The paper's filters (Sec. III, V): model paper, the additive-quaternion EKF, σ = √diag P.
+  static PoseDifferentiatorParams paper();
 
   /// This servo model, enabled, with the residual filters tuned for what a fitted model leaves:
   /// constant_acceleration/eskf, white jerk 0.02 m²/s⁵ and 0.3 rad²/s⁵ (docs/estimation.md).

@@ -83,8 +83,9 @@ void score_hand_guiding(const std::vector<sim::StepRecord>& log, const Payload& 
 /// True when no step of `log` had the offset (the rest window was refused throughout).
 bool refused(const std::vector<sim::StepRecord>& log);
 
-/// Both runs for one payload and chain (the default differentiator).
-Scores evaluate(const Payload& payload, const contact::ContactEstimatorParams& chain);
+/// Both runs for one payload, chain and differentiator.
+Scores evaluate(const Payload& payload, const contact::ContactEstimatorParams& chain,
+                const estimation::PoseDifferentiatorParams& differentiator = {});
 
 /// The markdown table of scores: its header, then one row per payload and chain.
 void print_header();

@@ -19,12 +19,12 @@ struct ReplayScoreOptions {
   estimation::PoseDifferentiatorParams differentiator;
   contact::ContactEstimatorParams contact = io::default_contact_params();  ///< as io::ReplayOptions
   /// Sanity bounds: an RMS error on any axis above these fails the demo. About 3× what the
-  /// paper's tuning reaches on the bundled log at the paper's noise, so they catch a broken
-  /// filter, not a retuned one.
-  double max_rms_v = 0.005;  ///< m/s    (bundled log: 1.4e-3)
-  double max_rms_a = 0.5;    ///< m/s²   (0.15)
-  double max_rms_w = 0.01;   ///< rad/s  (2.8e-3)
-  double max_rms_dw = 1.5;   ///< rad/s² (0.44)
+  /// paper's filters reach on the bundled log at the paper's noise (the default reaches less),
+  /// so they catch a broken filter, not a retuned one.
+  double max_rms_v = 0.005;  ///< m/s    (bundled log, paper's filters: 1.4e-3; default 9.2e-4)
+  double max_rms_a = 0.5;    ///< m/s²   (0.15; 0.081)
+  double max_rms_w = 0.01;   ///< rad/s  (2.8e-3; 1.5e-3)
+  double max_rms_dw = 1.5;   ///< rad/s² (0.44; 0.17)
   /// Contact (logs with the wrench columns), during free motion: no push for kSettle s, offset
   /// known, after the convergence time. RMS of contact − truth on any axis above these, or any
   /// nonzero human output (a false detection), fails the demo.
