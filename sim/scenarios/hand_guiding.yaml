@@ -36,8 +36,22 @@ human:
   impacts:                   # half-sine pulses
     - {time: 12.0, duration: 0.015, force: [0, 40, 0], point: [0, -0.0575, 0.038]}
     - {time: 14.0, duration: 0.015, force: [-40, 0, 0], point: [0.0575, 0, 0.02]}
+imu:                         # an IMU on the sensor (sim::ImuParams, BMI088-class)
+  enabled: false
+  fuse: false                # the pipeline fuses its samples (differentiator.imu.enabled)
+  rate: 1000                 # Hz
+  translation: [0, 0, 0]     # m, p_sensor_imu: the lever arm, sensor axes
+  rotation: [1, 0, 0, 0]     # q_sensor_imu, [w, x, y, z]
+  gyro_noise_density: 2.4e-4      # rad/s/√Hz
+  accel_noise_density: 1.9e-3     # m/s²/√Hz
+  gyro_bias: [0.005, -0.003, 0.004]   # rad/s, IMU axes
+  accel_bias: [0.08, -0.05, 0.10]     # m/s², IMU axes
+  gyro_bias_walk: 0          # rad/s/√s
+  accel_bias_walk: 0         # m/s²/√s
+  seed: 11
 faults: []                   # [{kind: pose_missing | pose_stale | reading_missing |
-                             #   reading_stale | reading_nan | saturation, start, end, force}]
+                             #   reading_stale | reading_nan | saturation | robot_held |
+                             #   clock_stuck | imu_missing | imu_stale | imu_nan, start, end, force}]
 controller:                  # control::AdmittanceControllerParams, diagonal Λ_d and D_d
   inertia: [10, 10, 10, 0.5, 0.5, 0.5]
   damping: [40, 40, 40, 2, 2, 2]

@@ -181,7 +181,21 @@ bool ClosedLoop::step() {
   if (params_.imu.enabled && imu_.due(t)) {  // a new sample goes to the pipeline once
     ImuSample imu = imu_.sample_at(t, [this](double t_k) { return period_motion(t_k); });
     if (clock_stuck_) imu.t = t_clock;
-    pipeline_.imu(imu);
+    if (active(FaultInjection::kImuNan, t)) {
+      imu.gyro_imu.setConstant(std::numeric_limits<double>::quiet_NaN());
+      imu.specific_force_imu.setConstant(std::numeric_limits<double>::quiet_NaN());
+    }
+    if (!active(FaultInjection::kImuStale, t)) {
+      imu_frozen_ = false;
+    } else if (!imu_frozen_) {
+      imu_frozen_ = true;
+    } else {
+      imu = reported_imu_;
+    }
+    if (!active(FaultInjection::kImuMissing, t)) {
+      reported_imu_ = imu;
+      pipeline_.imu(imu);
+    }
   }
 
   // 2. Control.
@@ -201,7 +215,7 @@ bool ClosedLoop::step() {
   r.human = payload_.load_to_sensor(env_load(t));
   r.reading = wrench.reading_sensor;
   r.has_imu = params_.imu.enabled;
-  if (r.has_imu) r.imu = imu_.sample();
+  if (r.has_imu) r.imu = reported_imu_;
   r.faults = out.faults;
   r.latched = out.latched;
   r.ready = out.ready;

@@ -189,11 +189,13 @@ constexpr std::array<std::pair<std::string_view, QuaternionSign>, 4> kSigns = {{
 constexpr std::array<std::pair<std::string_view, load::ReadingConvention>, 2> kReadings = {{
     {"sensor_on_load", load::ReadingConvention::kSensorOnLoad},
     {"load_on_sensor", load::ReadingConvention::kLoadOnSensor}}};
-constexpr std::array<std::pair<std::string_view, FaultInjection::Kind>, 6> kFaults = {{
+constexpr std::array<std::pair<std::string_view, FaultInjection::Kind>, 11> kFaults = {{
     {"pose_missing", FaultInjection::kPoseMissing}, {"pose_stale", FaultInjection::kPoseStale},
     {"reading_missing", FaultInjection::kReadingMissing},
     {"reading_stale", FaultInjection::kReadingStale}, {"reading_nan", FaultInjection::kReadingNan},
-    {"saturation", FaultInjection::kSaturation}}};
+    {"saturation", FaultInjection::kSaturation}, {"robot_held", FaultInjection::kRobotHeld},
+    {"clock_stuck", FaultInjection::kClockStuck}, {"imu_missing", FaultInjection::kImuMissing},
+    {"imu_stale", FaultInjection::kImuStale}, {"imu_nan", FaultInjection::kImuNan}}};
 enum class TrajectoryKind { kStandardMinimumJerk, kStandardSinusoid, kMinimumJerk };
 constexpr std::array<std::pair<std::string_view, TrajectoryKind>, 3> kTrajectories = {{
     {"standard_minimum_jerk", TrajectoryKind::kStandardMinimumJerk},
@@ -297,6 +299,21 @@ Scenario parse(const YAML::Node& root, const std::string& source) {
     s.read("frequency", p.mount.frequency, Bound::kPositive);
     s.read("rotational_frequency", p.mount.rotational_frequency, Bound::kPositive);
     s.read("damping_ratio", p.mount.damping_ratio, Bound::kNonNegative);
+  });
+  top.section("imu", [&](Section& s) {
+    s.read("enabled", p.imu.enabled);
+    bool fuse = false;
+    if (s.read("fuse", fuse)) p.pipeline.differentiator.imu.enabled = fuse;
+    s.read("rate", p.imu.rate, Bound::kPositive);
+    s.read("translation", p.imu.p_sensor_imu);
+    s.read("rotation", p.imu.q_sensor_imu);
+    s.read("gyro_noise_density", p.imu.gyro_noise_density, Bound::kNonNegative);
+    s.read("accel_noise_density", p.imu.accel_noise_density, Bound::kNonNegative);
+    s.read("gyro_bias", p.imu.gyro_bias);
+    s.read("accel_bias", p.imu.accel_bias);
+    s.read("gyro_bias_walk", p.imu.gyro_bias_walk, Bound::kNonNegative);
+    s.read("accel_bias_walk", p.imu.accel_bias_walk, Bound::kNonNegative);
+    s.read("seed", p.imu.seed);
   });
   top.section("trajectory", [&](Section& s) { sc.trajectory = read_trajectory(s); });
   top.section("human", [&](Section& s) {

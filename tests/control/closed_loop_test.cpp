@@ -109,6 +109,7 @@ struct FaultCase {
   std::uint32_t expected;  // a Fault bit the pipeline must raise
   double latency = 0.03;   // s, from the injection to the first fault
   double duration = 0.2;   // s, of the injection
+  bool imu = false;        // a simulated IMU on the sensor, fused by the pipeline
 };
 
 class ClosedLoopFault : public ::testing::TestWithParam<FaultCase> {};
@@ -121,6 +122,7 @@ TEST_P(ClosedLoopFault, StopsWithinLimitsAndResumesOnlyAfterReleaseAtZero) {
   sc.loop.human.pushes = {{1.0, 4.0, 0.3, Eigen::Vector3d(8, 0, 0), Eigen::Vector3d(0, 0, 0.038)},
                           {6.5, 2.0, 0.3, Eigen::Vector3d(8, 0, 0), Eigen::Vector3d(0, 0, 0.038)}};
   sc.loop.pipeline.enabling_input = fc.kind == FaultInjection::kEnablingReleased;
+  sc.loop.imu.enabled = sc.loop.pipeline.differentiator.imu.enabled = fc.imu;
   FaultInjection f;
   f.kind = fc.kind;
   f.start = 2.5;
@@ -175,6 +177,15 @@ TEST_P(ClosedLoopFault, StopsWithinLimitsAndResumesOnlyAfterReleaseAtZero) {
   EXPECT_LT(robot_latched, 1e-4);
   EXPECT_LT(jump, 1e-4);
   EXPECT_GT(moved_after, 0.1);
+  if (fc.imu) {  // the estimates stay finite, and the samples are fused again after the fault
+    for (const StepRecord& r : log) {
+      ASSERT_TRUE(r.estimate.a_base_sensor.allFinite() && r.estimate.omega_sensor.allFinite() &&
+                  r.estimate.domega_sensor.allFinite())
+          << r.t;
+    }
+    EXPECT_TRUE(log[index_at(log, f.end + 0.1)].estimate.imu);
+    EXPECT_TRUE(log.back().estimate.imu);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -191,7 +202,11 @@ INSTANTIATE_TEST_SUITE_P(
                   control::kFaultNotEnabled},
         // Held for 1 s, beyond the stop: the reference must not stay ahead of it.
         FaultCase{FaultInjection::kRobotHeld, "robot_held", control::kFaultTrackingPosition, 0.15,
-                  1.0}),
+                  1.0},
+        // The IMU's samples stop, repeat or turn NaN while the pipeline fuses them.
+        FaultCase{FaultInjection::kImuMissing, "imu_missing", control::kFaultImu, 0.03, 0.2, true},
+        FaultCase{FaultInjection::kImuStale, "imu_stale", control::kFaultImu, 0.03, 0.2, true},
+        FaultCase{FaultInjection::kImuNan, "imu_nan", control::kFaultImu, 0.03, 0.2, true}),
     [](const ::testing::TestParamInfo<FaultCase>& info) { return std::string(info.param.name); });
 
 }  // namespace

@@ -6,10 +6,12 @@
 #include "loadcomp/sim/imu.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <memory>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -386,6 +388,46 @@ TEST(ClosedLoopImu, ThePipelineFusesTheSamplesWithoutAFault) {
     } else {  // no IMU: the fault, every period once the differentiator runs
       EXPECT_GE(imu_faults, static_cast<int>(loop.log().size()) - 2);
       EXPECT_EQ(fused, 0);
+    }
+  }
+}
+
+TEST(ClosedLoopImu, TheRecordHoldsWhatTheFaultyImuReported) {
+  // imu_missing: the last sample reported stays in the record; imu_stale: the sample at the
+  // fault's start repeats; imu_nan: NaN. Outside the faults, the IMU's own samples.
+  Scenario sc = builtin_scenario("hand_guiding");
+  sc.loop.duration = 1.0;
+  sc.loop.imu.enabled = true;
+  const std::array<std::tuple<FaultInjection::Kind, double, double>, 3> faults = {
+      {{FaultInjection::kImuMissing, 0.2, 0.3},
+       {FaultInjection::kImuStale, 0.4, 0.5},
+       {FaultInjection::kImuNan, 0.6, 0.7}}};
+  for (const auto& [kind, start, end] : faults) {
+    FaultInjection f;
+    f.kind = kind;
+    f.start = start;
+    f.end = end;
+    sc.loop.faults.push_back(f);
+  }
+  ClosedLoop loop = make_closed_loop(sc);
+  const std::vector<StepRecord>& log = loop.run();
+  const auto at = [&log](double t) -> const StepRecord& {
+    return log[static_cast<std::size_t>(std::lround(t * 500.0))];
+  };
+  for (const StepRecord& r : log) {
+    const bool missing = r.t >= 0.2 && r.t < 0.3, stale = r.t >= 0.4 && r.t < 0.5;
+    const bool nan = r.t >= 0.6 && r.t < 0.7;
+    if (missing) {
+      EXPECT_EQ(r.imu.t, at(0.198).imu.t) << r.t;
+    } else if (stale) {
+      EXPECT_EQ(r.imu.t, 0.4) << r.t;
+      EXPECT_EQ(r.imu.gyro_imu, at(0.4).imu.gyro_imu) << r.t;
+    } else if (nan) {
+      EXPECT_FALSE(r.imu.gyro_imu.allFinite()) << r.t;
+      EXPECT_FALSE(r.imu.specific_force_imu.allFinite()) << r.t;
+    } else {
+      EXPECT_NEAR(r.imu.t, r.t, 1e-12);
+      EXPECT_TRUE(r.imu.all_finite()) << r.t;
     }
   }
 }

@@ -1,6 +1,7 @@
 // Scenario files: parsing and validation, and the open-loop built-ins (the paper's free-motion
 // test, Fig. 7's thresholds, the estimator comparison) run end to end.
 
+#include <cmath>
 #include <cstdio>
 #include <string>
 
@@ -57,6 +58,50 @@ TEST(Scenario, ErrorsNameTheLineAndTheKey) {
   EXPECT_EQ(error_of("name: x\nload: {mass: 1, com: [1e60, 0, 0]}\n").rfind("s.yaml:2: load.inertia: must be positive definite", 0), 0u)
       << error_of("name: x\nload: {mass: 1, com: [1e60, 0, 0]}\n");
   EXPECT_EQ(error_of(""), "");  // everything defaulted: closed loop, no operator
+}
+
+TEST(Scenario, ReadsTheImuAndEveryFaultKind) {
+  const Scenario sc = parse_scenario(
+      "imu:\n  enabled: true\n  fuse: true\n  rate: 400\n  translation: [0.01, 0, 0.02]\n"
+      "  rotation: [0.7071, 0, 0, 0.7071]\n  gyro_noise_density: 1.0e-4\n"
+      "  accel_noise_density: 2.0e-3\n  gyro_bias: [0.01, 0, 0]\n  accel_bias: [0, 0.1, 0]\n"
+      "  gyro_bias_walk: 1.0e-5\n  accel_bias_walk: 1.0e-4\n  seed: 3\n"
+      "faults:\n  - {kind: imu_missing, start: 1, end: 2}\n  - {kind: imu_stale, start: 2, end: 3}\n"
+      "  - {kind: imu_nan, start: 3, end: 4}\n  - {kind: robot_held, start: 4, end: 5}\n"
+      "  - {kind: clock_stuck, start: 5, end: 6}\n",
+      "s.yaml");
+  const ImuParams& imu = sc.loop.imu;
+  EXPECT_TRUE(imu.enabled);
+  EXPECT_TRUE(sc.loop.pipeline.differentiator.imu.enabled);
+  EXPECT_EQ(imu.rate, 400.0);
+  EXPECT_EQ(imu.p_sensor_imu, Eigen::Vector3d(0.01, 0.0, 0.02));
+  EXPECT_NEAR(imu.q_sensor_imu.z(), std::sqrt(0.5), 1e-12);
+  EXPECT_NEAR(imu.q_sensor_imu.norm(), 1.0, 1e-15);
+  EXPECT_EQ(imu.gyro_noise_density, 1.0e-4);
+  EXPECT_EQ(imu.accel_noise_density, 2.0e-3);
+  EXPECT_EQ(imu.gyro_bias, Eigen::Vector3d(0.01, 0.0, 0.0));
+  EXPECT_EQ(imu.accel_bias, Eigen::Vector3d(0.0, 0.1, 0.0));
+  EXPECT_EQ(imu.gyro_bias_walk, 1.0e-5);
+  EXPECT_EQ(imu.accel_bias_walk, 1.0e-4);
+  EXPECT_EQ(imu.seed, 3u);
+  ASSERT_EQ(sc.loop.faults.size(), 5u);
+  const FaultInjection::Kind kinds[] = {FaultInjection::kImuMissing, FaultInjection::kImuStale,
+                                        FaultInjection::kImuNan, FaultInjection::kRobotHeld,
+                                        FaultInjection::kClockStuck};
+  for (std::size_t i = 0; i < 5; ++i) EXPECT_EQ(sc.loop.faults[i].kind, kinds[i]) << i;
+  // Left out: no IMU, and the pipeline fuses none.
+  const Scenario plain = parse_scenario("imu: {enabled: true}\n", "s.yaml");
+  EXPECT_TRUE(plain.loop.imu.enabled);
+  EXPECT_FALSE(plain.loop.pipeline.differentiator.imu.enabled);
+  EXPECT_FALSE(parse_scenario("", "s.yaml").loop.imu.enabled);
+  EXPECT_EQ(error_of("imu:\n  rate: 0\n").rfind("s.yaml:2: imu.rate: must be positive", 0), 0u)
+      << error_of("imu:\n  rate: 0\n");
+  EXPECT_EQ(error_of("imu:\n  fuse: 2\n").rfind("s.yaml:2: imu.fuse: expected true or false", 0), 0u);
+  EXPECT_EQ(error_of("imu:\n  rotation: [0.9, 0, 0, 0]\n").rfind("s.yaml:2: imu.rotation: must be a unit quaternion", 0), 0u);
+  EXPECT_EQ(error_of("imu:\n  gyro_bias_walk: -1\n").rfind("s.yaml:2: imu.gyro_bias_walk: must be non-negative", 0), 0u);
+  EXPECT_EQ(error_of("imu:\n  drift: 1\n").rfind("s.yaml:2: imu.drift: unknown key", 0), 0u);
+  EXPECT_NE(error_of("faults:\n  - {kind: imu_drift, start: 1, end: 2}\n").find("faults[0].kind: expected one of"),
+            std::string::npos);
 }
 
 TEST(Scenario, FreeMotionHasNoFalseHumanInputAndAStillReference) {

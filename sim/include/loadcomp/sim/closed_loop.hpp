@@ -46,6 +46,9 @@ struct FaultInjection {
     kRobotHeld,       ///< the robot ignores the reference and holds the pose it had at `start`
     kClockStuck,      ///< the step's time and every timestamp freeze at their value at `start`
     kEnablingReleased,  ///< the enabling input is released (pipeline.enabling_input)
+    kImuMissing,      ///< no IMU sample reaches the pipeline (imu.enabled)
+    kImuStale,        ///< the IMU repeats its sample at `start`, timestamp and values
+    kImuNan,          ///< the IMU's samples are NaN
   };
   Kind kind = kPoseMissing;
   double start = 0.0, end = 0.0;  ///< s
@@ -97,7 +100,7 @@ struct StepRecord {
   Vector6d reference_acceleration = Vector6d::Zero();  ///< its (V[k] − V[k−1])/Δt
   Vector6d human = Vector6d::Zero();     ///< the true W_env (the human's wrench on the load)
   Vector6d reading = Vector6d::Zero();   ///< what the sensor reported (NaN when injected)
-  ImuSample imu;                         ///< the IMU's newest sample, stamped t_k ≤ t
+  ImuSample imu;                         ///< the IMU's newest reported sample (faults applied), t_k ≤ t
   bool has_imu = false;                  ///< imu.enabled (then imu holds a sample)
   std::uint32_t faults = 0;              ///< control::Fault bits
   bool latched = false;
@@ -110,7 +113,8 @@ struct StepRecord {
 ///      the sensor frame's true motion over the last period: the plant's substep states,
 ///      interpolated linearly, slerp for q, at the IMU's tick);
 ///   2. a new IMU sample goes to control::Pipeline::imu (stamped with the frozen clock under
-///      kClockStuck), then control::Pipeline::step(t_k, pose*, reading*, enabled) gives the
+///      kClockStuck; the kImu* faults applied), then control::Pipeline::step(t_k, pose*,
+///      reading*, enabled) gives the
 ///      reference (the enabling input is held except under kEnablingReleased);
 ///   3. the record is appended;
 ///   4. the plant advances to t_{k+1} in `substeps` steps: closed loop, the Robot tracks the
@@ -163,6 +167,8 @@ class ClosedLoop {
   estimation::FlangePoseSample frozen_pose_;
   control::WrenchSample frozen_wrench_;
   bool pose_frozen_ = false, wrench_frozen_ = false;
+  ImuSample reported_imu_;  ///< the IMU's last reported sample (kImuStale: the frozen one)
+  bool imu_frozen_ = false;
   Pose held_;  ///< kRobotHeld: what the robot tracks instead of the reference
   bool robot_held_ = false;
   double t_clock_stuck_ = 0.0;  ///< kClockStuck: the frozen clock
