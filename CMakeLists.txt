@@ -156,7 +156,7 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/loadcompConfigVersion.cma
 install(FILES ${PROJECT_BINARY_DIR}/loadcompConfig.cmake
               ${PROJECT_BINARY_DIR}/loadcompConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/loadcomp)
-install(FILES config/default.yaml DESTINATION ${CMAKE_INSTALL_DATADIR}/loadcomp)
+install(FILES config/default.yaml config/paper.yaml DESTINATION ${CMAKE_INSTALL_DATADIR}/loadcomp)
 if(LOADCOMP_FUZZ)
   enable_testing()
   add_subdirectory(fuzz)  # libFuzzer targets of the parsers (a clang build, see fuzz/)

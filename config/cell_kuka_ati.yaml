@@ -16,7 +16,7 @@ flange_to_sensor:
   translation: [0.0, 0.0, 0.03]
   rotation: [1.0, 0.0, 0.0, 0.0]
 
-# The low-pass runs at the loop rate (2.5 Hz corner, as the paper's).
+# The contact chain runs at the loop rate (the defaults: rate limit and a 15 Hz low-pass).
 contact:
   offset:
     mode: estimate   # the offset is estimated at rest at start-up: do not touch the load then

@@ -1,5 +1,6 @@
 # Pose differentiation (Sec. V-A, Fig. 4-5): sums of sinusoids on all six coordinates with
-# robot pose noise; the log's truth vs estimate columns compare KF/EKF (and, offline, KDL).
+# robot pose noise; the log's truth vs estimate columns compare the pipeline's differentiator (the
+# demo runs the paper's KF/EKF) and, offline, KDL.
 name: estimator_comparison
 description: open loop, SinusoidTrajectory::standard(20 s), pose noise 10 µm / 1e-5 rad
 mode: open_loop

@@ -161,7 +161,7 @@ struct Comparison {
 // Both differentiators on the same noisy pose stream; RMS of the error norms after 1 s.
 Comparison compare(const trajectory::Trajectory& traj, std::uint64_t seed) {
   sim::PoseNoise noise(10e-6, 1e-5, seed);
-  estimation::PoseDifferentiatorParams kf_params;
+  estimation::PoseDifferentiatorParams kf_params = estimation::PoseDifferentiatorParams::paper();
   kf_params.nominal_dt = kDt;
   PoseDifferentiator kf(kf_params);
   KdlDifferentiator kdl({});
@@ -201,12 +201,13 @@ void print(const char* name, const Comparison& c) {
 }
 
 // Pose noise σ = 10 µm and 1e-5 rad at 500 Hz, RMS of the error norm after 1 s (seed 7).
-// PoseDifferentiator with default params (Δt_nom = 0.002 s) against the raw KDL baseline (no FIR).
+// The paper's filters (PoseDifferentiatorParams::paper(), Δt_nom = 0.002 s) against the raw KDL
+// baseline (no FIR), as in the paper's Fig. 3–4.
 // Measured:                   a (m/s²)   ω (rad/s)   ω̇ (rad/s²)
-//   sinusoid        KF        0.248      0.00438     0.690
-//                   KDL       10.55      0.0134      10.48     ratios 42.6, 3.06, 15.2
-//   minimum jerk    KF        0.225      0.00416     0.650
-//                   KDL       10.74      0.0131      10.32     ratios 47.7, 3.16, 15.9
+//   sinusoid        KF        0.247      0.00439     0.690
+//                   KDL       10.53      0.0134      10.50     ratios 42.6, 3.06, 15.2
+//   minimum jerk    KF        0.223      0.00417     0.650
+//                   KDL       10.57      0.0133      10.49     ratios 47.3, 3.19, 16.1
 // The floors asserted below sit about a third under the measured ratios.
 TEST(KdlDifferentiator, KalmanFilterBeatsKdlOnNoisyPoses) {
   const Comparison sin = compare(trajectory::SinusoidTrajectory::standard(), 7);

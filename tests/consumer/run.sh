@@ -25,6 +25,7 @@ fi
 cmake --build "$work/build" -j2
 "$work/build/app"
 "$work/build/app" "$work/prefix/share/loadcomp/default.yaml"
+"$work/build/app" "$work/prefix/share/loadcomp/paper.yaml"
 
 # The installed command line finds its bundled files beside itself, wherever the prefix is.
 if [[ -x "$work/prefix/bin/loadcomp" ]]; then

@@ -53,7 +53,7 @@ TEST(ClosedLoop, HandGuidingFollowsPushesAndIgnoresImpacts) {
     const double free = push.force_base.norm() * (push.duration - push.ramp) / 40.0;
     std::printf("push %.1f s: along %.4f m (%.2f of impulse/D), across %.4f m, peak speed ref %.4f "
                 "true %.4f m/s\n", push.start, along, along / free, across, v_ref, v_true);
-    // Measured: 0.73–0.83 of impulse/D (the dead-zone eats F_th, the 0.25 m/s limit the rest).
+    // Measured: 0.84–0.89 of impulse/D (the dead-zone eats F_th, the 0.25 m/s limit the rest).
     EXPECT_GT(along, 0.6 * free);
     EXPECT_LT(along, free);
     EXPECT_LT(across, 0.3 * along);
@@ -72,9 +72,9 @@ TEST(ClosedLoop, HandGuidingFollowsPushesAndIgnoresImpacts) {
     }();
     std::printf("impact %.1f s: reference moved %.5f m, robot peak %.5f m\n", impact.time, moved,
                 peak_moved);
-    // Measured: 4.10 and 4.26 mm (the 0.38 N·s impulse through the 2.5 Hz low-pass and the
-    // dead-zone, over D_d = 40 N·s/m).
-    EXPECT_LT(peak_moved, 0.005);
+    // Measured: 0.07 and 0.14 mm (what of the 0.38 N·s impulse passes the rate limit, the
+    // low-pass and the dead-zone, over D_d = 40 N·s/m).
+    EXPECT_LT(peak_moved, 0.0005);
   }
 }
 

@@ -717,12 +717,11 @@ Residual residual(const std::vector<Vector6d>& c, const std::vector<Vector6d>& n
   return {std::sqrt(r.rms / n), std::sqrt(r.added / n)};
 }
 
-// Measured: a reading older than its pose (interpolated motion) gets exactly the residual it
-// has without delay, where the latest pose adds 0.56 N at 4 ms and 1.39 N at 10 ms; a reading
-// newer than its pose (motion carried forward, the linear acceleration held) loses a fifth of
-// what the delay adds (0.45 vs 0.56 N at 4 ms). The residual without delay (1.76 N, 2.05 N) is
-// the differentiator's own lag: its acceleration lags ≈ 10 ms, so a reading that arrives that
-// much late and is taken with the latest pose happens to have a lower total (1.11 N).
+// Measured (min-jerk): a reading older than its pose (interpolated motion) gets exactly the
+// residual it has without delay, where the latest pose adds 0.61 N at 4 ms and 1.53 N at 10 ms;
+// a reading newer than its pose (motion carried forward, the linear acceleration held) loses
+// about a sixth of what the delay adds (0.52 vs 0.61 N at 4 ms). The residual without delay
+// (1.07 N; 0.58 N on the sines) is the differentiator's own error.
 TEST(Pipeline, AligningTheReadingWithItsPoseRemovesWhatTheDelayAdds) {
   const trajectory::MinimumJerkTrajectory moves = trajectory::MinimumJerkTrajectory::standard();
   const trajectory::SinusoidTrajectory sines = trajectory::SinusoidTrajectory::standard(6.0);

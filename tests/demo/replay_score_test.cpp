@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <array>
+#include <cstdio>
 #include <filesystem>
 #include <sstream>
 #include <string>
@@ -66,10 +67,13 @@ TEST(ReplayScore, GeneratedLogRoundTripTracksTheTruth) {
   std::array<double, 7> v{};
   while (out.next(v) && v[0] < 5.0) {}
   ASSERT_EQ(v[0], 5.0);
-  EXPECT_NEAR(v[1], truth.v_base.x(), 0.01);
-  EXPECT_NEAR(v[2], truth.v_base.y(), 0.01);
-  EXPECT_NEAR(v[3], truth.v_base.z(), 0.01);
-  // Measured: |Δv| ≤ 1.7e-3 m/s, |Δω| ≤ 1.4e-3 rad/s.
+  std::printf("at t = 5 s: |dv| %.2e m/s, |dw| %.2e rad/s (largest axis)\n",
+              (Eigen::Vector3d(v[1], v[2], v[3]) - truth.v_base).cwiseAbs().maxCoeff(),
+              (Eigen::Vector3d(v[4], v[5], v[6]) - truth.omega_body).cwiseAbs().maxCoeff());
+  // Measured (one sample; the default differentiator): |Δv| ≤ 5.0e-4 m/s, |Δω| ≤ 2.6e-3 rad/s.
+  EXPECT_NEAR(v[1], truth.v_base.x(), 0.004);
+  EXPECT_NEAR(v[2], truth.v_base.y(), 0.004);
+  EXPECT_NEAR(v[3], truth.v_base.z(), 0.004);
   EXPECT_NEAR(v[4], truth.omega_body.x(), 0.004);
   EXPECT_NEAR(v[5], truth.omega_body.y(), 0.004);
   EXPECT_NEAR(v[6], truth.omega_body.z(), 0.004);

@@ -303,16 +303,17 @@ TEST(BatchIdentification, PaperNoiseLevelsThroughTheSmoother) {
   std::printf("  std: m %.2e kg, h %.2e %.2e %.2e kg m, I %.2e .. %.2e kg m^2; sigma^2 %.2f\n",
               r.phi_std(0), r.phi_std(1), r.phi_std(2), r.phi_std(3),
               r.phi_std.tail<6>().minCoeff(), r.phi_std.tail<6>().maxCoeff(), r.variance_factor);
-  // Measured (24 s at 500 Hz, seeded): mass 0.0060 %, com 0.0011 mm, I_c 0.71 % (Frobenius;
-  // diagonal 1.01 0.17 0.33 %), offset within 0.45 mN / 1.4e-5 N·m, residual rms 0.041 N,
-  // 0.0012 N·m (sensor σ 0.035 N, 8.9e-4 N·m), cond 4.3, consistent without projection.
-  // σ from σ̂²(AᵀWA)⁻¹: m 6.1e-5 kg (the error is 1.0σ), σ̂² = 1.44. Bounds ≈ 2.5× measured.
+  // Measured (24 s at 500 Hz, seeded, the default differentiator's smoother): mass 0.002 %, com
+  // 0.001 mm, I_c 0.30 % (Frobenius; diagonal 0.22 0.24 0.03 %), offset within 0.3 mN /
+  // 2e-5 N·m, residual rms 0.036 N, 9e-4 N·m (sensor σ 0.035 N, 8.9e-4 N·m), cond 4.3,
+  // consistent without projection. σ from σ̂²(AᵀWA)⁻¹: m 5.2e-5 kg, σ̂² = 1.03. Bounds ≈ 2.5–3×
+  // measured.
   ASSERT_EQ(r.status, IdentificationStatus::kOk);
   const Errors e = errors(r.load, truth);
-  EXPECT_LT(e.mass_rel, 1.5e-4);
+  EXPECT_LT(e.mass_rel, 6e-5);
   EXPECT_LT(e.com_mm, 0.003);
-  EXPECT_LT(e.inertia_rel, 0.02);
-  EXPECT_LT((r.offset - kTrueOffset).head<3>().cwiseAbs().maxCoeff(), 1.2e-3);
+  EXPECT_LT(e.inertia_rel, 0.008);
+  EXPECT_LT((r.offset - kTrueOffset).head<3>().cwiseAbs().maxCoeff(), 8e-4);
   EXPECT_LT((r.offset - kTrueOffset).tail<3>().cwiseAbs().maxCoeff(), 4e-5);
   EXPECT_TRUE((r.phi_std.array() > 0.0).all());
   EXPECT_TRUE(r.phi_std.allFinite());
@@ -322,9 +323,9 @@ TEST(BatchIdentification, ZeroLagEstimatesBeatTheCausalFilter) {
   const InertialParameters truth = cylinder();
   const NoisyFits& f = noisy_fits();
   print("noisy, causal filter", f.causal, truth);
-  // Measured, causal (PoseDifferentiator, 15/18 ms lag) vs RTS-smoothed: mass 0.089 % vs 0.006 %,
-  // com 0.011 vs 0.001 mm, I_c 6.7 % vs 0.71 %, force residual rms 0.14 vs 0.041 N, torque
-  // 0.0046 vs 0.0012 N·m. The lag mostly corrupts the inertia (ω̇ is the most delayed input).
+  // Measured, causal (the default PoseDifferentiator) vs RTS-smoothed: mass 0.077 % vs 0.002 %,
+  // com 0.017 vs 0.001 mm, I_c 3.1 % vs 0.30 %, force residual rms 0.10 vs 0.036 N, torque
+  // 0.0027 vs 0.0009 N·m. The causal error mostly corrupts the inertia (ω̇ is the noisiest input).
   ASSERT_EQ(f.causal.status, IdentificationStatus::kOk);
   const Errors s = errors(f.smoothed.load, truth), c = errors(f.causal.load, truth);
   EXPECT_LT(f.smoothed.residual_rms.head<3>().maxCoeff(), f.causal.residual_rms.head<3>().maxCoeff());
@@ -350,7 +351,7 @@ TEST(BatchIdentification, MotionWithoutRotationIsReportedIllConditioned) {
       identify_from(smooth_pose_derivatives(log.poses, estimation::PoseDifferentiatorParams{}), log);
   std::printf("translation only, estimated motion: status %s, cond %.1f, rms |domega| %.4f\n",
               to_string(est.status).c_str(), est.condition_number, est.angular_acceleration_rms);
-  // Measured: kNotExcited, cond 19.5 (looks fine), RMS ‖ω̇‖ 0.023 rad/s² < 0.5.
+  // Measured: kNotExcited, cond 27.9 (looks fine), RMS ‖ω̇‖ 0.015 rad/s² < 0.5.
   EXPECT_EQ(est.status, IdentificationStatus::kNotExcited);
 }
 
@@ -452,10 +453,10 @@ TEST(BatchIdentification, FreeMotionResidualWithIdentifiedParameters) {
               with_true(0), with_true(1), with_true(2), with_true(3), with_true(4), with_true(5),
               with_identified(0), with_identified(1), with_identified(2), with_identified(3),
               with_identified(4), with_identified(5));
-  // Measured: 0.1364 0.1338 0.1535 N, 0.00508 0.00506 0.00104 N·m with the identified Φ against
-  // 0.1363 0.1339 0.1536 N, 0.00508 0.00506 0.00103 N·m with the true one: the residual is the
-  // Kalman filter's lag, not the parameters.
-  for (int i = 0; i < 6; ++i) EXPECT_LE(with_identified(i), 1.5 * with_true(i)) << i;
+  // Measured: 0.0796 0.0819 0.0860 N, 0.00298 0.00285 0.00089 N·m with the identified Φ and with
+  // the true one alike (to the printed digits): the residual is the differentiator's error, not
+  // the parameters.
+  for (int i = 0; i < 6; ++i) EXPECT_LE(with_identified(i), 1.02 * with_true(i)) << i;
 }
 
 TEST(DerivedStd, JacobianMatchesCentralDifferencesOfComAndInertiaAboutIt) {

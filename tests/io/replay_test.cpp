@@ -243,7 +243,8 @@ TEST(Replay, TheImuColumnsAreFusedUnlessTheConfigurationSaysOtherwise) {
   gen.imu = true;
   const auto log = temp_path("imu.csv"), out = temp_path("imu_out.csv");
   generate_log(gen, log);
-  ReplayOptions options;  // the paper's ekf: the IMU takes the eskf
+  ReplayOptions options;
+  options.differentiator = estimation::PoseDifferentiatorParams::paper();  // the IMU takes the eskf
   const ReplayReport fused = replay(log, out, options);
   EXPECT_TRUE(fused.imu);
   EXPECT_TRUE(fused.imu_from_columns);

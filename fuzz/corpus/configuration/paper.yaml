@@ -1,7 +1,16 @@
-# The paper's contact chain and threshold (Farsoni et al., RA-L 2017, Sec. IV–V): the raw contact
-# estimate through a 4th-order 2.5 Hz Butterworth low-pass alone, and Eq. 31–32 as printed
+# The paper's filters, contact chain and threshold (Farsoni et al., RA-L 2017, Sec. III–V): the
+# constant-acceleration Kalman filter and additive-quaternion EKF with Sec. V's noise, the raw
+# contact estimate through a 4th-order 2.5 Hz Butterworth low-pass alone, and Eq. 31–32 as printed
 # (2 % load uncertainty, F_min = [0.4, 0.4, 0.4, 0.1, 0.1, 0.1], 2σ of the Kalman filters) without
 # the terms the paper leaves out. Every other key keeps config/default.yaml's value.
+differentiator:
+  model: paper
+  sigma: filter
+  angular:
+    filter: ekf
+load:
+  uncertainty:
+    propagation: quadrature
 sensor:
   noise_std: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
 contact:

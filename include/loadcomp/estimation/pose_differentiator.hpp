@@ -132,7 +132,8 @@ struct PoseDifferentiatorParams {
   ServoModelParams servo;
   /// An IMU on the sensor or the load: with `enabled`, its samples give a, ω, ω̇.
   ImuFusionParams imu;
-  /// What the published σ describes; kError needs model constant_jerk.
+  /// What the published σ describes; kError needs model constant_jerk (with another model set
+  /// kFilter, or start from paper()).
   DifferentiatorSigma sigma = DifferentiatorSigma::kError;
   /// Hz (sigma error): the highest frequency of the motion whose lag the σ bounds; > 0, below
   /// half the nominal rate.
@@ -157,7 +158,8 @@ struct FlangePoseSample {
 };
 
 /// The estimate after a sample: the MotionEstimate (its frames and σ) with the time, the
-/// filtered position and the σ of the velocity. The `*_std` members are √diag(P) of the filters.
+/// filtered position and the σ of the velocity. The `*_std` members are the published σ
+/// (PoseDifferentiatorParams::sigma).
 struct PoseDerivatives : MotionEstimate {
   double t = 0.0;                                           ///< s
   Eigen::Vector3d p_base_sensor = Eigen::Vector3d::Zero();  ///< m, filtered

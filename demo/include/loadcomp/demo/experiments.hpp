@@ -168,14 +168,15 @@ HandGuiding run_hand_guiding(const ExperimentContext& ctx);
 // Beyond the paper: heavy payloads (payload_scenarios.hpp)
 
 /// Hand guiding of the 1 kg cylinder and of the 25 kg payload on a large sensor (rigidly and on
-/// the simulator's compliant mount), the default contact chain, with six differentiators: the
-/// paper's (the default), the constant-jerk model with the error-state and with the unscented
-/// orientation filter, the loop's own command (the servo model, exact for the simulated
-/// robot, with the residual tuning of PoseDifferentiatorParams::with_servo), and the jerk model
-/// and the servo model each with a simulated BMI088-class IMU on the sensor, fused.
+/// the simulator's compliant mount), the default contact chain, with seven differentiators: the
+/// paper's, the constant-jerk model with the error-state filter and the error σ (the default),
+/// the same with the filters' σ and with the unscented orientation filter, the loop's own
+/// command (the servo model, exact for the simulated robot, with the residual tuning of
+/// PoseDifferentiatorParams::with_servo), and the jerk model and the servo model each with a
+/// simulated BMI088-class IMU on the sensor, fused.
 struct HeavyPayloadRow {
   std::string payload;         ///< "1 kg", "25 kg", "25 kg, compliant mount"
-  std::string differentiator;  ///< "paper/ekf (default)", "constant_jerk/eskf", …, "servo model"
+  std::string differentiator;  ///< "paper/ekf", "constant_jerk/eskf, sigma error (default)", …
   std::string key;             ///< for the figures of merit: "light.paper", "heavy_compliant.servo", …
   scenarios::Scores scores;
   /// N, the residual (Scores::hand_guiding_residual) of the same run with exact parameters:
@@ -184,9 +185,10 @@ struct HeavyPayloadRow {
 };
 struct HeavyPayloads {
   std::vector<HeavyPayloadRow> rows;
-  /// heavy_payloads.csv: payload_kg, compliant, variant (0 paper/ekf, 1 constant_jerk/eskf,
-  /// 2 constant_jerk/ukf, 3 servo model, 4 constant_jerk/eskf + IMU, 5 servo model + IMU), then
-  /// the scores of each row and exact_residual_rms_n
+  /// heavy_payloads.csv: payload_kg, compliant, variant (0 paper/ekf, 1 constant_jerk/eskf
+  /// with sigma filter, 2 the same with sigma error (the default), 3 constant_jerk/ukf, 4 servo
+  /// model, 5 constant_jerk/eskf + IMU, 6 servo model + IMU), then the scores of each row and
+  /// exact_residual_rms_n
   std::string csv;
 };
 HeavyPayloads run_heavy_payloads(const ExperimentContext& ctx);

@@ -20,8 +20,8 @@ namespace loadcomp::io {
 /// as in tests/contact/free_motion_test.cpp), about the sensor origin in sensor axes.
 load::InertialParameters default_load();
 
-/// The contact estimator's defaults as a configuration gives them: default_load(), the
-/// paper's thresholds, low-pass and offset window.
+/// The contact estimator's defaults as a configuration gives them: default_load() and
+/// ContactEstimatorParams' defaults (config/default.yaml's contact section).
 contact::ContactEstimatorParams default_contact_params();
 
 /// Everything a configuration file sets. Later blocks add their sections here.

@@ -8,7 +8,7 @@
 /// Output: one row per accepted input row with the same `t` (written exactly), then
 /// `vx vy vz` (m/s) and `ax ay az` (m/s²) of the sensor origin in base axes, `wx wy wz` (rad/s)
 /// and `dwx dwy dwz` (rad/s²) of the sensor frame in sensor axes, then `<name>_std` of each of
-/// these twelve (√diag P of the filters), all with 9 significant digits.
+/// these twelve (the published σ, differentiator.sigma), all with 9 significant digits.
 ///
 /// Two kinds of bad rows, handled differently:
 ///  - a *malformed* row (wrong field count, a required field that is not a number) means the
