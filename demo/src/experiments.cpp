@@ -57,15 +57,13 @@ const std::vector<sim::StepRecord>& run_with_progress(sim::ClosedLoop& loop,
 }
 
 /// A built-in scenario with the paper's settings (Sec. V), those of config/paper.yaml: its
-/// filters (PoseDifferentiatorParams::paper()) and its contact chain and threshold
+/// filters (PoseDifferentiatorParams::with_model(paper)) and its contact chain and threshold
 /// (ContactEstimatorParams::with_paper_chain()).
 sim::Scenario scenario(const std::string& name, const ExperimentContext& ctx, double quick_duration) {
   sim::Scenario s = sim::builtin_scenario(name);
   control::PipelineParams& pipeline = s.loop.pipeline;
-  const estimation::PoseDifferentiatorParams paper = estimation::PoseDifferentiatorParams::paper();
-  pipeline.differentiator.model = paper.model;
-  pipeline.differentiator.angular.filter = paper.angular.filter;
-  pipeline.differentiator.sigma = paper.sigma;
+  pipeline.differentiator =
+      pipeline.differentiator.with_model(estimation::DifferentiatorModel::kPaper);
   pipeline.contact = pipeline.contact.with_paper_chain();
   if (ctx.quick) s.loop.duration = std::min(s.loop.duration, quick_duration);
   if (ctx.progress) *ctx.progress << "      scenario " << s.name << ": " << s.description << "\n";

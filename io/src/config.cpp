@@ -370,10 +370,7 @@ void read_differentiator(Section& section, estimation::PoseDifferentiatorParams&
         params.model != estimation::DifferentiatorModel::kConstantJerk)
       section.fail("sigma", "error needs model: constant_jerk (its lag bound uses the estimated jerk)");
   } else if (model_given) {
-    // The error σ exists for the jerk model only; the other models publish their filters' σ.
-    params.sigma = params.model == estimation::DifferentiatorModel::kConstantJerk
-                       ? estimation::DifferentiatorSigma::kError
-                       : estimation::DifferentiatorSigma::kFilter;
+    params.sigma = params.with_model(params.model).sigma;  // the model's σ
   }
   section.read("motion_bandwidth", params.motion_bandwidth, Bound::kPositive);
   section.section("linear", [&p = params.linear](Section& linear) {
@@ -417,12 +414,10 @@ void read_differentiator(Section& section, estimation::PoseDifferentiatorParams&
     imu.section("gyro", [&](Section& c) { channel(c, p.gyro); });
     imu.section("accel", [&](Section& c) { channel(c, p.accel); });
   });
-  // The paper's model takes the paper's EKF; the ekf exists for it alone and takes no IMU.
+  // The model's filter, but the ekf takes no IMU.
   if (!filter_given)
-    params.angular.filter =
-        params.model == estimation::DifferentiatorModel::kPaper && !params.imu.enabled
-            ? estimation::AngularFilter::kEkf
-            : estimation::AngularFilter::kEskf;
+    params.angular.filter = params.imu.enabled ? estimation::AngularFilter::kEskf
+                                               : params.with_model(params.model).angular.filter;
 }
 
 constexpr std::array<std::pair<std::string_view, load::ReadingConvention>, 2> kReadings = {{

@@ -10,6 +10,21 @@
 #include "loadcomp/core/validate.hpp"
 
 namespace loadcomp::sim {
+namespace {
+
+/// A stale input: while `stale`, the value `fresh` had at the first stale call (kept in `held`);
+/// otherwise `fresh`, and the hold ends.
+template <typename T>
+const T& hold(bool stale, const T& fresh, T& held, bool& holding) noexcept {
+  if (!stale) {
+    holding = false;
+    return fresh;
+  }
+  if (!holding) held = fresh, holding = true;
+  return held;
+}
+
+}  // namespace
 
 load::InertialParameters aluminium_cylinder() {
   return load::InertialParameters::from_com_inertia(
@@ -156,26 +171,16 @@ bool ClosedLoop::step() {
   const double t_clock = clock_stuck_ ? t_clock_stuck_ : t;  // what the controller's clock says
 
   // 1. Measurements.
-  estimation::FlangePoseSample pose = robot_.measure(t_clock);
-  const estimation::FlangePoseSample* pose_in = &pose;
-  if (active(FaultInjection::kPoseStale, t)) {
-    if (!pose_frozen_) frozen_pose_ = pose, pose_frozen_ = true;
-    pose_in = &frozen_pose_;
-  } else {
-    pose_frozen_ = false;
-  }
+  const estimation::FlangePoseSample pose = robot_.measure(t_clock);
+  const estimation::FlangePoseSample* pose_in =
+      &hold(active(FaultInjection::kPoseStale, t), pose, frozen_pose_, pose_frozen_);
   if (active(FaultInjection::kPoseMissing, t)) pose_in = nullptr;
 
   control::WrenchSample wrench{t_clock, sensor_.read_wrench(t, payload_.sensor_on_load())};
-  const control::WrenchSample* wrench_in = &wrench;
   if (active(FaultInjection::kReadingNan, t))
     wrench.reading_sensor.setConstant(std::numeric_limits<double>::quiet_NaN());
-  if (active(FaultInjection::kReadingStale, t)) {
-    if (!wrench_frozen_) frozen_wrench_ = wrench, wrench_frozen_ = true;
-    wrench_in = &frozen_wrench_;
-  } else {
-    wrench_frozen_ = false;
-  }
+  const control::WrenchSample* wrench_in =
+      &hold(active(FaultInjection::kReadingStale, t), wrench, frozen_wrench_, wrench_frozen_);
   if (active(FaultInjection::kReadingMissing, t)) wrench_in = nullptr;
 
   if (params_.imu.enabled && imu_.due(t)) {  // a new sample goes to the pipeline once
@@ -185,16 +190,11 @@ bool ClosedLoop::step() {
       imu.gyro_imu.setConstant(std::numeric_limits<double>::quiet_NaN());
       imu.specific_force_imu.setConstant(std::numeric_limits<double>::quiet_NaN());
     }
-    if (!active(FaultInjection::kImuStale, t)) {
-      imu_frozen_ = false;
-    } else if (!imu_frozen_) {
-      imu_frozen_ = true;
-    } else {
-      imu = reported_imu_;
-    }
+    const ImuSample& reported =
+        hold(active(FaultInjection::kImuStale, t), imu, frozen_imu_, imu_frozen_);
     if (!active(FaultInjection::kImuMissing, t)) {
-      reported_imu_ = imu;
-      pipeline_.imu(imu);
+      reported_imu_ = reported;
+      pipeline_.imu(reported_imu_);
     }
   }
 

@@ -57,19 +57,22 @@ void AngularModelParams::validate() const {
   require_non_negative(constant_jerk.jerk_psd, "angular.constant_jerk.jerk_psd");
 }
 
-PoseDifferentiatorParams PoseDifferentiatorParams::paper() {
-  PoseDifferentiatorParams p;
-  p.model = DifferentiatorModel::kPaper;
-  p.angular.filter = AngularFilter::kEkf;
-  p.sigma = DifferentiatorSigma::kFilter;
+PoseDifferentiatorParams PoseDifferentiatorParams::with_model(DifferentiatorModel m) const {
+  PoseDifferentiatorParams p = *this;
+  p.model = m;
+  p.angular.filter = m == DifferentiatorModel::kPaper ? AngularFilter::kEkf : AngularFilter::kEskf;
+  p.sigma = m == DifferentiatorModel::kConstantJerk ? DifferentiatorSigma::kError
+                                                    : DifferentiatorSigma::kFilter;
   return p;
 }
 
+PoseDifferentiatorParams PoseDifferentiatorParams::paper() {
+  return PoseDifferentiatorParams{}.with_model(DifferentiatorModel::kPaper);
+}
+
 PoseDifferentiatorParams PoseDifferentiatorParams::with_servo(const ServoModelParams& servo) {
-  PoseDifferentiatorParams p;
-  p.model = DifferentiatorModel::kConstantAcceleration;
-  p.angular.filter = AngularFilter::kEskf;
-  p.sigma = DifferentiatorSigma::kFilter;
+  PoseDifferentiatorParams p =
+      PoseDifferentiatorParams{}.with_model(DifferentiatorModel::kConstantAcceleration);
   p.linear.constant_acceleration.jerk_psd.setConstant(0.02);
   p.angular.constant_acceleration.jerk_psd.setConstant(0.3);
   p.servo = servo;

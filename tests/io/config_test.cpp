@@ -356,10 +356,8 @@ TEST(Config, PaperYamlIsThePapersChainAndThreshold) {
   // are ContactEstimatorParams::with_paper_chain().
   const Config paper = load_config(LOADCOMP_SOURCE_DIR "/config/paper.yaml");
   Config expected;
-  const estimation::PoseDifferentiatorParams filters = estimation::PoseDifferentiatorParams::paper();
-  expected.differentiator.model = filters.model;
-  expected.differentiator.angular.filter = filters.angular.filter;
-  expected.differentiator.sigma = filters.sigma;
+  expected.differentiator =
+      expected.differentiator.with_model(estimation::DifferentiatorModel::kPaper);
   expected.contact = expected.contact.with_paper_chain();
   expect_same(paper, expected);
   EXPECT_EQ(paper.contact.threshold.f_min, contact::UncertaintyThresholdParams::paper().f_min);

@@ -139,7 +139,11 @@ struct PoseDifferentiatorParams {
   /// half the nominal rate.
   double motion_bandwidth = 5.0;
 
-  /// The paper's filters (Sec. III, V): model paper, the additive-quaternion EKF, σ = √diag P.
+  /// These parameters with `model` and the orientation filter and σ that go with it: for model
+  /// paper the paper's EKF and σ = √diag P; for the others eskf, with the error σ for
+  /// constant_jerk and √diag P for constant_acceleration.
+  PoseDifferentiatorParams with_model(DifferentiatorModel model) const;
+  /// The paper's filters (Sec. III, V): the defaults with_model(paper).
   static PoseDifferentiatorParams paper();
 
   /// This servo model, enabled, with the residual filters tuned for what a fitted model leaves:

@@ -167,8 +167,9 @@ class ClosedLoop {
   estimation::FlangePoseSample frozen_pose_;
   control::WrenchSample frozen_wrench_;
   bool pose_frozen_ = false, wrench_frozen_ = false;
-  ImuSample reported_imu_;  ///< the IMU's last reported sample (kImuStale: the frozen one)
+  ImuSample frozen_imu_;
   bool imu_frozen_ = false;
+  ImuSample reported_imu_;  ///< the IMU's last sample that reached the pipeline
   Pose held_;  ///< kRobotHeld: what the robot tracks instead of the reference
   bool robot_held_ = false;
   double t_clock_stuck_ = 0.0;  ///< kClockStuck: the frozen clock
