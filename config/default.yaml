@@ -275,6 +275,18 @@ pipeline:
   # must be held for motion; releasing it stops and latches like a fault.
   enabling_input: false
 
+# The logs that replay, identify and identify-servo read: the column names, the units and the
+# orientation convention.
+log:
+  # loadcomp (t px py pz qw qx qy qz; s, m) | kuka (t X Y Z A B C; s, mm, A B C in degrees,
+  # R = Rz(A)·Ry(B)·Rx(C)) | abb (t x y z q1 q2 q3 q4; s, mm, q1 = w). The keys below change
+  # the format's choice; left out, they keep it:
+  format: loadcomp
+  # time_unit: s             # of t: s | ms | us | ns
+  # position_unit: m         # of the positions (pose and reference): m | mm
+  # orientation: quaternion  # quaternion | zyx_deg | zyx_rad (columns a b c, ref_a ref_b ref_c)
+  # columns: {t: time, px: X}  # loadcomp's name: the log's header name
+
 # The robot and F/T sensor of a cell (`loadcomp run`) have no default: without a `drivers:`
 # section loadcomp talks to no hardware. Keys: docs/configuration.md; example:
 # config/cell_kuka_ati.yaml.

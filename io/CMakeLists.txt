@@ -5,6 +5,6 @@ loadcomp_find("loadcomp::io (the YAML configuration)" libyaml-cpp-dev yaml-cpp)
 find_package(Threads REQUIRED)
 
 loadcomp_add_library(io
-  SOURCES src/config.cpp src/config_writer.cpp src/csv.cpp src/replay.cpp
+  SOURCES src/config.cpp src/config_writer.cpp src/csv.cpp src/log_format.cpp src/replay.cpp
   PUBLIC loadcomp::loadcomp
   PRIVATE yaml-cpp Threads::Threads)

@@ -67,6 +67,7 @@ loadcomp_add_test(threshold_calibration_test contact/threshold_calibration_test.
 loadcomp_add_test(detection_chain_test contact/detection_chain_test.cpp LIBS loadcomp::demo)
 loadcomp_add_test(free_motion_test contact/free_motion_test.cpp LIBS loadcomp::sim loadcomp::demo)
 loadcomp_add_test(csv_test io/csv_test.cpp LIBS loadcomp::io)
+loadcomp_add_test(log_format_test io/log_format_test.cpp LIBS loadcomp::io)
 loadcomp_add_test(config_writer_test io/config_writer_test.cpp LIBS loadcomp::io)
 loadcomp_add_test(replay_test io/replay_test.cpp LIBS loadcomp::io loadcomp::sim)
 loadcomp_add_test(generate_test sim/generate_test.cpp LIBS loadcomp::sim)

@@ -110,7 +110,7 @@ bool KukaRsiRobot::reply(const Pose* ref) noexcept {
     p_total = ref->p - start_.p;
     q_total = (ref->q.normalized() * start_.q.conjugate()).normalized();
   }
-  Eigen::Vector3d abc = zyx_angles(q_total);
+  Eigen::Vector3d abc = math::zyx_angles(q_total);
   clamped_ = false;
   for (int i = 0; i < 3; ++i) {
     const double p_max = config_.max_correction(i), a_max = config_.max_correction(i + 3);
@@ -118,7 +118,7 @@ bool KukaRsiRobot::reply(const Pose* ref) noexcept {
     if (std::abs(abc(i)) > a_max) abc(i) = std::clamp(abc(i), -a_max, a_max), clamped_ = true;
   }
   if (clamped_) {
-    q_total = from_zyx_angles(abc);
+    q_total = math::from_zyx_angles(abc);
     ++stats_.clamped;
   }
   const int precision = config_.precision;
@@ -128,16 +128,16 @@ bool KukaRsiRobot::reply(const Pose* ref) noexcept {
       sent_[i + 3] = as_written(abc(i) / kDegree, precision);
     }
     total_p_ = Eigen::Vector3d(sent_[0], sent_[1], sent_[2]) * 1e-3;
-    total_q_ = from_zyx_angles(Eigen::Vector3d(sent_[3], sent_[4], sent_[5]) * kDegree);
+    total_q_ = math::from_zyx_angles(Eigen::Vector3d(sent_[3], sent_[4], sent_[5]) * kDegree);
   } else {
     const Eigen::Vector3d step_p = p_total - total_p_;
-    const Eigen::Vector3d step_abc = zyx_angles(q_total * total_q_.conjugate());
+    const Eigen::Vector3d step_abc = math::zyx_angles(q_total * total_q_.conjugate());
     for (int i = 0; i < 3; ++i) {
       sent_[i] = as_written(step_p(i) * 1e3, precision);
       sent_[i + 3] = as_written(step_abc(i) / kDegree, precision);
     }
     total_p_ += Eigen::Vector3d(sent_[0], sent_[1], sent_[2]) * 1e-3;
-    total_q_ = (from_zyx_angles(Eigen::Vector3d(sent_[3], sent_[4], sent_[5]) * kDegree) * total_q_)
+    total_q_ = (math::from_zyx_angles(Eigen::Vector3d(sent_[3], sent_[4], sent_[5]) * kDegree) * total_q_)
                    .normalized();
   }
   commanded_.p = start_.p + total_p_;

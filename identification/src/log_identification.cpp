@@ -52,8 +52,11 @@ void IdentifyOptions::validate() const {
   require_finite(g_base, "g_base");
   require_positive(sensor_range, "sensor_range");
   require_positive(sigma_factor, "sigma_factor");
-  require_positive(time_scale, "time_scale");
-  require_positive(position_scale, "position_scale");
+  try {
+    log.validate();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("log.") + e.what());
+  }
   require_finite(sigma_factor, "sigma_factor");
 }
 
@@ -62,19 +65,18 @@ IdentifyReport identify_log(const std::string& in_path, const IdentifyOptions& o
   IdentifyReport report;
   report.in_path = in_path;
 
-  std::vector<std::string> columns(io::kPoseColumns.begin(), io::kPoseColumns.end());
-  columns.insert(columns.end(), io::kWrenchColumns.begin(), io::kWrenchColumns.end());
-  io::CsvReader reader(in_path, columns);
+  std::vector<std::string> columns = options.log.pose_columns();
+  const std::size_t wrench = columns.size();
+  const std::vector<std::string> wrench_columns = options.log.columns_of(io::kWrenchColumns);
+  columns.insert(columns.end(), wrench_columns.begin(), wrench_columns.end());
+  io::CsvReader reader = io::open_log(in_path, options.log, columns);
   std::vector<estimation::FlangePoseSample> poses;
   std::vector<Vector6d> readings;
-  std::array<double, io::kPoseColumns.size() + io::kWrenchColumns.size()> v{};
+  std::vector<double> v(columns.size());
   while (reader.next(v)) {
-    estimation::FlangePoseSample pose;
-    pose.t = options.time_scale * v[0];
-    pose.p_base_flange = options.position_scale * Eigen::Vector3d(v[1], v[2], v[3]);
-    pose.q_base_flange = Eigen::Quaterniond(v[4], v[5], v[6], v[7]);
-    poses.push_back(pose);
-    readings.push_back(Eigen::Map<const Vector6d>(v.data() + io::kPoseColumns.size()));
+    const Pose pose = options.log.pose(v.data() + 1);
+    poses.push_back({options.log.time(v[0]), pose.p, pose.q});
+    readings.push_back(Eigen::Map<const Vector6d>(v.data() + wrench));
     if (options.progress && poses.size() % 4096 == 0)
       options.progress(reader.bytes_consumed(), reader.file_size());
   }

@@ -93,8 +93,11 @@ void ServoFitOptions::validate() const {
   require_positive(min_reference_rotation, "min_reference_rotation");
   require(std::isfinite(max_duration) && max_duration > settle, "max_duration",
           "must be finite and longer than settle");
-  require_positive(time_scale, "time_scale");
-  require_positive(position_scale, "position_scale");
+  try {
+    log.validate();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("log.") + e.what());
+  }
 }
 
 ServoModelErrors servo_model_errors(const std::vector<ServoSample>& samples,
@@ -203,28 +206,29 @@ ServoFitReport fit_servo(const std::vector<ServoSample>& all, const ServoFitOpti
 
 ServoFitReport fit_servo_log(const std::string& in_path, const ServoFitOptions& options) {
   options.validate();
-  std::vector<std::string> columns(io::kPoseColumns.begin(), io::kPoseColumns.end());
-  columns.insert(columns.end(), io::kReferenceColumns.begin(), io::kReferenceColumns.end());
-  io::CsvReader reader(in_path, columns);
-  std::array<double, io::kPoseColumns.size() + io::kReferenceColumns.size()> v{};
+  std::vector<std::string> columns = options.log.pose_columns();
+  const std::size_t reference = columns.size();
+  const std::vector<std::string> reference_columns = options.log.reference_columns();
+  columns.insert(columns.end(), reference_columns.begin(), reference_columns.end());
+  io::CsvReader reader = io::open_log(in_path, options.log, columns);
+  std::vector<double> v(columns.size());
   std::vector<ServoSample> samples;
   const Pose& f2s = options.flange_to_sensor;
-  const auto sensor = [&](const double* c) {
-    const Eigen::Quaterniond q_base_flange = Eigen::Quaterniond(c[3], c[4], c[5], c[6]).normalized();
-    const Eigen::Vector3d p_base_flange = options.position_scale * Eigen::Vector3d(c[0], c[1], c[2]);
-    return compose({p_base_flange, q_base_flange}, {f2s.p, f2s.q.normalized()});
+  const auto unit = [](const Pose& p) {
+    return std::abs(p.q.norm() - 1.0) <= kQuaternionNormTolerance;
   };
   std::uint64_t unusable = 0;
   while (reader.next(v)) {
     const bool finite = std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
-    const double qn = Eigen::Vector4d(v[4], v[5], v[6], v[7]).norm();
-    const double rn = Eigen::Vector4d(v[11], v[12], v[13], v[14]).norm();
-    if (!finite || std::abs(qn - 1.0) > kQuaternionNormTolerance ||
-        std::abs(rn - 1.0) > kQuaternionNormTolerance) {
+    Pose flange = options.log.pose(v.data() + 1), sent = options.log.pose(v.data() + reference);
+    if (!finite || !unit(flange) || !unit(sent)) {
       ++unusable;  // a row before the robot had a reference, or a damaged one
       continue;
     }
-    samples.push_back({v[0] * options.time_scale, sensor(v.data() + 1), sensor(v.data() + 8)});
+    flange.q.normalize();
+    sent.q.normalize();
+    const Pose f2s_unit{f2s.p, f2s.q.normalized()};
+    samples.push_back({options.log.time(v[0]), compose(flange, f2s_unit), compose(sent, f2s_unit)});
     if (options.progress && samples.size() % 4096 == 0)
       options.progress(reader.bytes_consumed(), reader.file_size());
   }

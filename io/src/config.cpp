@@ -710,6 +710,44 @@ void read_drivers(Section& section, Config& config) {
                                  std::to_string(d.priority));
 }
 
+constexpr std::array<std::pair<std::string_view, LogOrientation>, 3> kOrientations = {{
+    {"quaternion", LogOrientation::kQuaternion},
+    {"zyx_deg", LogOrientation::kZyxDegrees},
+    {"zyx_rad", LogOrientation::kZyxRadians},
+}};
+
+/// `format` picks the preset; the other keys change it.
+void read_log(Section& section, LogFormat& log) {
+  std::string format;
+  if (section.read("format", format)) {
+    try {
+      log = LogFormat::preset(format);
+    } catch (const std::invalid_argument&) {
+      section.fail("format", "expected one of loadcomp, kuka, abb, got " + format);
+    }
+  }
+  section.read("time_unit", log.time_scale, kTimeUnits);
+  section.read("position_unit", log.position_scale, kPositionUnits);
+  section.read("orientation", log.orientation, kOrientations);
+  section.section("columns", [&log](Section& columns) {
+    for (const std::string& name : known_columns()) {
+      std::string header;
+      if (!columns.read(name, header)) continue;
+      if (header.empty()) columns.fail(name, "must name a column of the log");
+      std::erase_if(log.columns, [&](const auto& entry) { return entry.first == name; });
+      log.columns.emplace_back(name, header);
+    }
+  });
+  // A preset with its units always validates: only a column map can fail.
+  if (section.has("columns")) {
+    try {
+      log.validate();
+    } catch (const std::invalid_argument& e) {
+      section.fail("columns", without_field(e));
+    }
+  }
+}
+
 void read_config(Section& root, Config& config) {
   root.read("rate", config.rate, Bound::kPositive);
   root.read("gravity", config.gravity_base, Bound::kAny);
@@ -726,6 +764,7 @@ void read_config(Section& root, Config& config) {
                [&config](Section& section) { read_admittance(section, config.admittance); });
   root.section("pipeline",
                [&config](Section& section) { read_pipeline(section, config.pipeline); });
+  root.section("log", [&config](Section& section) { read_log(section, config.log); });
   root.section("drivers", [&config, &root](Section& section) {
     read_drivers(section, config);
     // The robot paces the loop: the filters' nominal step is its cycle.

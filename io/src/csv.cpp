@@ -49,7 +49,10 @@ double scale_pow10(double x, int k) noexcept {
 
 CsvError::CsvError(const std::string& source, std::uint64_t line, const std::string& column,
                    const std::string& problem)
-    : std::runtime_error(message(source, line, column, problem)), line_(line), column_(column) {}
+    : std::runtime_error(message(source, line, column, problem)),
+      line_(line),
+      column_(column),
+      problem_(problem) {}
 
 bool parse_double(std::string_view field, double& value) noexcept {
   field = trim(field);

@@ -35,12 +35,13 @@ constexpr std::size_t kPoseValues = 2 * kEstimateColumns.size();
 /// nc … human (6 each), then saturated and offset_ready.
 constexpr std::size_t kContactValues = 6 * kContactOutputs.size() + 2;
 constexpr std::size_t kOutputValues = kPoseValues + kContactValues;
-constexpr std::size_t kInputValues =
-    kPoseColumns.size() + kWrenchColumns.size() + kReferenceColumns.size();
+constexpr std::size_t kInputValues = kPoseColumns.size() + kWrenchColumns.size() +
+                                     kReferenceColumns.size() + kImuColumns.size();
 
 struct InputRow {
   std::uint64_t line = 0;
-  /// t, p, q as in kPoseColumns, then the wrench and the reference if read (InputColumns)
+  /// t and the pose as LogFormat::pose_columns, then the wrench, the reference and the IMU if
+  /// read (InputColumns)
   std::array<double, kInputValues> values{};
 };
 struct OutputRow {
@@ -93,17 +94,17 @@ void count_implausible(std::vector<ImplausibleRows>& implausible, const char* wh
   it->worst = std::max(it->worst, value);
 }
 
-/// 1 / median Δt (s) of the first kRateRows rows' t · time_scale; 0 with fewer than two
-/// increasing times. Throws CsvError for a log without data rows (or a malformed row).
-double measured_rate(const std::string& in_path, double time_scale) {
-  CsvReader reader(in_path, {std::string(kPoseColumns[0])});
+/// 1 / median Δt (s) of the first kRateRows rows' t; 0 with fewer than two increasing times.
+/// Throws CsvError for a log without data rows (or a malformed row).
+double measured_rate(const std::string& in_path, const LogFormat& log) {
+  CsvReader reader(in_path, {log.column(kPoseColumns[0])});
   std::vector<double> times;
   double t = 0.0;
   while (times.size() <= kRateRows && reader.next(std::span<double>(&t, 1))) times.push_back(t);
   if (times.empty()) throw CsvError(in_path, 1, "", "a header but no data rows");
   std::vector<double> steps;
   for (std::size_t k = 1; k < times.size(); ++k) {
-    const double dt = (times[k] - times[k - 1]) * time_scale;
+    const double dt = log.time(times[k] - times[k - 1]);
     if (std::isfinite(dt) && dt > 0.0) steps.push_back(dt);
   }
   if (steps.empty()) return 0.0;
@@ -125,11 +126,12 @@ std::string rate_mismatch(const std::string& in_path, double measured, double co
     const char* name;
     double seconds;
   };
-  for (const Unit unit : {Unit{"s", 1.0}, Unit{"ms", 1e-3}, Unit{"us", 1e-6}, Unit{"ns", 1e-9}}) {
-    const double rate = measured * options.time_scale / unit.seconds;
-    if (unit.seconds != options.time_scale &&
+  for (const auto& [name, seconds] : kTimeUnits) {
+    const double rate = measured * options.log.time_scale / seconds;
+    if (seconds != options.log.time_scale &&
         std::abs(rate / configured - 1.0) <= options.rate_tolerance)
-      what << "; read as " << unit.name << ", the t column gives " << rate << " Hz";
+      what << "; read as " << name << ", the " << options.log.column(kPoseColumns[0])
+           << " column gives " << rate << " Hz";
   }
   what << ". Set the configuration's rate to the log's, or adapt the filters to it";
   return what.str();
@@ -142,40 +144,46 @@ struct InputColumns {
   std::size_t wrench = 0, reference = 0, imu = 0;
 };
 
-InputColumns input_columns(const std::string& in_path, bool servo, bool imu) {
+InputColumns input_columns(const std::string& in_path, const LogFormat& log, bool servo,
+                           bool imu) {
   InputColumns c;
-  c.names.assign(kPoseColumns.begin(), kPoseColumns.end());
-  const CsvReader probe(in_path, c.names);
+  c.names = log.pose_columns();
+  const CsvReader probe = open_log(in_path, log, c.names);
   const std::vector<std::string>& header = probe.header();
-  auto has = [&](std::string_view name) {
+  auto has = [&](const std::string& name) {
     return std::find(header.begin(), header.end(), name) != header.end();
   };
-  const auto group = [&](const auto& names, const char* what) {
+  const auto listed = [](const std::vector<std::string>& names) {
+    std::string list;
+    for (const std::string& name : names) list += (list.empty() ? "" : ", ") + name;
+    return list;
+  };
+  const auto group = [&](const std::vector<std::string>& names, const std::string& what) {
     const auto present = std::count_if(names.begin(), names.end(), has);
     if (present == 0) return std::size_t{0};
-    for (const auto name : names)
-      if (!has(name)) throw CsvError(in_path, 1, std::string(name), what);
+    for (const std::string& name : names)
+      if (!has(name))
+        throw CsvError(in_path, 1, name, "missing: " + what + " needs all of " + listed(names));
     const std::size_t offset = c.names.size();
     c.names.insert(c.names.end(), names.begin(), names.end());
     return offset;
   };
-  c.wrench = group(kWrenchColumns,
-                   "missing: the F/T reading needs all of fx, fy, fz, tx, ty, tz (or none)");
+  const std::vector<std::string> wrench = log.columns_of(kWrenchColumns);
+  c.wrench = group(wrench, "the F/T reading (or none)");
   if (servo) {
-    c.reference = group(kReferenceColumns,
-                        "missing: the reference needs all of ref_px, ref_py, ref_pz, ref_qw, "
-                        "ref_qx, ref_qy, ref_qz");
+    const std::vector<std::string> reference = log.reference_columns();
+    c.reference = group(reference, "the reference");
     if (c.reference == 0)
-      throw CsvError(in_path, 1, "ref_px",
-                     "missing: differentiator.servo.enabled needs the flange reference sent "
-                     "to the robot, columns ref_px, ref_py, ref_pz, ref_qw, ref_qx, ref_qy, ref_qz");
+      throw CsvError(in_path, 1, reference.front(),
+                     "missing: differentiator.servo.enabled needs the flange reference sent to "
+                     "the robot, columns " + listed(reference));
   }
-  c.imu = group(kImuColumns,
-                "missing: the IMU needs all of imu_gx, imu_gy, imu_gz, imu_ax, imu_ay, imu_az (or none)");
+  const std::vector<std::string> imu_columns = log.columns_of(kImuColumns);
+  c.imu = group(imu_columns, "the IMU (or none)");
   if (imu && c.imu == 0)
-    throw CsvError(in_path, 1, "imu_gx",
-                   "missing: differentiator.imu.enabled needs the IMU's samples, columns imu_gx, "
-                   "imu_gy, imu_gz (rad/s), imu_ax, imu_ay, imu_az (m/s^2)");
+    throw CsvError(in_path, 1, imu_columns.front(),
+                   "missing: differentiator.imu.enabled needs the IMU's samples, columns " +
+                       listed(imu_columns) + " (rad/s, m/s^2)");
   return c;
 }
 
@@ -249,11 +257,8 @@ class RowFilter {
     if (columns_.imu != 0) feed_imu(in);
     const bool written = filter_row(in, out);
     if (columns_.reference != 0) {
-      const double* r = in.values.data() + columns_.reference;
-      const estimation::FlangePoseSample ref{
-          in.values[0] * options_.time_scale,
-          options_.position_scale * Eigen::Vector3d(r[0], r[1], r[2]),
-          Eigen::Quaterniond(r[3], r[4], r[5], r[6])};
+      const Pose r = options_.log.pose(in.values.data() + columns_.reference);
+      const estimation::FlangePoseSample ref{options_.log.time(in.values[0]), r.p, r.q};
       if (differentiator_.command(ref) != Status::kOk) ++report_.references_ignored;
     }
     return written;
@@ -273,17 +278,14 @@ class RowFilter {
   void feed_imu(const InputRow& in) {
     const Eigen::Map<const Vector6d> v(in.values.data() + columns_.imu);
     if (v.array().isNaN().all()) return;
-    const ImuSample sample{in.values[0] * options_.time_scale, v.head<3>(), v.tail<3>()};
+    const ImuSample sample{options_.log.time(in.values[0]), v.head<3>(), v.tail<3>()};
     const Status s = differentiator_.imu(sample);
     if (!accepted(s) && s != Status::kNotReady) ++report_.imu_ignored;
   }
 
   bool filter_row(const InputRow& in, OutputRow& out) {
-    const auto& v = in.values;
-    estimation::FlangePoseSample sample;
-    sample.t = v[0] * options_.time_scale;
-    sample.p_base_flange = options_.position_scale * Eigen::Vector3d(v[1], v[2], v[3]);
-    sample.q_base_flange = Eigen::Quaterniond(v[4], v[5], v[6], v[7]);
+    const Pose pose = options_.log.pose(in.values.data() + 1);
+    const estimation::FlangePoseSample sample{options_.log.time(in.values[0]), pose.p, pose.q};
     ++report_.rows_read;
 
     const auto t0 = Clock::now();
@@ -495,17 +497,21 @@ std::uint64_t ReplayReport::rows_implausible() const noexcept {
 ReplayReport replay(const std::string& in_path, const std::string& out_path,
                     const ReplayOptions& requested) {
   const auto start = Clock::now();
-  require_positive(requested.time_scale, "time_scale");
-  require_positive(requested.position_scale, "position_scale");
+  try {
+    requested.log.validate();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("log.") + e.what());
+  }
   require_positive(requested.rate_tolerance, "rate_tolerance");
   ReplayReport report;
   report.in_path = in_path;
   report.out_path = out_path;
-  const InputColumns columns = input_columns(in_path, requested.differentiator.servo.enabled,
+  const InputColumns columns = input_columns(in_path, requested.log,
+                                             requested.differentiator.servo.enabled,
                                              requested.differentiator.imu.enabled);
   ReplayOptions options = requested;
   report.configured_rate = 1.0 / requested.differentiator.nominal_dt;
-  report.measured_rate = measured_rate(in_path, options.time_scale);
+  report.measured_rate = measured_rate(in_path, options.log);
   if (report.measured_rate > 0.0 &&
       std::abs(report.measured_rate / report.configured_rate - 1.0) > options.rate_tolerance) {
     if (!options.adapt_rate)
@@ -524,6 +530,7 @@ ReplayReport replay(const std::string& in_path, const std::string& out_path,
     d.validate();
   }
   CsvReader reader(in_path, columns.names);
+  report.columns = columns.names;
   report.contact = columns.wrench != 0;
   report.references = columns.reference != 0;
   RowFilter filter(options, columns, report);
@@ -560,6 +567,9 @@ ReplayReport replay(const std::string& in_path, const std::string& out_path,
 void print_summary(const ReplayReport& report, std::ostream& out) {
   const auto flags = out.flags();
   out << "replay " << report.in_path << " -> " << report.out_path << "\n"
+      << "  columns         ";
+  for (const std::string& name : report.columns) out << " " << name;
+  out << "\n"
       << "  rate             " << report.measured_rate << " Hz measured (median time step), "
       << report.configured_rate << " Hz configured"
       << (report.rate_adapted ? ": the filters ran at the measured rate" : "") << "\n"

@@ -61,15 +61,5 @@ TEST(KukaFrames, GimbalLockKeepsTheRotation) {
   }
 }
 
-TEST(KukaFrames, ZyxAnglesInvertFromZyxAngles) {
-  const Eigen::Vector3d abc(0.3, -0.2, 1.1);
-  EXPECT_TRUE(zyx_angles(from_zyx_angles(abc)).isApprox(abc, 1e-14));
-  EXPECT_TRUE(zyx_angles(Eigen::Quaterniond::Identity()).isZero());
-  // Either sign of the quaternion.
-  Eigen::Quaterniond q = from_zyx_angles(abc);
-  q.coeffs() = -q.coeffs();
-  EXPECT_TRUE(zyx_angles(q).isApprox(abc, 1e-14));
-}
-
 }  // namespace
 }  // namespace loadcomp::drivers

@@ -18,6 +18,7 @@
 #include "loadcomp/io/config.hpp"
 #include "loadcomp/io/csv.hpp"
 #include "loadcomp/io/log_format.hpp"
+#include "loadcomp/math/quaternion.hpp"
 #include "loadcomp/sim/generate.hpp"
 #include "mounting.hpp"
 #include "loadcomp/sim/ft_sensor.hpp"
@@ -30,6 +31,7 @@ namespace {
 using test::mounting;
 
 using io::CsvWriter;
+using io::LogFormat;
 using io::kPoseColumns;
 using io::kWrenchColumns;
 using sim::GenerateOptions;
@@ -158,6 +160,40 @@ TEST(Identify, ALogWithoutRotationIsReportedBadlyConditioned) {
               r.result.status == IdentificationStatus::kIllConditioned);
   EXPECT_NE(summary.str().find("BADLY CONDITIONED"), std::string::npos);
   EXPECT_THROW(load_yaml(r, IdentifyOptions{}), std::logic_error);
+  std::filesystem::remove(path);
+}
+
+TEST(Identify, AKukaLogInMillimetresAndDegreesGivesTheSameFit) {
+  LogFormat kuka = LogFormat::preset("kuka");
+  kuka.time_scale = 1e-3;
+  const std::string path = temp_path("excitation_kuka.csv");
+  {
+    std::vector<std::string> names(kPoseColumns.begin(), kPoseColumns.end());
+    names.insert(names.end(), kWrenchColumns.begin(), kWrenchColumns.end());
+    io::CsvReader in(excitation_log(), names);
+    std::vector<std::string> header = kuka.pose_columns();
+    for (const auto c : kWrenchColumns) header.emplace_back(c);
+    CsvWriter out(path, header);
+    for (std::array<double, 14> v{}; in.next(v);) {
+      out.exact(v[0] * 1e3);
+      for (int i = 1; i < 4; ++i) out.exact(v[i] * 1e3);
+      const Eigen::Quaterniond q(v[4], v[5], v[6], v[7]);
+      for (const double angle : math::zyx_angles(q)) out.exact(angle * 180.0 / M_PI);
+      for (int i = 8; i < 14; ++i) out.exact(v[i]);
+      out.end_row();
+    }
+    out.close();
+  }
+  IdentifyOptions o = options();
+  EXPECT_THROW(identify_log(path, o), io::CsvError);
+  o.log = kuka;
+  const IdentifyReport r = identify_log(path, o);
+  ASSERT_TRUE(r.ok());
+  EXPECT_EQ(r.rows_used, fit().rows_used);
+  // The same fit: measured within 1e-10 (relative) of the fit of the log in loadcomp's columns.
+  const Vector10d& want = fit().result.load.vector();
+  for (int j = 0; j < 10; ++j)
+    EXPECT_NEAR(r.result.load.vector()(j), want(j), 1e-9 * std::max(std::abs(want(j)), 1e-3)) << j;
   std::filesystem::remove(path);
 }
 

@@ -112,7 +112,7 @@ TEST(ServoIdentification, TheLogFitWritesASectionThatReadsBack) {
   const std::vector<ServoSample> samples = follow(12.0, 1);
   ServoFitOptions options;
   options.flange_to_sensor.p = Eigen::Vector3d(0.0, 0.0, 0.05);
-  options.position_scale = 1e-3;
+  options.log.position_scale = 1e-3;
   const std::string log = test::temp_path("servo_identification_test", "log.csv");
   {
     std::ofstream out(log);

@@ -103,6 +103,10 @@ void expect_same(const Config& actual, const Config& expected) {
   EXPECT_EQ(pa.enabling_input, pe.enabling_input);
   EXPECT_EQ(actual.drivers.robot, expected.drivers.robot);
   EXPECT_EQ(actual.drivers.sensor, expected.drivers.sensor);
+  EXPECT_EQ(actual.log.time_scale, expected.log.time_scale);
+  EXPECT_EQ(actual.log.position_scale, expected.log.position_scale);
+  EXPECT_EQ(actual.log.orientation, expected.log.orientation);
+  EXPECT_EQ(actual.log.columns, expected.log.columns);
 }
 
 /// The message of the std::invalid_argument that parsing yaml throws, or "" if it does not.
@@ -451,6 +455,26 @@ TEST(Config, InertiaAboutTheCentreOfMassIsMovedToTheSensorOrigin) {
   const Eigen::Matrix3d I_s = config.contact.compensation.load.inertia_sensor();
   EXPECT_DOUBLE_EQ(I_s(0, 0), 0.01 + 2 * 0.01);  // + m(‖c‖² − c_x²)
   EXPECT_DOUBLE_EQ(I_s(2, 2), 0.005);
+}
+
+TEST(Config, ReadsTheLogFormatFromItsPresetAndKeys) {
+  EXPECT_EQ(parse_config("").log.pose_columns(), LogFormat{}.pose_columns());
+  const Config kuka = parse_config(
+      "log:\n  format: kuka\n  time_unit: ms\n  columns: {t: time, c: Rx}\n", "cfg.yaml");
+  EXPECT_EQ(kuka.log.time_scale, 1e-3);
+  EXPECT_EQ(kuka.log.position_scale, 1e-3);  // the preset's
+  EXPECT_EQ(kuka.log.orientation, LogOrientation::kZyxDegrees);
+  EXPECT_EQ(kuka.log.pose_columns(),
+            (std::vector<std::string>{"time", "X", "Y", "Z", "A", "B", "Rx"}));
+  const Config abb = parse_config("log: {format: abb, position_unit: m}\n", "cfg.yaml");
+  EXPECT_EQ(abb.log.position_scale, 1.0);
+  EXPECT_EQ(abb.log.pose_columns(),
+            (std::vector<std::string>{"t", "x", "y", "z", "q1", "q2", "q3", "q4"}));
+  // A quaternion log in ROS's order: the names map, whatever the order in the file.
+  const Config ros = parse_config(
+      "log:\n  columns: {t: stamp, qx: x, qy: y, qz: z, qw: w, px: pos_x, py: pos_y, pz: pos_z}\n");
+  EXPECT_EQ(ros.log.pose_columns(),
+            (std::vector<std::string>{"stamp", "pos_x", "pos_y", "pos_z", "w", "x", "y", "z"}));
 }
 
 TEST(Config, RateSetsTheNominalStep) {
@@ -856,7 +880,21 @@ INSTANTIATE_TEST_SUITE_P(
                   "cfg.yaml:2: drivers.priority: must be a SCHED_FIFO priority, 1 to 99, got 100"},
         Rejection{"drivers:\n  max_tracking_error: 0\n",
                   "cfg.yaml:2: drivers.max_tracking_error: must be positive, got 0"},
-        Rejection{"drivers:\n  robots: {}\n", "cfg.yaml:2: drivers.robots: unknown key"}));
+        Rejection{"drivers:\n  robots: {}\n", "cfg.yaml:2: drivers.robots: unknown key"},
+        // The log section.
+        Rejection{"log:\n  format: fanuc\n",
+                  "cfg.yaml:2: log.format: expected one of loadcomp, kuka, abb, got fanuc"},
+        Rejection{"log:\n  time_unit: min\n",
+                  "cfg.yaml:2: log.time_unit: expected one of s, ms, us, ns, got 'min'"},
+        Rejection{"log:\n  orientation: euler\n",
+                  "cfg.yaml:2: log.orientation: expected one of quaternion, zyx_deg, zyx_rad"},
+        Rejection{"log:\n  columns:\n    time: t_ms\n",
+                  "cfg.yaml:3: log.columns.time: unknown key (expected one of: t, px, py, pz, qw"},
+        Rejection{"log:\n  columns:\n    px: \"\"\n",
+                  "cfg.yaml:3: log.columns.px: must name a column of the log"},
+        Rejection{"log:\n  columns:\n    px: t\n",
+                  "cfg.yaml:2: log.columns: two of loadcomp's columns would be read from the "
+                  "log's column 't'"}));
 
 TEST(Config, ReadsTheDriversSection) {
   const Config config = parse_config(R"(

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "loadcomp/io/csv.hpp"
+#include "loadcomp/math/quaternion.hpp"
 #include "loadcomp/sim/generate.hpp"
 #include "support/temp_path.hpp"
 
@@ -481,8 +482,8 @@ TEST(ReplayRealLogs, MillisecondsAndMillimetresAreConvertedAtTheEdge) {
   }
   replay(si, si_out);
   ReplayOptions units;
-  units.time_scale = 1e-3;
-  units.position_scale = 1e-3;
+  units.log.time_scale = 1e-3;
+  units.log.position_scale = 1e-3;
   const ReplayReport report = replay(ms_mm, ms_mm_out, units);
   EXPECT_NEAR(report.measured_rate, 500.0, 1e-6);
   EXPECT_TRUE(report.implausible.empty());
@@ -511,6 +512,103 @@ TEST(ReplayRealLogs, MillimetresReadAsMetresAreImplausible) {
   print_summary(report, summary);
   EXPECT_NE(summary.str().find("IMPLAUSIBLE"), std::string::npos) << summary.str();
   for (const auto& p : {in, out}) std::filesystem::remove(p);
+}
+
+/// A generated log (pose, F/T reading, IMU) with, as the reference sent, the pose three rows
+/// later, written in `format`: its names, t and positions in its units, its orientation columns.
+std::string log_in_format(const std::string& name, const LogFormat& format) {
+  const std::string generated = temp_path(name + ".generated.csv");
+  GenerateOptions gen;
+  gen.seconds = 3.0;
+  gen.imu = true;
+  generate_log(gen, generated);
+  std::vector<std::string> names(kPoseColumns.begin(), kPoseColumns.end());
+  names.insert(names.end(), kWrenchColumns.begin(), kWrenchColumns.end());
+  names.insert(names.end(), kImuColumns.begin(), kImuColumns.end());
+  std::vector<std::array<double, 20>> rows;
+  {
+    CsvReader reader(generated, names);
+    for (std::array<double, 20> row{}; reader.next(row);) rows.push_back(row);
+  }
+  std::filesystem::remove(generated);
+
+  std::vector<std::string> header = format.pose_columns();
+  for (const auto& group : {format.columns_of(kWrenchColumns), format.reference_columns(),
+                            format.columns_of(kImuColumns)})
+    header.insert(header.end(), group.begin(), group.end());
+  const std::string path = temp_path(name);
+  CsvWriter out(path, header);
+  const auto pose = [&](const std::array<double, 20>& row) {
+    for (int i = 1; i < 4; ++i) out.exact(row[i] / format.position_scale);
+    const Eigen::Quaterniond q(row[4], row[5], row[6], row[7]);
+    if (format.orientation == LogOrientation::kQuaternion) {
+      for (int i = 4; i < 8; ++i) out.exact(row[i]);
+      return;
+    }
+    const double unit = format.orientation == LogOrientation::kZyxDegrees ? M_PI / 180.0 : 1.0;
+    for (const double angle : math::zyx_angles(q)) out.exact(angle / unit);
+  };
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    out.exact(rows[k][0] / format.time_scale);
+    pose(rows[k]);
+    for (int i = 8; i < 14; ++i) out.exact(rows[k][i]);
+    pose(rows[std::min(k + 3, rows.size() - 1)]);
+    for (int i = 14; i < 20; ++i) out.exact(rows[k][i]);
+    out.end_row();
+  }
+  out.close();
+  return path;
+}
+
+TEST(ReplayRealLogs, KukaAndAbbLogsReplayAsTheSameLogInLoadcompsColumns) {
+  // Every input group at once: pose, wrench, reference (servo model) and IMU.
+  ReplayOptions options;
+  options.differentiator.servo.enabled = true;
+  const auto plain = log_in_format("format_loadcomp.csv", LogFormat{});
+  const auto plain_out = temp_path("format_loadcomp_out.csv");
+  const ReplayReport expected = replay(plain, plain_out, options);
+  ASSERT_TRUE(expected.contact && expected.references && expected.imu);
+  EXPECT_EQ(expected.references_ignored, 0u);
+  const std::vector<std::string> header = split(read_lines(plain_out).at(0));
+
+  LogFormat kuka_ms = LogFormat::preset("kuka");
+  kuka_ms.time_scale = 1e-3;
+  LogFormat kuka_rad = LogFormat::preset("kuka");
+  kuka_rad.orientation = LogOrientation::kZyxRadians;
+  for (const auto& [name, format] : {std::pair{"kuka_ms", kuka_ms}, std::pair{"kuka_rad", kuka_rad},
+                                     std::pair{"abb", LogFormat::preset("abb")}}) {
+    const auto in = log_in_format(std::string("format_") + name + ".csv", format);
+    const auto out = temp_path(std::string("format_") + name + "_out.csv");
+    // Read with loadcomp's names, the log has no `px`: the error names the preset it matches.
+    try {
+      replay(in, out, options);
+      ADD_FAILURE() << name << " read with loadcomp's names";
+    } catch (const CsvError& e) {
+      const std::string preset = name == std::string("abb") ? "abb" : "kuka";
+      EXPECT_NE(std::string(e.what()).find("column 'px': required column missing from the header; "
+                                           "the header has the " + preset + " format's pose "
+                                           "columns (log.format: " + preset + ", --log-format " +
+                                           preset + ")"),
+                std::string::npos) << e.what();
+    }
+    options.log = format;
+    const ReplayReport report = replay(in, out, options);
+    EXPECT_EQ(report.rows_written, expected.rows_written) << name;
+    EXPECT_TRUE(report.contact && report.references && report.imu) << name;
+    EXPECT_EQ(report.references_ignored, 0u);
+    EXPECT_EQ(report.columns.at(1), format.column("px")) << name;
+    EXPECT_EQ(report.columns.size(), expected.columns.size() - (name == std::string("abb") ? 0 : 2));
+    ASSERT_EQ(split(read_lines(out).at(0)), header);
+    for (const std::string& c : header) {
+      const auto want = column(plain_out, c), got = column(out, c);
+      ASSERT_EQ(got.size(), want.size());
+      for (std::size_t i = 0; i < got.size(); ++i)
+        ASSERT_NEAR(got[i], want[i], 1e-9 + 1e-7 * std::abs(want[i])) << name << " " << c << " row " << i;
+    }
+    options.log = LogFormat{};
+    for (const auto& p : {in, out}) std::filesystem::remove(p);
+  }
+  for (const auto& p : {plain, plain_out}) std::filesystem::remove(p);
 }
 
 TEST(ReplayRealLogs, OrientationJumpIsCountedAtItsLine) {

@@ -134,5 +134,39 @@ TEST(ProductMatrices, MatchEigenProduct) {
   }
 }
 
+TEST(ZyxAngles, ComposeElementaryRotationsInTheirOrder) {
+  // Rz(a)·Ry(b)·Rx(c) written out as matrices, independently of Eigen's AngleAxis.
+  const double a = 0.7, b = -0.4, c = 2.1;
+  Eigen::Matrix3d rz, ry, rx;
+  rz << std::cos(a), -std::sin(a), 0, std::sin(a), std::cos(a), 0, 0, 0, 1;
+  ry << std::cos(b), 0, std::sin(b), 0, 1, 0, -std::sin(b), 0, std::cos(b);
+  rx << 1, 0, 0, 0, std::cos(c), -std::sin(c), 0, std::sin(c), std::cos(c);
+  EXPECT_LT((from_zyx_angles({a, b, c}).toRotationMatrix() - rz * ry * rx).norm(), 1e-15);
+}
+
+TEST(ZyxAngles, InvertFromZyxAnglesOnTheirBranchForEitherSign) {
+  sim::RandomStream rng(11);
+  for (int i = 0; i < 200; ++i) {
+    const double a = rng.uniform(-M_PI, M_PI), b = rng.uniform(-1.5, 1.5),
+                 c = rng.uniform(-M_PI, M_PI);
+    const Eigen::Vector3d abc(a, b, c);
+    Eigen::Quaterniond q = from_zyx_angles(abc);
+    EXPECT_LT((zyx_angles(q) - abc).norm(), 1e-12) << abc.transpose();
+    q.coeffs() = -q.coeffs();
+    EXPECT_LT((zyx_angles(q) - abc).norm(), 1e-12) << abc.transpose();
+  }
+  EXPECT_TRUE(zyx_angles(Eigen::Quaterniond::Identity()).isZero());
+}
+
+TEST(ZyxAngles, GimbalLockKeepsTheRotation) {
+  for (const double b : {M_PI / 2, -M_PI / 2}) {
+    const Eigen::Quaterniond q = from_zyx_angles({0.7, b, 0.4});
+    const Eigen::Vector3d abc = zyx_angles(q);
+    EXPECT_NEAR(abc(1), b, 1e-7);
+    EXPECT_EQ(abc(2), 0.0);
+    EXPECT_LT(q.angularDistance(from_zyx_angles(abc)), 1e-9);
+  }
+}
+
 }  // namespace
 }  // namespace loadcomp::math

@@ -39,6 +39,7 @@ void write_json(const io::ReplayReport& r, std::ostream& out) {
       .value("command", "replay")
       .value("in", r.in_path)
       .value("out", r.out_path)
+      .strings("columns", r.columns)
       .value("measured_rate", r.measured_rate)
       .value("configured_rate", r.configured_rate)
       .value("rate_adapted", r.rate_adapted)

@@ -72,13 +72,34 @@ std::string bundled(const char* name, const char* source_path) {
   return std::string(LOADCOMP_SOURCE_DIR) + "/" + source_path;
 }
 
-/// Seconds or metres per unit: s, ms, us, ns, m, mm (the options' IsMember checks the names).
-double unit_scale(const std::string& unit) {
-  if (unit == "ms" || unit == "mm") return 1e-3;
-  if (unit == "us") return 1e-6;
-  if (unit == "ns") return 1e-9;
-  return 1.0;
-}
+/// --log-format, --time-unit and --position-unit of a subcommand that reads a log.
+struct LogFlags {
+  std::string format, time_unit, position_unit;
+
+  void add_to(CLI::App* command) {
+    command->add_option("--log-format", format,
+                        "the log's columns and units: loadcomp (t px py pz qw qx qy qz; s, m), "
+                        "kuka (X Y Z mm, A B C deg), abb (x y z mm, q1..q4); replaces the "
+                        "configuration's log section")
+        ->check(CLI::IsMember({"loadcomp", "kuka", "abb"}));
+    command->add_option("--time-unit", time_unit,
+                        "unit of the t column: s, ms, us or ns (default: the log format's)")
+        ->check(CLI::IsMember({"s", "ms", "us", "ns"}));
+    command->add_option("--position-unit", position_unit,
+                        "unit of the positions: m or mm (default: the log format's)")
+        ->check(CLI::IsMember({"m", "mm"}));
+  }
+
+  /// The configuration's log format, or the preset --log-format names, with the units given.
+  io::LogFormat applied(const io::LogFormat& configured) const {
+    io::LogFormat log = format.empty() ? configured : io::LogFormat::preset(format);
+    for (const auto& [name, seconds] : io::kTimeUnits)
+      if (name == time_unit) log.time_scale = seconds;
+    for (const auto& [name, metres] : io::kPositionUnits)
+      if (name == position_unit) log.position_scale = metres;
+    return log;
+  }
+};
 
 /// "\r  37 %" on a terminal, nothing otherwise.
 std::function<void(std::uint64_t, std::uint64_t)> terminal_progress() {
@@ -109,20 +130,16 @@ int main(int argc, char** argv) {
   replay_cmd->add_option("--config", config_path, "YAML configuration (default: built-in)")
       ;
   replay_cmd->add_option("--in", in_path,
-                         "input CSV: t, px, py, pz, qw, qx, qy, qz, optionally fx..tz (by name)")
+                         "input CSV: t, px, py, pz, qw, qx, qy, qz, optionally fx..tz (by name; other "
+                         "names, units and angles: --log-format, the configuration's log)")
       ->required();
   replay_cmd->add_option("--out", out_path,
                          "output CSV: t, estimates, their standard deviations, contact outputs")
       ->required();
   bool replay_json = false;
   replay_cmd->add_flag("--json", replay_json, "the summary as one JSON object on stdout");
-  std::string time_unit = "s", position_unit = "m";
-  replay_cmd->add_option("--time-unit", time_unit, "unit of the t column: s, ms, us or ns")
-      ->check(CLI::IsMember({"s", "ms", "us", "ns"}))
-      ->capture_default_str();
-  replay_cmd->add_option("--position-unit", position_unit, "unit of px, py, pz: m or mm")
-      ->check(CLI::IsMember({"m", "mm"}))
-      ->capture_default_str();
+  LogFlags replay_log;
+  replay_log.add_to(replay_cmd);
   io::ReplayOptions replay_options;
   replay_cmd->add_option("--rate-tolerance", replay_options.rate_tolerance,
                          "refuse a log whose measured rate differs from the configured rate by "
@@ -255,7 +272,7 @@ int main(int argc, char** argv) {
       ;
   identify_cmd->add_option("--in", ident_in,
                            "log CSV: t, px, py, pz, qw, qx, qy, qz, fx, fy, fz, tx, ty, tz "
-                           "(by name)")
+                           "(by name; other names, units and angles: --log-format)")
       ->required();
   identify_cmd->add_option("--out", ident_out, "the `load` section to paste into the configuration")
       ->required();
@@ -270,11 +287,8 @@ int main(int argc, char** argv) {
                            "rad/s^2, refuse a log whose RMS |domega| is below this")
       ->capture_default_str();
   std::vector<double> reading_std;
-  std::string ident_time_unit = "s", ident_position_unit = "m";
-  identify_cmd->add_option("--time-unit", ident_time_unit, "unit of the t column: s, ms, us or ns")
-      ->check(CLI::IsMember({"s", "ms", "us", "ns"}))->capture_default_str();
-  identify_cmd->add_option("--position-unit", ident_position_unit, "unit of px, py, pz: m or mm")
-      ->check(CLI::IsMember({"m", "mm"}))->capture_default_str();
+  LogFlags ident_log;
+  ident_log.add_to(identify_cmd);
   identify_cmd->add_option("--reading-std", reading_std,
                            "the sensor's noise sigma per component, fx fy fz (N) tx ty tz (N m): "
                            "the fit's weights (default: an ATI Mini45's, 0.0347 N, 8.9e-4 N m)")
@@ -284,7 +298,7 @@ int main(int argc, char** argv) {
   identify_cmd->add_flag("--json", identify_json, "the summary as one JSON object on stdout");
 
   identification::ServoFitOptions servo_fit;
-  std::string servo_config_path, servo_in, servo_out, servo_time_unit = "s", servo_position_unit = "m";
+  std::string servo_config_path, servo_in, servo_out;
   auto* servo_cmd = app.add_subcommand(
       "identify-servo", "Fit the robot's position loop (differentiator.servo) to a log of the "
                         "references sent and the poses reported");
@@ -292,15 +306,13 @@ int main(int argc, char** argv) {
                         "YAML configuration: flange_to_sensor (default: built-in)");
   servo_cmd->add_option("--in", servo_in,
                         "log CSV: t, px, py, pz, qw, qx, qy, qz, ref_px, ref_py, ref_pz, ref_qw, "
-                        "ref_qx, ref_qy, ref_qz (by name; a `loadcomp run --record` file has them)")
+                        "ref_qx, ref_qy, ref_qz (by name; a `loadcomp run --record` file has them; "
+                        "other names, units and angles: --log-format)")
       ->required();
   servo_cmd->add_option("--out", servo_out, "the `differentiator` section to use with --config")
       ->required();
-  servo_cmd->add_option("--time-unit", servo_time_unit, "unit of the t column: s, ms, us or ns")
-      ->check(CLI::IsMember({"s", "ms", "us", "ns"}))->capture_default_str();
-  servo_cmd->add_option("--position-unit", servo_position_unit,
-                        "unit of px, py, pz and ref_px, ref_py, ref_pz: m or mm")
-      ->check(CLI::IsMember({"m", "mm"}))->capture_default_str();
+  LogFlags servo_log;
+  servo_log.add_to(servo_cmd);
   bool servo_json = false;
   servo_cmd->add_flag("--json", servo_json, "the summary as one JSON object on stdout");
 
@@ -379,8 +391,7 @@ int main(int argc, char** argv) {
       options.imu_from_columns = !config.imu_enabled_given;
       options.contact = config.contact;
       options.progress = terminal_progress();
-      options.time_scale = unit_scale(time_unit);
-      options.position_scale = unit_scale(position_unit);
+      options.log = replay_log.applied(config.log);
       io::ReplayReport result;
       try {
         result = io::replay(in_path, out_path, options);
@@ -486,8 +497,7 @@ int main(int argc, char** argv) {
       const io::Config config = config_from(servo_config_path);
       require_writable("--out", servo_out);
       servo_fit.flange_to_sensor = config.differentiator.flange_to_sensor;
-      servo_fit.time_scale = unit_scale(servo_time_unit);
-      servo_fit.position_scale = unit_scale(servo_position_unit);
+      servo_fit.log = servo_log.applied(config.log);
       servo_fit.progress = terminal_progress();
       const identification::ServoFitReport result =
           identification::fit_servo_log(servo_in, servo_fit);
@@ -516,8 +526,7 @@ int main(int argc, char** argv) {
       if (!reading_std.empty())
         ident.identification.reading_std = Eigen::Map<const Vector6d>(reading_std.data());
       ident.progress = terminal_progress();
-      ident.time_scale = unit_scale(ident_time_unit);
-      ident.position_scale = unit_scale(ident_position_unit);
+      ident.log = ident_log.applied(config.log);
       const identification::IdentifyReport result = identification::identify_log(ident_in, ident);
       if (identify_json)
         write_json(result, ident, result.ok() ? ident_out : std::string{}, std::cout);

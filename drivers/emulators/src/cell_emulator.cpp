@@ -328,8 +328,8 @@ struct CellEmulator::State {
         total_abc = dabc;
       } else {
         total_p += dp;
-        total_abc = drivers::zyx_angles(drivers::from_zyx_angles(dabc) *
-                                        drivers::from_zyx_angles(total_abc));
+        total_abc = math::zyx_angles(math::from_zyx_angles(dabc) *
+                                        math::from_zyx_angles(total_abc));
       }
       for (int i = 0; i < 3; ++i) {
         total_p(i) = std::clamp(total_p(i), -rp.poscorr_limit(i), rp.poscorr_limit(i));
@@ -340,7 +340,7 @@ struct CellEmulator::State {
     const Pose programmed = program_at(t);
     const Pose programmed_flange = compose(programmed, inverse(flange_to_sensor));
     const Pose commanded_flange{programmed_flange.p + total_p,
-                                (drivers::from_zyx_angles(total_abc) * programmed_flange.q).normalized()};
+                                (math::from_zyx_angles(total_abc) * programmed_flange.q).normalized()};
     const Pose commanded_sensor = compose(commanded_flange, flange_to_sensor);
     const double jump = (commanded_sensor.p - command.p).norm();
     const double turn = angle_between(commanded_sensor.q, command.q);

@@ -46,4 +46,11 @@ Eigen::Quaterniond from_wxyz(const Eigen::Vector4d& c) noexcept;
 Eigen::Matrix4d left_product_matrix(const Eigen::Quaterniond& q) noexcept;
 Eigen::Matrix4d right_product_matrix(const Eigen::Quaterniond& r) noexcept;
 
+/// The rotation Rz(a)·Ry(b)·Rx(c) of angles [a, b, c] (rad): a about z, then b about the new y,
+/// then c about the newest x (KUKA's A B C, ABB's and ROS's yaw-pitch-roll).
+Eigen::Quaterniond from_zyx_angles(const Eigen::Vector3d& abc) noexcept;
+/// The inverse of from_zyx_angles with b in [−π/2, π/2] and a, c in (−π, π], for q of either
+/// sign. At b = ±π/2 (gimbal lock) c is 0 and a carries the rotation about z.
+Eigen::Vector3d zyx_angles(const Eigen::Quaterniond& q) noexcept;
+
 }  // namespace loadcomp::math

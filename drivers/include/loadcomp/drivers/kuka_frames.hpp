@@ -6,6 +6,7 @@
 #include <array>
 
 #include "loadcomp/core/types.hpp"
+#include "loadcomp/math/quaternion.hpp"
 
 namespace loadcomp::drivers {
 
@@ -15,13 +16,8 @@ using KukaFrame = std::array<double, 6>;
 /// The pose of a KUKA frame: p = [X, Y, Z]/1000, q of Rz(A)·Ry(B)·Rx(C).
 Pose pose_from_kuka(const KukaFrame& frame) noexcept;
 
-/// The inverse of pose_from_kuka with B in [−90°, 90°] and A, C in (−180°, 180°]. At B = ±90°
-/// (gimbal lock) C is set to 0 and A carries the rotation about z.
+/// The inverse of pose_from_kuka (math::zyx_angles' branch: B in [−90°, 90°], A, C in
+/// (−180°, 180°]; at B = ±90° C is 0).
 KukaFrame kuka_from_pose(const Pose& pose) noexcept;
-
-/// Rotation angles (rad) of R = Rz(a)·Ry(b)·Rx(c) as [a, b, c], the same branch as kuka_from_pose.
-Eigen::Vector3d zyx_angles(const Eigen::Quaterniond& q) noexcept;
-/// The rotation Rz(a)·Ry(b)·Rx(c) of angles [a, b, c] (rad).
-Eigen::Quaterniond from_zyx_angles(const Eigen::Vector3d& abc) noexcept;
 
 }  // namespace loadcomp::drivers

@@ -25,10 +25,10 @@ namespace loadcomp::drivers {
 ///
 /// Corrections, in the frame given to RSI_ON (#BASE): with P₀ = (p₀, R₀) the pose of the first
 /// cycle (the robot at rest at RSI_ON) and P = (p, R) the pose to command,
-///   total correction  X Y Z = p − p₀ (mm),  A B C = zyx_angles(R·R₀ᵀ) (deg),
+///   total correction  X Y Z = p − p₀ (mm),  A B C = math::zyx_angles(R·R₀ᵀ) (deg),
 /// each component clamped to ±max_correction and written with `precision` decimals. Absolute
 /// mode sends the total; relative mode sends the step from the total sent so far (translation
-/// difference, rotation zyx_angles(R_total·R_sentᵀ)), rounded, and accumulates what was sent so
+/// difference, rotation math::zyx_angles(R_total·R_sentᵀ)), rounded, and accumulates what was sent so
 /// that rounding never drifts. The robot is assumed to apply a correction as
 /// p = p₀ + X, R = R(A, B, C)·R₀ (rotation about the TCP, in base axes): check it at
 /// commissioning (docs/kuka_rsi.md). commanded() is P₀ composed with the total sent.

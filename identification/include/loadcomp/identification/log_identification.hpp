@@ -2,7 +2,8 @@
 /// @file Payload identification from a logged CSV file (what `loadcomp identify` does).
 ///
 /// The log is in the replay format (io/log_format.hpp): `t px py pz qw qx qy qz` of the flange
-/// and the F/T reading `fx fy fz tx ty tz`, all six required. The poses go through the
+/// and the F/T reading `fx fy fz tx ty tz`, all six required, named and in the units of
+/// IdentifyOptions::log. The poses go through the
 /// zero-lag estimation::smooth_pose_derivatives() with the configuration's differentiator
 /// (flange→sensor included), and every accepted row whose reading is inside sensor.range feeds
 /// BatchIdentification (Φ and the offset F_o as unknowns, the configuration's reading
@@ -18,6 +19,7 @@
 #include <Eigen/Core>
 
 #include "loadcomp/core/types.hpp"
+#include "loadcomp/io/log_format.hpp"
 #include "loadcomp/estimation/pose_differentiator.hpp"
 #include "loadcomp/identification/batch_identification.hpp"
 
@@ -33,8 +35,7 @@ struct IdentifyOptions {
   /// The written uncertainty.absolute is this many σ of Φ. σ from σ̂²(AᵀWA)⁻¹ assumes white
   /// residuals and is optimistic (the errors measured in tests/load are ≈ 2σ), hence 3.
   double sigma_factor = 3.0;
-  double time_scale = 1.0;      ///< s per unit of the log's t column
-  double position_scale = 1.0;  ///< m per unit of the log's px, py, pz
+  io::LogFormat log;  ///< the log's column names, units and orientation convention
   /// Called while the log is read (bytes read so far, file size); may be empty.
   std::function<void(std::uint64_t bytes_done, std::uint64_t bytes_total)> progress;
 

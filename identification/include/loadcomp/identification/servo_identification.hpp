@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "loadcomp/core/types.hpp"
+#include "loadcomp/io/log_format.hpp"
 #include "loadcomp/estimation/servo_model.hpp"
 
 namespace loadcomp::identification {
@@ -32,8 +33,7 @@ struct ServoFitOptions {
   double max_duration = 60.0;
   /// Called while the log is read (bytes read so far, file size); may be empty.
   std::function<void(std::uint64_t bytes_done, std::uint64_t bytes_total)> progress;
-  double time_scale = 1.0;      ///< s per unit of the log's t column
-  double position_scale = 1.0;  ///< m per unit of the log's positions
+  io::LogFormat log;  ///< the log's column names, units and orientation convention
 
   /// Throws std::invalid_argument naming the offending option.
   void validate() const;

@@ -11,6 +11,7 @@
 #include "loadcomp/control/pipeline.hpp"
 #include "loadcomp/estimation/pose_differentiator.hpp"
 #include "loadcomp/io/drivers_config.hpp"
+#include "loadcomp/io/log_format.hpp"
 #include "loadcomp/load/inertial_parameters.hpp"
 
 namespace loadcomp::io {
@@ -39,6 +40,9 @@ struct Config {
   control::PipelineSupervisionParams pipeline;
   /// Key `drivers`: the robot and F/T sensor of a cell (no default: absent, no hardware).
   DriversConfig drivers;
+  /// Key `log`: the column names, units and orientation convention of the logs that replay,
+  /// identify and identify-servo read.
+  LogFormat log;
   /// The file set differentiator.imu.enabled (replay fuses a log's IMU columns unless it did).
   bool imu_enabled_given = false;
 

@@ -30,10 +30,11 @@ class CsvError : public std::runtime_error {
            const std::string& problem);
   std::uint64_t line() const noexcept { return line_; }
   const std::string& column() const noexcept { return column_; }  ///< empty if not one column
+  const std::string& problem() const noexcept { return problem_; }
 
  private:
   std::uint64_t line_;
-  std::string column_;
+  std::string column_, problem_;
 };
 
 /// Parses the whole field as a double. False (value untouched) for anything but one number.

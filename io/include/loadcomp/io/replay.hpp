@@ -4,7 +4,7 @@
 ///
 /// Input: a CSV log (csv.hpp, log_format.hpp) with the columns `t` (s), `px, py, pz` (m),
 /// `qw, qx, qy, qz` — the flange pose in the robot base frame, quaternion of either sign — in
-/// any order, among any others.
+/// any order, among any others; or the same in another LogFormat (names, units, zyx angles).
 /// Output: one row per accepted input row with the same `t` (written exactly), then
 /// `vx vy vz` (m/s) and `ax ay az` (m/s²) of the sensor origin in base axes, `wx wy wz` (rad/s)
 /// and `dwx dwy dwz` (rad/s²) of the sensor frame in sensor axes, then `<name>_std` of each of
@@ -33,8 +33,8 @@
 /// must rest and which threshold the row exceeded (contact::OffsetEstimator::refusal(); no
 /// output file is left behind).
 ///
-/// Logs from real robots: the units of `t` and `px py pz` are converted to SI as each row is read
-/// (ReplayOptions::time_scale, position_scale); the log's rate (median time step of its first
+/// Logs from real robots: names, units and angles are converted as each row is read
+/// (ReplayOptions::log); the log's rate (median time step of its first
 /// kRateRows rows) must match the configured one (RateMismatch) unless adapted to; motion beyond
 /// PlausibilityLimits and filter restarts are reported, not refused (the caller decides).
 ///
@@ -70,10 +70,9 @@ struct PlausibilityLimits {
 
 struct ReplayOptions {
   estimation::PoseDifferentiatorParams differentiator;  ///< the filters' tuning
-  /// Units of the log, converted to SI as each row is read: seconds per unit of `t` (1e-3 for
-  /// ms, 1e-6 for µs, 1e-9 for ns) and metres per unit of `px py pz` (1e-3 for mm).
-  double time_scale = 1.0;
-  double position_scale = 1.0;
+  /// The log's column names, units and orientation convention (log_format.hpp), converted to
+  /// loadcomp's as each row is read.
+  LogFormat log;
   /// The log's rate, 1 / (median Δt of its first kRateRows rows), must be within this relative
   /// tolerance of 1 / differentiator.nominal_dt; otherwise replay throws RateMismatch, unless
   /// adapt_rate: then the filters and the low-pass run at the measured rate.
@@ -112,6 +111,9 @@ struct ImplausibleRows {
 
 struct ReplayReport {
   std::string in_path, out_path;
+  /// The log's columns read, by their header names: t and the pose, then the wrench, the
+  /// reference and the IMU's if read.
+  std::vector<std::string> columns;
   double measured_rate = 0.0;     ///< Hz, 1 / median Δt of the first rows (0: fewer than 2)
   double configured_rate = 0.0;   ///< Hz, 1 / differentiator.nominal_dt as configured
   bool rate_adapted = false;      ///< the filters ran at measured_rate

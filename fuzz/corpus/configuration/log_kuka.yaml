@@ -1,0 +1,4 @@
+log:
+  format: kuka
+  time_unit: ms
+  columns: {t: Time}
