@@ -117,7 +117,7 @@ std::vector<FigureOfMerit> figures_of_merit(const Experiments& experiments) {
   merit.add("hand_guiding.fault_rows", "rows with a pipeline fault", static_cast<double>(hg.fault_rows), "rows",
             kAtMost, 0.0);
   merit.add("hand_guiding.peak_speed", "peak reference speed", hg.peak_speed, "m/s", kAtMost, 0.25 + 1e-9,
-            "≤ 0.25 m/s (ISO/TS 15066)");
+            "≤ 0.25 m/s (ISO 10218-1 reduced speed)");
 
   // Heavy payloads: on the rigid mount no row may have a false positive and the servo rows meet
   // the floors; the compliant mount's rows are reported.

@@ -126,13 +126,13 @@ grep -Eq "^  variance factor [0-9.e+-]+ = residual variance / weights' sigma\^2:
   "$dir/identify.out" || fail "variance factor unexplained: $(cat "$dir/identify.out")"
 # The sensor's noise sets the weights: ten times the default σ on every component leaves the fit
 # and its σ as they are and divides the variance factor by 100.
-"$loadcomp" identify --json --reading-std 0.347 0.347 0.347 8.9e-3 8.9e-3 8.9e-3 --in "$dir/ident.csv" \
+"$loadcomp" identify --json --reading-std 0.350 0.350 0.350 8.9e-3 8.9e-3 8.9e-3 --in "$dir/ident.csv" \
   --out "$dir/load_noisy.yaml" >"$dir/identify_noisy.json" || fail "identify --reading-std exited $?"
 python3 - "$dir/identify.json" "$dir/identify_noisy.json" <<'PY' || fail "--reading-std: $(cat "$dir/identify_noisy.json")"
 import json, sys
 a, b = (json.load(open(p)) for p in sys.argv[1:])
-assert b["reading_std"] == [0.347] * 3 + [8.9e-3] * 3, b
-assert a["reading_std"] == [0.0347] * 3 + [8.9e-4] * 3, a
+assert b["reading_std"] == [0.350] * 3 + [8.9e-3] * 3, b
+assert a["reading_std"] == [0.0350] * 3 + [8.9e-4] * 3, a
 assert abs(b["variance_factor"] * 100 / a["variance_factor"] - 1) < 1e-6, (a, b)
 assert abs(b["mass"] / a["mass"] - 1) < 1e-9 and abs(b["mass_std"] / a["mass_std"] - 1) < 1e-6, (a, b)
 PY

@@ -102,6 +102,33 @@ TEST(DetectionChain, TableAndFloors) {
   }
 }
 
+TEST(DetectionChain, TheDefaultRateLimitHalvesTheLeakThatTheFasterOnesAllow) {
+  // The rate limit of the default chain against faster ones (torque limits in proportion):
+  // at 150 N/s the 1 kg knock leaks more than through the paper's configuration, at 120 and
+  // 100 N/s less; the 25 kg pushes wait a little longer with each lower limit.
+  const scenarios::Scores paper_light =
+      scenarios::evaluate(scenarios::light(), paper(), kPaperFilters);
+  std::vector<scenarios::Scores> light, heavy;
+  for (const double limit : {150.0, 120.0, 100.0}) {
+    ContactEstimatorParams p;
+    p.filter.rate_limit << Eigen::Vector3d::Constant(limit), Eigen::Vector3d::Constant(limit / 5);
+    light.push_back(scenarios::evaluate(scenarios::light(), p));
+    heavy.push_back(scenarios::evaluate(scenarios::heavy(), p));
+    std::printf("rate limit %.0f N/s: 1 kg knock leak %.2f N (paper's configuration %.2f N), "
+                "25 kg detection %.3f, mean delay %.0f ms\n", limit, light.back().impact_leak,
+                paper_light.impact_leak, heavy.back().detection_share,
+                1e3 * heavy.back().delay_mean);
+    EXPECT_EQ(heavy.back().hand_guiding_false, 0) << limit;
+  }
+  // Measured: leak 0.92, 0.55, 0.31 N against 0.88 N; mean delay 123, 136, 138 ms.
+  EXPECT_GT(light[0].impact_leak, paper_light.impact_leak);
+  EXPECT_LE(light[1].impact_leak, paper_light.impact_leak);
+  EXPECT_LT(light[2].impact_leak, 0.7 * light[1].impact_leak);
+  EXPECT_LT(heavy[0].delay_mean, heavy[2].delay_mean);
+  EXPECT_EQ(ContactEstimatorParams{}.filter.rate_limit(0), 100.0);
+  EXPECT_EQ(ContactEstimatorParams{}.filter.rate_limit(3), 20.0);
+}
+
 TEST(DetectionChain, TheLoopsOwnCommandDetectsTheHeavyPushes) {
   // Hand guiding with the servo model fed the pipeline's references (its residual tuning,
   // test::servo_params), the default chain and threshold, against the pose-only default.

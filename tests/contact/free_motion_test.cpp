@@ -190,7 +190,7 @@ TEST(FreeMotion, AdaptiveThresholdAvoidsFalseDetectionsWithTwoPercentErrors) {
   for (const Sample& x : r) human += x.est.human.cwiseAbs().maxCoeff() > 0.0;
   std::printf("false detections: adaptive %d fixed %d, human nonzero %d\n", adaptive, fixed, human);
   // Measured: raw rms 0.20 0.18 0.29 N, peak 0.61 0.65 0.76 N; F_th ≈ 1.0 N (mostly the 2σ of
-  // the Kalman acceleration); samples with |F_c| > F_th: 0 adaptive, 498 of 2231 with F_min alone.
+  // the Kalman acceleration); samples with |F_c| > F_th: 0 adaptive, 501 of 2231 with F_min alone.
   EXPECT_EQ(adaptive, 0);
   EXPECT_GT(fixed, 100);
   EXPECT_EQ(human, 0);

@@ -77,9 +77,9 @@ struct Expected {
 };
 
 TEST(PoseDifferentiator, EveryVariantTracksBothTrajectories) {
-  // Measured (sinusoid a, ω̇; min-jerk a, ω̇): paper/ekf 0.246, 0.688; 0.224, 0.632;
-  // paper/eskf and /ukf 0.246, 0.610; 0.224, 0.562; constant_acceleration 0.202, 0.433; 0.185,
-  // 0.408; constant_jerk 0.0805, 0.146; 0.125, 0.256 (eskf and ukf alike to 3 digits).
+  // Measured (sinusoid a, ω̇; min-jerk a, ω̇): paper/ekf 0.246, 0.688; 0.222, 0.632;
+  // paper/eskf and /ukf 0.246, 0.610; 0.222, 0.563; constant_acceleration 0.201, 0.434; 0.183,
+  // 0.411; constant_jerk 0.0804, 0.146; 0.124, 0.253 (eskf and ukf alike to 4 digits).
   const Expected expected[] = {
       {"paper/ekf", {0.31, 0.86}, {0.28, 0.79}},
       {"paper/eskf", {0.31, 0.77}, {0.28, 0.71}},

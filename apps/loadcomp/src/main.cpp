@@ -291,7 +291,7 @@ int main(int argc, char** argv) {
   ident_log.add_to(identify_cmd);
   identify_cmd->add_option("--reading-std", reading_std,
                            "the sensor's noise sigma per component, fx fy fz (N) tx ty tz (N m): "
-                           "the fit's weights (default: an ATI Mini45's, 0.0347 N, 8.9e-4 N m)")
+                           "the fit's weights (default: an ATI Mini45's, 0.0350 N, 8.9e-4 N m)")
       ->expected(6)
       ->check(positive());
   bool identify_json = false;

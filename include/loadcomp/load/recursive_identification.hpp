@@ -18,7 +18,7 @@ struct RecursiveIdentificationParams {
   double forgetting = 0.999;
   /// σ per reading component (N ×3, N·m ×3), the weights of the fit. Default: an ATI Mini45's
   /// noise and quantisation, √(σ_n² + Δ²/12) (σ_n 0.03 N, 8e-4 N·m; Δ 1/16 N, 1/752 N·m).
-  Vector6d reading_std = (Vector6d() << 0.0347, 0.0347, 0.0347, 8.9e-4, 8.9e-4, 8.9e-4).finished();
+  Vector6d reading_std = (Vector6d() << 0.0350, 0.0350, 0.0350, 8.9e-4, 8.9e-4, 8.9e-4).finished();
   IdentVector initial_estimate = IdentVector::Zero();  ///< x₀ = [Φ₀; F_o,0]
   /// √diag(P₀): kg, kg·m ×3, kg·m² ×6, N ×3, N·m ×3.
   IdentVector initial_std = (IdentVector() << 10.0, 1.0, 1.0, 1.0, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1,

@@ -32,7 +32,7 @@ struct IdentificationParams {
   Vector6d offset = Vector6d::Zero();  ///< N, N·m, reading sign; used when !estimate_offset
   /// σ per reading component (N ×3, N·m ×3); the weights are W = diag(1/σ²). Default: the
   /// FtSensor twin's noise and quantisation, √(σ_n² + Δ²/12) (ATI Mini45, 1/16 N, 1/752 N·m).
-  Vector6d reading_std = (Vector6d() << 0.0347, 0.0347, 0.0347, 8.9e-4, 8.9e-4, 8.9e-4).finished();
+  Vector6d reading_std = (Vector6d() << 0.0350, 0.0350, 0.0350, 8.9e-4, 8.9e-4, 8.9e-4).finished();
   /// Above this cond(column-scaled W^½A) the data set is reported kIllConditioned, not fitted.
   double max_condition_number = 1e3;
   /// rad/s²: below this RMS of ‖ω̇‖ over the samples the data set is reported kNotExcited: the
