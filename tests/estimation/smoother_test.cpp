@@ -1,5 +1,6 @@
 #include "loadcomp/estimation/smoother.hpp"
 
+#include <cmath>
 #include <cstdio>
 
 #include <gtest/gtest.h>
@@ -57,6 +58,46 @@ TEST(Smoother, EveryModelSmoothsWithoutLag) {
     EXPECT_LT(s.a, 0.5 * f.a) << v.name;
     EXPECT_LT(s.domega, 0.5 * f.domega) << v.name;
     EXPECT_LT(s.a, s.a_lagged) << v.name;
+  }
+}
+
+TEST(Smoother, AFixedLagOfAFewSamplesTradesLagForNoise) {
+  // The default model's estimate of sample k smoothed over samples k − 300 … k + L: the
+  // fixed-lag smoother of lag L (L·2 ms late) that an online differentiator could run. Every
+  // 25th sample after 1.5 s of both standard trajectories is scored against its own truth.
+  const trajectory::SinusoidTrajectory sinusoid = trajectory::SinusoidTrajectory::standard();
+  const trajectory::MinimumJerkTrajectory moves = trajectory::MinimumJerkTrajectory::standard();
+  const PoseDifferentiatorParams params;
+  constexpr std::size_t kWindow = 300;
+  for (const trajectory::Trajectory* trajectory :
+       {static_cast<const trajectory::Trajectory*>(&sinusoid),
+        static_cast<const trajectory::Trajectory*>(&moves)}) {
+    const std::vector<FlangePoseSample> poses = noisy_poses(*trajectory);
+    std::vector<Errors> by_lag;
+    for (const std::size_t lag : {0, 2, 5}) {
+      Errors e;
+      int n = 0;
+      for (std::size_t k = 750; k + lag < poses.size(); k += 25) {
+        const std::vector<FlangePoseSample> window(poses.begin() + static_cast<std::ptrdiff_t>(k - kWindow),
+                                                   poses.begin() + static_cast<std::ptrdiff_t>(k + lag + 1));
+        const PoseDerivatives& x = smooth_pose_derivatives(window, params).estimates[kWindow];
+        e.a += (x.a_base_sensor - trajectory->at(x.t).a_base).squaredNorm();
+        e.domega += (x.domega_sensor - trajectory->at(x.t).domega_body).squaredNorm();
+        ++n;
+      }
+      e.a = std::sqrt(e.a / n);
+      e.domega = std::sqrt(e.domega / n);
+      std::printf("%s, lag %zu samples: a %.4f m/s^2, dw %.4f rad/s^2\n",
+                  trajectory == &sinusoid ? "sinusoid" : "minimum-jerk moves", lag, e.a, e.domega);
+      by_lag.push_back(e);
+    }
+    // Measured (lag 0, 2, 5): sinusoid a 0.082, 0.066, 0.050, dw 0.151, 0.117, 0.077; moves
+    // a 0.146, 0.124, 0.094, dw 0.346, 0.274, 0.174 (each window's filter restarts 0.6 s back:
+    // lag 0 is above the causal filter's 0.124 and 0.253 on the moves).
+    for (std::size_t i = 1; i < by_lag.size(); ++i) {
+      EXPECT_LT(by_lag[i].a, 0.9 * by_lag[i - 1].a);
+      EXPECT_LT(by_lag[i].domega, 0.9 * by_lag[i - 1].domega);
+    }
   }
 }
 
