@@ -722,8 +722,8 @@ void read_log(Section& section, LogFormat& log) {
   if (section.read("format", format)) {
     try {
       log = LogFormat::preset(format);
-    } catch (const std::invalid_argument&) {
-      section.fail("format", "expected one of loadcomp, kuka, abb, got " + format);
+    } catch (const std::invalid_argument& e) {
+      section.fail("format", without_field(e) + ", got " + format);
     }
   }
   section.read("time_unit", log.time_scale, kTimeUnits);

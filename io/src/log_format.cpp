@@ -14,13 +14,6 @@ namespace {
 
 constexpr double kDegree = M_PI / 180.0;
 
-std::vector<std::pair<std::string, std::string>> renamed(
-    std::initializer_list<std::pair<const char*, const char*>> names) {
-  std::vector<std::pair<std::string, std::string>> out;
-  for (const auto& [from, to] : names) out.emplace_back(from, to);
-  return out;
-}
-
 bool zyx(LogOrientation o) { return o != LogOrientation::kQuaternion; }
 
 /// The loadcomp names of the pose's values after `t`.
@@ -41,17 +34,18 @@ LogFormat LogFormat::preset(std::string_view name) {
   if (name == "kuka") {
     f.position_scale = 1e-3;
     f.orientation = LogOrientation::kZyxDegrees;
-    f.columns = renamed({{"px", "X"}, {"py", "Y"}, {"pz", "Z"}, {"a", "A"}, {"b", "B"}, {"c", "C"}});
+    f.columns = {{"px", "X"}, {"py", "Y"}, {"pz", "Z"}, {"a", "A"}, {"b", "B"}, {"c", "C"}};
     return f;
   }
   if (name == "abb") {
     f.position_scale = 1e-3;
-    f.columns = renamed(
-        {{"px", "x"}, {"py", "y"}, {"pz", "z"}, {"qw", "q1"}, {"qx", "q2"}, {"qy", "q3"}, {"qz", "q4"}});
+    f.columns = {{"px", "x"}, {"py", "y"}, {"pz", "z"}, {"qw", "q1"},
+                 {"qx", "q2"}, {"qy", "q3"}, {"qz", "q4"}};
     return f;
   }
-  throw std::invalid_argument("log format '" + std::string(name) +
-                              "': expected one of loadcomp, kuka, abb");
+  std::string names;
+  for (const std::string_view preset : kLogFormats) names += (names.empty() ? "" : ", ") + std::string(preset);
+  throw std::invalid_argument("log format '" + std::string(name) + "': expected one of " + names);
 }
 
 std::string LogFormat::column(std::string_view name) const {
@@ -135,11 +129,12 @@ CsvReader open_log(const std::string& path, const LogFormat& format,
       return std::find(header.begin(), header.end(), name) != header.end();
     };
     std::string hint = "; for other names, units or angles see the configuration's log section";
-    for (const char* name : {"loadcomp", "kuka", "abb"}) {
-      const std::vector<std::string> theirs = LogFormat::preset(name).pose_columns();
+    for (const std::string_view preset : kLogFormats) {
+      const std::vector<std::string> theirs = LogFormat::preset(preset).pose_columns();
       if (std::all_of(theirs.begin(), theirs.end(), in_header)) {
-        hint = std::string("; the header has the ") + name + " format's pose columns (log.format: " +
-               name + ", --log-format " + name + ")";
+        const std::string name(preset);
+        hint = "; the header has the " + name + " format's pose columns (log.format: " + name +
+               ", --log-format " + name + ")";
         break;
       }
     }

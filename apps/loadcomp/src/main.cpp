@@ -81,7 +81,7 @@ struct LogFlags {
                         "the log's columns and units: loadcomp (t px py pz qw qx qy qz; s, m), "
                         "kuka (X Y Z mm, A B C deg), abb (x y z mm, q1..q4); replaces the "
                         "configuration's log section")
-        ->check(CLI::IsMember({"loadcomp", "kuka", "abb"}));
+        ->check(CLI::IsMember(std::vector<std::string>(io::kLogFormats.begin(), io::kLogFormats.end())));
     command->add_option("--time-unit", time_unit,
                         "unit of the t column: s, ms, us or ns (default: the log format's)")
         ->check(CLI::IsMember({"s", "ms", "us", "ns"}));

@@ -58,6 +58,9 @@ inline constexpr std::array<std::pair<std::string_view, double>, 4> kTimeUnits =
 inline constexpr std::array<std::pair<std::string_view, double>, 2> kPositionUnits = {
     {{"m", 1.0}, {"mm", 1e-3}}};
 
+/// The names of LogFormat's presets.
+inline constexpr std::array<std::string_view, 3> kLogFormats = {"loadcomp", "kuka", "abb"};
+
 /// How a log spells loadcomp's columns: the header name of each, the units of `t` and of the
 /// positions (pose and reference), and the orientation convention. Conversions to SI and to a
 /// quaternion happen as each row is read (pose()); every other column keeps its unit (N, N·m,
