@@ -52,12 +52,32 @@ void IdentifyOptions::validate() const {
   require_finite(g_base, "g_base");
   require_positive(sensor_range, "sensor_range");
   require_positive(sigma_factor, "sigma_factor");
+  require(std::isfinite(min_rest) && min_rest >= 0.0, "min_rest", "must be finite and >= 0");
   try {
     log.validate();
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(std::string("log.") + e.what());
   }
   require_finite(sigma_factor, "sigma_factor");
+}
+
+RestStd rest_std(const estimation::PoseDerivativeTrack& track, const std::vector<Vector6d>& readings) {
+  RestStd rest;
+  Vector6d sum = Vector6d::Zero();
+  double t_first = 0.0;
+  for (std::size_t k = 0; k < track.estimates.size(); ++k) {
+    const estimation::PoseDerivatives& e = track.estimates[k];
+    if (!accepted(track.status[k]) || e.v_base_sensor.norm() > 5e-3 ||
+        e.omega_sensor.norm() > 0.01 || !readings[k].allFinite())
+      break;
+    if (rest.rows == 0) t_first = e.t;
+    if (rest.rows > 0) sum += (readings[k] - readings[k - 1]).cwiseAbs2();
+    ++rest.rows;
+    rest.seconds = e.t - t_first;
+  }
+  if (rest.rows < 2) return {};
+  rest.std = (sum / (2.0 * static_cast<double>(rest.rows - 1))).cwiseSqrt();
+  return rest;
 }
 
 IdentifyReport identify_log(const std::string& in_path, const IdentifyOptions& options) {
@@ -89,7 +109,25 @@ IdentifyReport identify_log(const std::string& in_path, const IdentifyOptions& o
 
   const estimation::PoseDerivativeTrack track =
       estimation::smooth_pose_derivatives(poses, options.differentiator);
-  BatchIdentification fit(options.identification);
+  IdentificationParams weights = options.identification;
+  report.reading_std_source = "--reading-std";
+  if (options.reading_std_from_rest) {
+    const RestStd rest = rest_std(track, readings);
+    if (rest.rows >= 2 && rest.seconds >= options.min_rest && (rest.std.array() > 0.0).all()) {
+      weights.reading_std = rest.std;
+      report.reading_std_source = fmt("the rest window %.6g .. %.6g s (%llu rows)", report.t_first,
+                                      report.t_first + rest.seconds,
+                                      static_cast<unsigned long long>(rest.rows));
+    } else {
+      report.reading_std_source =
+          fmt("the default (an ATI Mini45's): the log starts with %.3g s at rest, %.3g s needed",
+              rest.seconds, options.min_rest);
+      if (rest.seconds >= options.min_rest)
+        report.reading_std_source = "the default (an ATI Mini45's): a component did not change at rest";
+    }
+  }
+  report.reading_std = weights.reading_std;
+  BatchIdentification fit(weights);
   for (std::size_t k = 0; k < poses.size(); ++k) {
     if (!accepted(track.status[k])) {
       ++report.rows_rejected;
@@ -200,9 +238,10 @@ void print_identification_summary(const IdentifyReport& rep, const IdentifyOptio
     out << fmt(" %s %.4g", io::kWrenchColumns[static_cast<std::size_t>(k)].data(), r.residual_rms(k));
   out << fmt("  (N, N m)\n  weights' sigma  ");
   for (int k = 0; k < 6; ++k)
-    out << fmt(" %s %.4g", io::kWrenchColumns[static_cast<std::size_t>(k)].data(), p.reading_std(k));
-  out << fmt("  (N, N m)\n  variance factor %.3g = residual variance / weights' sigma^2: %s\n",
-             r.variance_factor, variance_factor_meaning(r.variance_factor));
+    out << fmt(" %s %.4g", io::kWrenchColumns[static_cast<std::size_t>(k)].data(), rep.reading_std(k));
+  out << fmt("  (N, N m), from %s\n  variance factor %.3g = residual variance / weights' sigma^2: %s\n",
+             rep.reading_std_source.c_str(), r.variance_factor,
+             variance_factor_meaning(r.variance_factor));
   if (r.data_consistent)
     out << "  consistency      the fit is physically consistent as it is\n";
   else

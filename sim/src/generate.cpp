@@ -39,6 +39,7 @@ void GenerateOptions::validate() const {
   require_finite(noise_rotation, "noise_rotation");
   require(noise_rotation >= 0.0, "noise_rotation", "must be non-negative");
   require_pose(flange_to_sensor, "flange_to_sensor");
+  require_non_negative(ft_noise_std, "ft_noise_std");
   require_finite(rest, "rest");
   require(rest >= 0.0, "rest", "must be non-negative");
   require(trajectory != TrajectoryKind::kExcitation || seconds - rest > 4.0, "seconds",
@@ -161,6 +162,7 @@ std::uint64_t generate_log(const GenerateOptions& options, const std::string& ou
   ft.offset = options.ft_offset;
   ft.range = options.ft_range;
   ft.seed = options.seed + 1000;
+  ft.noise_std = options.ft_noise_std;
   if (!options.ft_noise) {
     ft.noise_std.setZero();
     ft.resolution.setZero();

@@ -124,15 +124,24 @@ assert all(abs(x - y) < 1e-9 for x, y in zip(a["com"], b["com"])), (a["com"], b[
 PY
 grep -Eq "^  variance factor [0-9.e+-]+ = residual variance / weights' sigma\^2: the residuals" \
   "$dir/identify.out" || fail "variance factor unexplained: $(cat "$dir/identify.out")"
-# The sensor's noise sets the weights: ten times the default σ on every component leaves the fit
-# and its σ as they are and divides the variance factor by 100.
+# The sensor's noise sets the weights: by default measured on the log's first rest; given, ten
+# times a σ on every component leaves the fit and its σ as they are and divides the variance
+# factor by 100.
+python3 - "$dir/identify.json" <<'PY' || fail "identify's weights: $(cat "$dir/identify.json")"
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert d["reading_std_source"].startswith("the rest window 0 .. "), d
+assert all(abs(s / n - 1) < 0.2 for s, n in zip(d["reading_std"], [0.035] * 3 + [8.9e-4] * 3)), d
+PY
+"$loadcomp" identify --json --reading-std 0.0350 0.0350 0.0350 8.9e-4 8.9e-4 8.9e-4 --in "$dir/ident.csv" \
+  --out "$dir/load_given.yaml" >"$dir/identify_given.json" || fail "identify --reading-std exited $?"
 "$loadcomp" identify --json --reading-std 0.350 0.350 0.350 8.9e-3 8.9e-3 8.9e-3 --in "$dir/ident.csv" \
   --out "$dir/load_noisy.yaml" >"$dir/identify_noisy.json" || fail "identify --reading-std exited $?"
-python3 - "$dir/identify.json" "$dir/identify_noisy.json" <<'PY' || fail "--reading-std: $(cat "$dir/identify_noisy.json")"
+python3 - "$dir/identify_given.json" "$dir/identify_noisy.json" <<'PY' || fail "--reading-std: $(cat "$dir/identify_noisy.json")"
 import json, sys
 a, b = (json.load(open(p)) for p in sys.argv[1:])
 assert b["reading_std"] == [0.350] * 3 + [8.9e-3] * 3, b
-assert a["reading_std"] == [0.0350] * 3 + [8.9e-4] * 3, a
+assert a["reading_std"] == [0.0350] * 3 + [8.9e-4] * 3 and a["reading_std_source"] == "--reading-std", a
 assert abs(b["variance_factor"] * 100 / a["variance_factor"] - 1) < 1e-6, (a, b)
 assert abs(b["mass"] / a["mass"] - 1) < 1e-9 and abs(b["mass_std"] / a["mass_std"] - 1) < 1e-6, (a, b)
 PY

@@ -85,8 +85,9 @@ TEST(Identify, RecoversTheLoadFromASimulatedExcitationLog) {
               100.0 * (est.inertia_com() - truth.inertia_com()).norm() / truth.inertia_com().norm(),
               (r.result.offset - offset).head<3>().cwiseAbs().maxCoeff(),
               (r.result.offset - offset).tail<3>().cwiseAbs().maxCoeff());
-  // Measured (seed 5, the default differentiator's smoother): mass 0.0051 %, com 0.0020 mm, I_c
-  // 0.36 % (Frobenius), offset within 0.40 mN / 9.8e-6 N·m, cond 4.4. Bounds ≈ 2.5× measured.
+  // Measured (seed 5, the default differentiator's smoother, the weights from the rest): mass
+  // 0.0061 %, com 0.0021 mm, I_c 0.36 % (Frobenius), offset within 0.47 mN / 9.8e-6 N·m, cond
+  // 4.4. Bounds ≈ 2–2.5× measured.
   EXPECT_LT(std::abs(est.mass() - truth.mass()) / truth.mass(), 1.3e-4);
   EXPECT_LT((est.com() - truth.com()).norm(), 5e-6);
   EXPECT_LT((est.inertia_com() - truth.inertia_com()).norm() / truth.inertia_com().norm(), 0.009);
@@ -194,6 +195,67 @@ TEST(Identify, AKukaLogInMillimetresAndDegreesGivesTheSameFit) {
   const Vector10d& want = fit().result.load.vector();
   for (int j = 0; j < 10; ++j)
     EXPECT_NEAR(r.result.load.vector()(j), want(j), 1e-9 * std::max(std::abs(want(j)), 1e-3)) << j;
+  std::filesystem::remove(path);
+}
+
+TEST(Identify, TheWeightsComeFromTheLogsFirstRest) {
+  // The Mini45 log: its rest (the 1 s before the motion and the first 0.07 s of its fade-in,
+  // 536 rows) gives the twin's σ, √(σ_n² + Δ²/12) = 0.0350 N, 8.9e-4 N·m. Measured 0.031–0.039
+  // N and 8.7–8.8e-4 N·m: ~5 % is the spread of a σ from 536 rows, more for forces quantised
+  // to 2 σ_n. Relative weights that close are as good as exact.
+  const IdentifyReport& mini45 = fit();
+  EXPECT_NE(mini45.reading_std_source.find("the rest window 0 .. 1.0"), std::string::npos)
+      << mini45.reading_std_source;
+  for (int i = 0; i < 6; ++i) {
+    const double expected = i < 3 ? 0.0350 : 8.87e-4;
+    EXPECT_NEAR(mini45.reading_std(i), expected, 0.2 * expected) << i;
+  }
+  // A large sensor's noise, 0.2 N and 0.01 N·m: measured, the variance factor is about 1, and
+  // the fit has the σ it claims; the Mini45's weights would claim it 30 times too noisy.
+  GenerateOptions g;
+  g.trajectory = TrajectoryKind::kExcitation;
+  g.seconds = 25.0;
+  g.rest = 1.0;
+  g.flange_to_sensor = mounting();
+  g.seed = 6;
+  g.ft_noise_std << 0.2, 0.2, 0.2, 0.01, 0.01, 0.01;
+  const std::string path = temp_path("large_sensor.csv");
+  generate_log(g, path);
+  const IdentifyReport measured = identify_log(path, options());
+  IdentifyOptions mini45_weights = options();
+  mini45_weights.reading_std_from_rest = false;
+  const IdentifyReport assumed = identify_log(path, mini45_weights);
+  ASSERT_TRUE(measured.ok() && assumed.ok());
+  std::printf("large sensor: weights' sigma %s; variance factor %.3g (Mini45 weights: %.3g); "
+              "mass error %.3g sigma\n",
+              [&] {
+                static char b[128];
+                std::snprintf(b, sizeof b, "%.3g %.3g %.3g N, %.3g %.3g %.3g N m",
+                              measured.reading_std(0), measured.reading_std(1),
+                              measured.reading_std(2), measured.reading_std(3),
+                              measured.reading_std(4), measured.reading_std(5));
+                return b;
+              }(),
+              measured.result.variance_factor, assumed.result.variance_factor,
+              std::abs(measured.result.load.mass() - io::default_load().mass()) /
+                  measured.result.phi_std(0));
+  // Measured 0.199–0.212 N, 0.0091–0.0104 N·m; variance factor 1.03 against 79.7.
+  for (int i = 0; i < 6; ++i) {
+    const double expected = i < 3 ? 0.2 : 0.01;
+    EXPECT_NEAR(measured.reading_std(i), expected, 0.2 * expected) << i;
+  }
+  EXPECT_NEAR(measured.result.variance_factor, 1.0, 0.15);
+  EXPECT_GT(assumed.result.variance_factor, 30.0);
+  EXPECT_EQ(assumed.reading_std_source, "--reading-std");
+  EXPECT_LT(std::abs(measured.result.load.mass() - io::default_load().mass()),
+            3.0 * measured.result.phi_std(0));
+  // No rest at the start: the default weights, and the summary says why.
+  g.rest = 0.0;
+  generate_log(g, path);
+  const IdentifyReport no_rest = identify_log(path, options());
+  EXPECT_EQ(no_rest.reading_std, IdentificationParams{}.reading_std);
+  EXPECT_NE(no_rest.reading_std_source.find("the default (an ATI Mini45's): the log starts with"),
+            std::string::npos) << no_rest.reading_std_source;
   std::filesystem::remove(path);
 }
 

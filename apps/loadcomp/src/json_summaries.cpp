@@ -113,8 +113,7 @@ void write_json(const identification::ServoFitReport& r, const std::string& out_
       .finish();
 }
 
-void write_json(const identification::IdentifyReport& r,
-                const identification::IdentifyOptions& options, const std::string& out_path,
+void write_json(const identification::IdentifyReport& r, const std::string& out_path,
                 std::ostream& out) {
   const identification::IdentificationResult& fit = r.result;
   JsonWriter json(out);
@@ -132,7 +131,8 @@ void write_json(const identification::IdentifyReport& r,
       .value("t_last_s", r.t_last)
       .value("condition_number", fit.condition_number)
       .value("angular_acceleration_rms", fit.angular_acceleration_rms)
-      .numbers("reading_std", span_of(options.identification.reading_std))
+      .numbers("reading_std", span_of(r.reading_std))
+      .value("reading_std_source", r.reading_std_source)
       .value("variance_factor", fit.variance_factor);
   if (r.ok()) {
     json.value("mass", fit.load.mass())

@@ -16,8 +16,7 @@ namespace loadcomp::cli {
 
 void write_json(const io::ReplayReport& report, std::ostream& out);
 /// out_path: where the load section was written, empty when it was not.
-void write_json(const identification::IdentifyReport& report,
-                const identification::IdentifyOptions& options, const std::string& out_path,
+void write_json(const identification::IdentifyReport& report, const std::string& out_path,
                 std::ostream& out);
 /// out_path: where the differentiator section was written, empty when it was not.
 void write_json(const identification::ServoFitReport& report, const std::string& out_path,

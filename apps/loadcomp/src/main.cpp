@@ -291,7 +291,8 @@ int main(int argc, char** argv) {
   ident_log.add_to(identify_cmd);
   identify_cmd->add_option("--reading-std", reading_std,
                            "the sensor's noise sigma per component, fx fy fz (N) tx ty tz (N m): "
-                           "the fit's weights (default: an ATI Mini45's, 0.0350 N, 8.9e-4 N m)")
+                           "the fit's weights (default: measured on the log's first rest of at "
+                           "least 0.4 s, else an ATI Mini45's, 0.0350 N, 8.9e-4 N m)")
       ->expected(6)
       ->check(positive());
   bool identify_json = false;
@@ -523,13 +524,15 @@ int main(int argc, char** argv) {
       ident.identification.reading = config.contact.compensation.reading;
       ident.g_base = config.gravity_base;
       ident.sensor_range = config.contact.sensor_range;
-      if (!reading_std.empty())
+      if (!reading_std.empty()) {
         ident.identification.reading_std = Eigen::Map<const Vector6d>(reading_std.data());
+        ident.reading_std_from_rest = false;
+      }
       ident.progress = terminal_progress();
       ident.log = ident_log.applied(config.log);
       const identification::IdentifyReport result = identification::identify_log(ident_in, ident);
       if (identify_json)
-        write_json(result, ident, result.ok() ? ident_out : std::string{}, std::cout);
+        write_json(result, result.ok() ? ident_out : std::string{}, std::cout);
       else
         identification::print_identification_summary(result, ident, std::cout);
       if (!result.ok()) {

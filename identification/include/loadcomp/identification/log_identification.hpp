@@ -15,12 +15,14 @@
 #include <functional>
 #include <iosfwd>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
 #include "loadcomp/core/types.hpp"
 #include "loadcomp/io/log_format.hpp"
 #include "loadcomp/estimation/pose_differentiator.hpp"
+#include "loadcomp/estimation/smoother.hpp"
 #include "loadcomp/identification/batch_identification.hpp"
 
 namespace loadcomp::identification {
@@ -35,6 +37,12 @@ struct IdentifyOptions {
   /// The written uncertainty.absolute is this many σ of Φ. σ from σ̂²(AᵀWA)⁻¹ assumes white
   /// residuals and is optimistic (the errors measured in tests/load are ≈ 2σ), hence 3.
   double sigma_factor = 3.0;
+  /// true: the weights' σ (identification.reading_std) are measured on the log's first rest
+  /// (rest_std); identification.reading_std stays when the log has none. false: they are
+  /// identification.reading_std (`--reading-std`).
+  bool reading_std_from_rest = true;
+  /// s: the shortest first rest whose readings give the weights' σ.
+  double min_rest = 0.4;
   io::LogFormat log;  ///< the log's column names, units and orientation convention
   /// Called while the log is read (bytes read so far, file size); may be empty.
   std::function<void(std::uint64_t bytes_done, std::uint64_t bytes_total)> progress;
@@ -51,12 +59,29 @@ struct IdentifyReport {
   std::uint64_t rows_saturated = 0;  ///< a reading component at sensor.range
   double t_first = 0.0, t_last = 0.0;  ///< s, of the rows read
   IdentificationResult result;
+  /// N ×3, N·m ×3: the weights' σ of the fit, and where they come from ("the rest window
+  /// 0 .. 1 s (500 rows)", "--reading-std", or the default's and why the log gave none).
+  Vector6d reading_std = Vector6d::Zero();
+  std::string reading_std_source;
   /// σ of the centre of mass (m, sensor axes) and of I_c's xx, xy, xz, yy, yz, zz (kg·m²),
   /// from result.covariance (derived_std); zero unless ok().
   DerivedStd derived;
 
   bool ok() const noexcept { return result.status == IdentificationStatus::kOk; }
 };
+
+/// The reading's σ over the log's first rest (rest_std).
+struct RestStd {
+  Vector6d std = Vector6d::Zero();
+  std::uint64_t rows = 0;
+  double seconds = 0.0;
+};
+/// The σ of each reading component over the log's first rest: the rows from the first on that
+/// the differentiator accepted while the smoothed |v| ≤ 5 mm/s and |ω| ≤ 0.01 rad/s,
+///   σ_i = √(Σ_k (r_i[k+1] − r_i[k])² / (2·(n − 1))),
+/// of first differences, so that a slow drift (the offset, gravity's share as the motion
+/// begins) does not count. Zero σ and rows with fewer than two rows at rest.
+RestStd rest_std(const estimation::PoseDerivativeTrack& track, const std::vector<Vector6d>& readings);
 
 /// Reads and fits the log. A log the data do not determine is not an exception: the report's
 /// result.status says kIllConditioned / kNotExcited / kTooFewSamples (ok() false). Throws

@@ -77,9 +77,11 @@ struct GenerateOptions {
   Vector6d ft_range = (Vector6d() << 145.0, 145.0, 290.0, 5.0, 5.0, 5.0).finished();
   /// N ×3, N·m ×3, the sensor's offset F_o (reading sign): an untared sensor.
   Vector6d ft_offset = (Vector6d() << 1.5, -2.0, 3.0, 0.05, -0.03, 0.02).finished();
-  /// sim::FtSensorParams' white noise (0.03 N, 8e-4 N·m) and ATI Mini45 quantisation; false:
-  /// exact readings.
+  /// The readings' white noise (ft_noise_std) and ATI Mini45 quantisation; false: exact
+  /// readings.
   bool ft_noise = true;
+  /// N ×3, N·m ×3, σ of the readings' white noise (sim::FtSensorParams' default).
+  Vector6d ft_noise_std = (Vector6d() << 0.03, 0.03, 0.03, 8e-4, 8e-4, 8e-4).finished();
   double push_every = 0.0;        ///< s between push starts; 0 = no pushes
   double push_force = 10.0;       ///< N, peak of each push
   bool imu = false;               ///< write the IMU columns (`--imu`)
