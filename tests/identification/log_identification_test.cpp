@@ -40,18 +40,23 @@ using sim::generate_log;
 
 std::string temp_path(const std::string& name) { return loadcomp::test::temp_path("identify_test", name); }
 
-/// generate --trajectory excitation --seconds 25 --rest 1 with the mounting and the paper's
-/// noise (pose 10 µm / 1e-5 rad, F/T 0.03 N / 8e-4 N·m and the Mini45's quantisation), once.
+/// generate --trajectory excitation --seconds 25 --rest 1 --seed SEED with the mounting and the
+/// paper's noise (pose 10 µm / 1e-5 rad, F/T 0.03 N / 8e-4 N·m and the Mini45's quantisation).
+GenerateOptions excitation(std::uint64_t seed) {
+  GenerateOptions g;
+  g.trajectory = TrajectoryKind::kExcitation;
+  g.seconds = 25.0;
+  g.rest = 1.0;
+  g.flange_to_sensor = mounting();
+  g.seed = seed;
+  return g;
+}
+
+/// The log of excitation(5), once.
 const std::string& excitation_log() {
   static const std::string path = [] {
-    GenerateOptions g;
-    g.trajectory = TrajectoryKind::kExcitation;
-    g.seconds = 25.0;
-    g.rest = 1.0;
-    g.flange_to_sensor = mounting();
-    g.seed = 5;
     const std::string p = temp_path("excitation_log.csv");
-    generate_log(g, p);
+    generate_log(excitation(5), p);
     return p;
   }();
   return path;
@@ -212,12 +217,7 @@ TEST(Identify, TheWeightsComeFromTheLogsFirstRest) {
   }
   // A large sensor's noise, 0.2 N and 0.01 N·m: measured, the variance factor is about 1, and
   // the fit has the σ it claims; the Mini45's weights would claim it 30 times too noisy.
-  GenerateOptions g;
-  g.trajectory = TrajectoryKind::kExcitation;
-  g.seconds = 25.0;
-  g.rest = 1.0;
-  g.flange_to_sensor = mounting();
-  g.seed = 6;
+  GenerateOptions g = excitation(6);
   g.ft_noise_std << 0.2, 0.2, 0.2, 0.01, 0.01, 0.01;
   const std::string path = temp_path("large_sensor.csv");
   generate_log(g, path);
