@@ -80,7 +80,7 @@ TEST(Smoother, AFixedLagOfAFewSamplesTradesLagForNoise) {
       for (std::size_t k = 750; k + lag < poses.size(); k += 25) {
         const std::vector<FlangePoseSample> window(poses.begin() + static_cast<std::ptrdiff_t>(k - kWindow),
                                                    poses.begin() + static_cast<std::ptrdiff_t>(k + lag + 1));
-        const PoseDerivatives& x = smooth_pose_derivatives(window, params).estimates[kWindow];
+        const PoseDerivatives x = smooth_pose_derivatives(window, params).estimates[kWindow];
         e.a += (x.a_base_sensor - trajectory->at(x.t).a_base).squaredNorm();
         e.domega += (x.domega_sensor - trajectory->at(x.t).domega_body).squaredNorm();
         ++n;
