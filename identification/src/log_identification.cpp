@@ -53,11 +53,7 @@ void IdentifyOptions::validate() const {
   require_positive(sensor_range, "sensor_range");
   require_positive(sigma_factor, "sigma_factor");
   require(std::isfinite(min_rest) && min_rest >= 0.0, "min_rest", "must be finite and >= 0");
-  try {
-    log.validate();
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(std::string("log.") + e.what());
-  }
+  require_valid(log, "log");
   require_finite(sigma_factor, "sigma_factor");
 }
 
@@ -118,12 +114,12 @@ IdentifyReport identify_log(const std::string& in_path, const IdentifyOptions& o
       report.reading_std_source = fmt("the rest window %.6g .. %.6g s (%llu rows)", report.t_first,
                                       report.t_first + rest.seconds,
                                       static_cast<unsigned long long>(rest.rows));
-    } else {
+    } else if (rest.seconds < options.min_rest) {
       report.reading_std_source =
           fmt("the default (an ATI Mini45's): the log starts with %.3g s at rest, %.3g s needed",
               rest.seconds, options.min_rest);
-      if (rest.seconds >= options.min_rest)
-        report.reading_std_source = "the default (an ATI Mini45's): a component did not change at rest";
+    } else {
+      report.reading_std_source = "the default (an ATI Mini45's): a component did not change at rest";
     }
   }
   report.reading_std = weights.reading_std;

@@ -93,11 +93,7 @@ void ServoFitOptions::validate() const {
   require_positive(min_reference_rotation, "min_reference_rotation");
   require(std::isfinite(max_duration) && max_duration > settle, "max_duration",
           "must be finite and longer than settle");
-  try {
-    log.validate();
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(std::string("log.") + e.what());
-  }
+  require_valid(log, "log");
 }
 
 ServoModelErrors servo_model_errors(const std::vector<ServoSample>& samples,
@@ -213,7 +209,7 @@ ServoFitReport fit_servo_log(const std::string& in_path, const ServoFitOptions& 
   io::CsvReader reader = io::open_log(in_path, options.log, columns);
   std::vector<double> v(columns.size());
   std::vector<ServoSample> samples;
-  const Pose& f2s = options.flange_to_sensor;
+  const Pose f2s{options.flange_to_sensor.p, options.flange_to_sensor.q.normalized()};
   const auto unit = [](const Pose& p) {
     return std::abs(p.q.norm() - 1.0) <= kQuaternionNormTolerance;
   };
@@ -227,8 +223,7 @@ ServoFitReport fit_servo_log(const std::string& in_path, const ServoFitOptions& 
     }
     flange.q.normalize();
     sent.q.normalize();
-    const Pose f2s_unit{f2s.p, f2s.q.normalized()};
-    samples.push_back({options.log.time(v[0]), compose(flange, f2s_unit), compose(sent, f2s_unit)});
+    samples.push_back({options.log.time(v[0]), compose(flange, f2s), compose(sent, f2s)});
     if (options.progress && samples.size() % 4096 == 0)
       options.progress(reader.bytes_consumed(), reader.file_size());
   }

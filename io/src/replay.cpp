@@ -35,8 +35,9 @@ constexpr std::size_t kPoseValues = 2 * kEstimateColumns.size();
 /// nc … human (6 each), then saturated and offset_ready.
 constexpr std::size_t kContactValues = 6 * kContactOutputs.size() + 2;
 constexpr std::size_t kOutputValues = kPoseValues + kContactValues;
-constexpr std::size_t kInputValues = kPoseColumns.size() + kWrenchColumns.size() +
-                                     kReferenceColumns.size() + kImuColumns.size();
+/// The pose, the wrench, the reference (a pose without its time) and the IMU.
+constexpr std::size_t kInputValues =
+    kPoseColumns.size() + kWrenchColumns.size() + kPoseColumns.size() - 1 + kImuColumns.size();
 
 struct InputRow {
   std::uint64_t line = 0;
@@ -497,11 +498,7 @@ std::uint64_t ReplayReport::rows_implausible() const noexcept {
 ReplayReport replay(const std::string& in_path, const std::string& out_path,
                     const ReplayOptions& requested) {
   const auto start = Clock::now();
-  try {
-    requested.log.validate();
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(std::string("log.") + e.what());
-  }
+  require_valid(requested.log, "log");
   require_positive(requested.rate_tolerance, "rate_tolerance");
   ReplayReport report;
   report.in_path = in_path;

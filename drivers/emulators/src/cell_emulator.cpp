@@ -78,21 +78,9 @@ void NetFtEmulatorParams::validate() const {
 }
 
 void CellEmulatorParams::validate() const {
-  try {
-    robot.validate();
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(std::string("robot.") + e.what());
-  }
-  try {
-    sensor.validate();
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(std::string("sensor.") + e.what());
-  }
-  try {
-    world.validate();
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(std::string("world.") + e.what());
-  }
+  require_valid(robot, "robot");
+  require_valid(sensor, "sensor");
+  require_valid(world, "world");
   require(std::isfinite(program_delay) && program_delay >= 0.0, "program_delay",
           "must be non-negative");
   require_positive(duration, "duration");

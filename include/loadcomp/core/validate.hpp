@@ -56,6 +56,17 @@ inline void require_pose(const Pose& pose, const std::string& field) {
   require_unit(pose.q, field + ".rotation");
 }
 
+/// part.validate() with `field.` in front of the field its std::invalid_argument names: for a
+/// Params that holds another block's ("robot.cycle: must be positive").
+template <typename Part>
+void require_valid(const Part& part, const std::string& field) {
+  try {
+    part.validate();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(field + "." + e.what());
+  }
+}
+
 /// `params` after params.validate(), which throws std::invalid_argument naming the field: for
 /// constructors that validate their Params before anything else is built from them,
 ///   Block::Block(const Params& params) : params_(validated(params)), inner_(params_.inner) {}

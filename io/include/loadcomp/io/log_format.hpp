@@ -27,9 +27,6 @@ inline constexpr std::array<std::string_view, 8> kPoseColumns = {"t",  "px", "py
 /// The F/T reading columns (N ×3, N·m ×3, sensor frame).
 inline constexpr std::array<std::string_view, 6> kWrenchColumns = {"fx", "fy", "fz",
                                                                    "tx", "ty", "tz"};
-/// The flange reference sent at the row's time (m, unit quaternion w x y z; robot base frame).
-inline constexpr std::array<std::string_view, 7> kReferenceColumns = {
-    "ref_px", "ref_py", "ref_pz", "ref_qw", "ref_qx", "ref_qy", "ref_qz"};
 /// The IMU sample columns, in the order of ImuSample: gyro (rad/s), then specific force
 /// (m/s², f = a − g), IMU axes.
 inline constexpr std::array<std::string_view, 6> kImuColumns = {"imu_gx", "imu_gy", "imu_gz",
